@@ -1,0 +1,175 @@
+"""HATP-ASP command line: check, translate, solve, run, compare, render (OUTPUT.md).
+
+Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage.
+Errors are printed as `FILE:LINE:COL: error: MESSAGE`, never as a traceback.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+from typing import Callable, Optional
+
+import click
+
+from translator.errors import HatpError
+from translator.options import PlanOptions
+
+
+def _fail_on_input_errors(fn: Callable) -> Callable:
+    """Turn the project's positioned errors into `FILE:LINE:COL: error:` and exit code 2."""
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except HatpError as err:
+            click.echo(str(err), err=True)
+            sys.exit(2)
+    return wrapper
+
+
+def _load(paths: tuple[str, ...], costs: Optional[str], task: Optional[str]):
+    from translator.frontend import load_scenario
+    domain, warnings = load_scenario(paths, costs=costs, task=task)
+    for w in warnings:
+        click.echo(str(w), err=True)
+    return domain
+
+
+def _options(max_steps, max_depth, time_limit, threads, first, no_rule) -> PlanOptions:
+    return PlanOptions(max_steps=max_steps, max_depth=max_depth, time_limit=time_limit,
+                       threads=threads, first=first, disabled_rules=frozenset(no_rule))
+
+
+def _planner(name: str):
+    if name == "asp":
+        from translator.asp.solve import solve
+    else:
+        from translator.procedural import solve
+    return solve
+
+
+scenario_args = [
+    click.argument("paths", nargs=-1, required=True, type=click.Path(dir_okay=False)),
+    click.option("--task", help='Root task instead of the problem block, e.g. "Bring(TAPE, HUMAN)".'),
+    click.option("--costs", type=click.Path(dir_okay=False), help="Python file with the cost and duration functions."),
+]
+plan_args = [
+    click.option("--max-steps", default=64, show_default=True, help="Bound on sequential actions (communication included)."),
+    click.option("--max-depth", type=int, default=None, help="Bound on decomposition depth (default: --max-steps)."),
+    click.option("--time-limit", type=float, default=None, help="Seconds; report the best plan found so far (optimal: false)."),
+    click.option("--threads", default=1, show_default=True, help="clingo solver threads."),
+    click.option("--first", is_flag=True, help="Stop at the first plan (no optimality proof)."),
+    click.option("--no-rule", multiple=True, help="Switch a social rule off by name (repeatable)."),
+]
+
+
+def _with(options):
+    def deco(fn):
+        for opt in reversed(options):
+            fn = opt(fn)
+        return fn
+    return deco
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+def main() -> None:
+    """HATP-ASP: human-aware HTN planning with belief management, solved with clingo.
+
+    A SCENARIO is a HATP file (factdatabase, HTN, optional socialrules and problem blocks), or
+    an HDDL domain and problem pair. The format is told by the content, not the extension.
+    """
+
+
+@main.command()
+@_with(scenario_args)
+@_fail_on_input_errors
+def check(paths, task, costs):
+    """Parse and validate a scenario; print a summary of it."""
+    from translator.summary import summary
+    domain = _load(paths, costs, task)
+    click.echo(summary(domain))
+
+
+@main.command()
+@_with(scenario_args + plan_args)
+@_fail_on_input_errors
+def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule):
+    """Print the clingo program (facts and encodings) for a scenario."""
+    from translator.asp.solve import program_text
+    domain = _load(paths, costs, task)
+    click.echo(program_text(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule)))
+
+
+@main.command()
+@_with(scenario_args + plan_args)
+@click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
+@click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
+@_fail_on_input_errors
+def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, planner, fmt):
+    """Plan once. Exit 0 with a plan or a question, 1 with no plan."""
+    domain = _load(paths, costs, task)
+    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+    _print(domain, result, fmt)
+    sys.exit(0 if result.report in ("OK", "QUESTION") else 1)
+
+
+@main.command()
+@_with(scenario_args + plan_args)
+@click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
+@click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
+@click.option("--interactive", is_flag=True, help="Answer questions at a prompt instead of from the world block.")
+@click.option("--max-rounds", default=10, show_default=True, help="Stop after this many planning rounds.")
+@_fail_on_input_errors
+def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, planner, fmt,
+        interactive, max_rounds):
+    """Plan, ask, re-plan until a complete plan or no plan; every round is reported."""
+    from translator.driver import run_rounds
+    domain = _load(paths, costs, task)
+    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule)
+    result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
+                        echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo)
+    _print(domain, result, fmt)
+    sys.exit(0 if result.report == "OK" else 1)
+
+
+@main.command()
+@_with(scenario_args + plan_args)
+@_fail_on_input_errors
+def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule):
+    """Run both planners on one scenario: plans, objectives, times, and whether they agree."""
+    from translator.compare import compare_planners
+    domain = _load(paths, costs, task)
+    text, agree = compare_planners(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+    click.echo(text)
+    sys.exit(0 if agree else 1)
+
+
+@main.command()
+@_with(scenario_args + plan_args)
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="plan.svg or plan.html")
+@click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
+@_fail_on_input_errors
+def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, output, planner):
+    """Draw the agents' streams on a time axis (SVG, or HTML with the decomposition tree)."""
+    from translator.render import render_file
+    domain = _load(paths, costs, task)
+    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+    render_file(domain, result, output)
+    click.echo(f"wrote {output}")
+
+
+def _print(domain, result, fmt: str) -> None:
+    from translator import output
+    from translator.plan import to_json
+    if fmt == "json":
+        click.echo(json.dumps(to_json(result), indent=2))
+    elif fmt == "hddl":
+        click.echo(output.hddl_plan(domain, result))
+    else:
+        click.echo(output.text(domain, result))
+
+
+if __name__ == "__main__":
+    main()

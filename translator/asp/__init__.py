@@ -1,0 +1,1 @@
+"""The ASP planner: the domain as facts, the fixed encodings, clingo solving."""

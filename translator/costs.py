@@ -1,0 +1,152 @@
+"""Cost, duration and order-function values (LANGUAGE.md section 6, docs/semantics.md S24).
+
+HATP reads cost functions from a Python file; this module loads that file and evaluates the
+expressions of `cost { }`, `duration { }` and SELECTORDERED order functions for ground
+arguments. The expressions may read only parameters, literals and static attributes, so the
+value of a ground action depends on its arguments alone and both planners can ask for it.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from fractions import Fraction
+from types import ModuleType
+from typing import Mapping, Optional, Union
+
+from .errors import HatpError
+from .model import (AttrName, AttrRef, BinOp, Call, Domain, Lit, Myself, ObjRef, Pos, StrVal,
+                    Term, Value, Var, Action)
+
+Number = Union[int, Fraction]
+
+
+def load_costs_module(path: str) -> ModuleType:
+    """Import the `--costs FILE.py` module; a file that does not load is a positioned error."""
+    spec = importlib.util.spec_from_file_location("hatp_costs", path)
+    if spec is None or spec.loader is None:
+        raise HatpError(Pos(path, 1, 1), "cannot load the costs module")
+    module = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(module)
+    except FileNotFoundError:
+        raise HatpError(Pos(path, 1, 1), "costs module not found")
+    except Exception as exc:  # the user's module is arbitrary code
+        raise HatpError(Pos(path, 1, 1), f"the costs module failed to load: {exc}")
+    return module
+
+
+def to_number(x: object, pos: Pos, what: str) -> Number:
+    """Numbers as exact values with at most 3 decimals (LANGUAGE.md section 6)."""
+    if isinstance(x, bool) or not isinstance(x, (int, float, Fraction)):
+        raise HatpError(pos, f"{what} must be a number, got {x!r}")
+    if isinstance(x, float):
+        if not math.isfinite(x):
+            raise HatpError(pos, f"{what} must be finite, got {x!r}")
+        x = Fraction(round(x * 1000), 1000)
+    elif isinstance(x, Fraction):
+        x = Fraction(round(x * 1000), 1000)
+    if isinstance(x, Fraction) and x.denominator == 1:
+        return int(x)
+    return x
+
+
+class CostEvaluator:
+    """Evaluates cost/duration/order expressions of a domain for ground arguments."""
+
+    def __init__(self, domain: Domain, module: Optional[ModuleType] = None):
+        self.domain = domain
+        if module is None and domain.costs_module:
+            module = load_costs_module(domain.costs_module)
+        self.module = module
+        self._static = _static_values(domain)
+        self._cache: dict[tuple, object] = {}
+
+    def value(self, term: Term, env: Mapping[str, Value]) -> object:
+        """The Python value of an expression; entity names as str, strings as str too."""
+        if isinstance(term, Lit):
+            v = term.value
+            return v.text if isinstance(v, StrVal) else v
+        if isinstance(term, ObjRef):
+            return term.name
+        if isinstance(term, Myself):
+            return self.domain.myself
+        if isinstance(term, Var):
+            v = env[term.name]
+            if isinstance(v, StrVal):
+                return v.text
+            if isinstance(v, AttrName):
+                return v.name
+            return v
+        if isinstance(term, AttrRef):
+            base = self.value(term.base, env)
+            attr = term.attr if isinstance(term.attr, str) else str(self.value(term.attr, env))
+            v = self._static.get((base, attr))
+            return v.text if isinstance(v, StrVal) else v
+        if isinstance(term, BinOp):
+            a = self.value(term.left, env)
+            b = self.value(term.right, env)
+            a = to_number(a, term.pos, "an operand")
+            b = to_number(b, term.pos, "an operand")
+            if term.op == "+":
+                return a + b
+            if term.op == "-":
+                return a - b
+            if term.op == "*":
+                return a * b
+            if b == 0:
+                raise HatpError(term.pos, "division by zero in a cost expression")
+            return Fraction(a) / Fraction(b)
+        if isinstance(term, Call):
+            args = tuple(self.value(a, env) for a in term.args)
+            key = (term.name, args)
+            if key not in self._cache:
+                fn = getattr(self.module, term.name, None) if self.module else None
+                if not callable(fn):
+                    raise HatpError(term.pos, f"cost function '{term.name}' is not defined"
+                                    + ("" if self.module else " (no --costs module given)"))
+                try:
+                    self._cache[key] = fn(*args)
+                except Exception as exc:
+                    raise HatpError(term.pos, f"cost function '{term.name}' failed: {exc}")
+            return self._cache[key]
+        raise HatpError(getattr(term, "pos", Pos("<none>", 0, 0)),
+                        f"this expression cannot be used as a cost: {term!r}")
+
+    def cost(self, action: Action, args: tuple[Value, ...]) -> Number:
+        env = {p.name: a for p, a in zip(action.params, args)}
+        c = to_number(self.value(action.cost, env), action.cost.pos, f"the cost of {action.name}")
+        if c < 0:
+            raise HatpError(action.cost.pos, f"the cost of {action.name} is negative ({c})")
+        return c
+
+    def duration(self, action: Action, args: tuple[Value, ...]) -> tuple[Number, Number]:
+        """(lo, hi); a single number d is (d, d); a function may return a (lo, hi) pair."""
+        env = {p.name: a for p, a in zip(action.params, args)}
+        d = action.duration
+        if isinstance(d, tuple):
+            lo = to_number(self.value(d[0], env), d[0].pos, "a duration")
+            hi = to_number(self.value(d[1], env), d[1].pos, "a duration")
+        else:
+            v = self.value(d, env)
+            if isinstance(v, (tuple, list)) and len(v) == 2:
+                lo = to_number(v[0], d.pos, "a duration")
+                hi = to_number(v[1], d.pos, "a duration")
+            else:
+                lo = hi = to_number(v, d.pos, "a duration")
+        if lo < 0 or hi < lo:
+            raise HatpError(getattr(d, "pos", action.pos) if not isinstance(d, tuple) else d[0].pos,
+                            f"the duration of {action.name} must be 0 <= lo <= hi, got ({lo}, {hi})")
+        return lo, hi
+
+    def order_key(self, call: Call, env: Mapping[str, Value]) -> Number:
+        return to_number(self.value(call, env), call.pos, f"order function {call.name}")
+
+
+def _static_values(domain: Domain) -> dict[tuple[object, str], Value]:
+    """Myself's initial values of atom attributes (what static attributes hold)."""
+    out: dict[tuple[object, str], Value] = {}
+    for iv in domain.initial:
+        if iv.attr is not None and iv.op == "=" and iv.agent in (None, domain.myself):
+            out[(iv.entity, iv.attr)] = iv.value
+    return out

@@ -1,0 +1,20 @@
+"""Planning options shared by the CLI, the driver and both planners (OUTPUT.md flags)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+
+@dataclass(frozen=True)
+class PlanOptions:
+    max_steps: int = 64                 # S17: sequential actions, communication included
+    max_depth: Optional[int] = None     # S17: decomposition depth; None means max_steps
+    time_limit: Optional[float] = None  # seconds; best plan so far with optimal=False
+    threads: int = 1                    # clingo's parallel solving
+    first: bool = False                 # the first plan, no optimality proof
+    disabled_rules: frozenset[str] = field(default_factory=frozenset)  # --no-rule NAME
+
+    @property
+    def depth_bound(self) -> int:
+        return self.max_depth if self.max_depth is not None else self.max_steps
