@@ -305,7 +305,9 @@ class InitialValue:
 
     agent None: the value for myself and every agent; otherwise for that agent only.
     attr None: a whole-entity statement `E(A) = unknown` (every attribute of E unknown to A).
-    op: "=" (assign; value may be UNKNOWN or KNOWN) or "<<=" (add value to a set).
+    op: "=" (assign; value may be UNKNOWN or KNOWN; for a set attribute a frozenset value
+    assigns the whole set, as the driver does when a question about a set is answered) or
+    "<<=" (add value to a set).
     """
     entity: str
     attr: Optional[str]

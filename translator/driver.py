@@ -1,0 +1,186 @@
+"""Question, answer, re-plan (LANGUAGE.md section 8, docs/semantics.md S12).
+
+A plan that ends in a question means the robot must ask before it can plan. The driver plays
+that loop: plan; if the result is a question, take the answer from the problem's `world` block
+(or from the user, with --interactive), give myself and the asked agent that value, and plan
+again, until a complete plan, no plan, or the round limit. The ASP planner keeps its grounded
+program between rounds (translator.asp.solve.AspSession); the procedural planner simply plans
+again on the updated model.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Callable, Optional
+
+from .errors import HatpError
+from .model import AGENT, Domain, InitialValue, Pos, StrVal, Value
+from .options import PlanOptions
+from .plan import PlanResult, Question, value_to_json
+
+Echo = Callable[[str], None]
+AskUser = Callable[[str, list[str]], str]
+
+
+def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: bool = False,
+               max_rounds: int = 10, echo: Echo = print,
+               ask_user: Optional[AskUser] = None) -> PlanResult:
+    """Plan until a complete plan, no plan, or `max_rounds`; the last result gets `rounds`."""
+    session = _session(domain, planner, options)
+    rounds: list[dict] = []
+    result: Optional[PlanResult] = None
+    for number in range(1, max_rounds + 1):
+        started = time.perf_counter()
+        result = session.solve()
+        elapsed = time.perf_counter() - started
+        entry = {"round": number, "report": result.report,
+                 "objective": [[p, _num(v)] for p, v in result.objective],
+                 "steps": len(result.primitives), "time_s": round(elapsed, 4)}
+        echo(f"round {number}: {_describe(result)} ({elapsed:.3f} s)")
+        if result.report != "QUESTION":
+            rounds.append(entry)
+            break
+        q = result.question
+        value = _answer(domain, q, interactive, ask_user)
+        entry["question"] = {"agent": q.agent, "entity": q.entity, "attribute": q.attribute}
+        entry["answer"] = value_to_json(value)
+        rounds.append(entry)
+        echo(f"  answer: {q.entity}.{q.attribute} = {value_to_json(value)} (from "
+             f"{'the user' if interactive else 'the world block'})")
+        session.answer(q.entity, q.attribute, value, q.agent)
+    assert result is not None
+    if result.report == "QUESTION":
+        echo(f"stopped after {max_rounds} rounds with a question still open")
+    result.rounds = rounds
+    return result
+
+
+def _describe(result: PlanResult) -> str:
+    if result.report == "QUESTION" and result.question:
+        q = result.question
+        return f"QUESTION to {q.agent} about {q.entity}.{q.attribute}"
+    if result.report == "OK":
+        comms = sum(1 for p in result.primitives if p.communication)
+        return (f"OK, {len(result.primitives)} actions ({comms} communication), "
+                f"objective {[[p, _num(v)] for p, v in result.objective]}")
+    return "NO_PLAN"
+
+
+def _num(v):
+    return value_to_json(v)
+
+
+# --------------------------------------------------------------------------- answers
+
+def _answer(domain: Domain, q: Question, interactive: bool, ask_user: Optional[AskUser]) -> Value:
+    if interactive:
+        return _ask(domain, q, ask_user or _click_prompt)
+    return world_value(domain, q.entity, q.attribute)
+
+
+def world_value(domain: Domain, entity: str, attr: str) -> Value:
+    """The true value of E.a according to the problem's world block (sets: every `<<=`)."""
+    world = domain.problem.world if domain.problem else ()
+    obj = domain.object(entity)
+    attribute = domain.attribute(obj.type, attr) if obj else None
+    found = False
+    value: Value = frozenset() if attribute is not None and attribute.is_set else None
+    for iv in world:
+        if iv.entity != entity or iv.attr != attr:
+            continue
+        found = True
+        if iv.op == "<<=":
+            value = (value if isinstance(value, frozenset) else frozenset()) | {iv.value}
+        else:
+            value = iv.value
+    if not found:
+        pos = domain.problem.pos if domain.problem else Pos(domain.source, 1, 1)
+        raise HatpError(pos, f"the question about {entity}.{attr} has no answer: the world "
+                             "block gives no value for it (add it, or use --interactive)")
+    return value
+
+
+def answer_choices(domain: Domain, entity: str, attr: str) -> dict[str, Value]:
+    """The values E.a can take, by the text a user types for each."""
+    obj = domain.object(entity)
+    attribute = domain.attribute(obj.type, attr) if obj else None
+    vtype = attribute.value_type if attribute else "Entity"
+    choices: dict[str, Value] = {"NULL": None}
+    if vtype == "bool":
+        choices.update({"true": True, "false": False})
+    elif vtype in ("int", "number", "string"):
+        return {}  # free values: parsed in _ask
+    else:
+        for o in domain.objects_of(AGENT if vtype == AGENT else vtype):
+            choices[o.name] = o.name
+    return choices
+
+
+def _ask(domain: Domain, q: Question, ask_user: AskUser) -> Value:
+    choices = answer_choices(domain, q.entity, q.attribute)
+    prompt = f"{q.agent}, what is {q.entity}.{q.attribute}?"
+    while True:
+        text = ask_user(prompt, list(choices)).strip()
+        if choices:
+            if text in choices:
+                return choices[text]
+            prompt = f"'{text}' is not one of {', '.join(choices)}. {q.entity}.{q.attribute}?"
+            continue
+        parsed = _parse_free(domain, q, text)
+        if parsed is not None:
+            return parsed
+        prompt = f"'{text}' is not a valid value. {q.entity}.{q.attribute}?"
+
+
+def _parse_free(domain: Domain, q: Question, text: str) -> Optional[Value]:
+    obj = domain.object(q.entity)
+    attribute = domain.attribute(obj.type, q.attribute) if obj else None
+    vtype = attribute.value_type if attribute else "string"
+    if vtype == "string":
+        return StrVal(text.strip('"'))
+    try:
+        from fractions import Fraction
+        number = Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        return None
+    if vtype == "int":
+        return int(number) if number.denominator == 1 else None
+    return int(number) if number.denominator == 1 else number
+
+
+def _click_prompt(prompt: str, choices: list[str]) -> str:
+    import click
+    hint = f" [{' / '.join(choices)}]" if choices else ""
+    return click.prompt(prompt + hint, type=str)
+
+
+# --------------------------------------------------------------------------- sessions
+
+class _ProceduralSession:
+    """Plans again on a model whose initial values carry the answers given so far."""
+
+    def __init__(self, domain: Domain, options: PlanOptions):
+        self.domain = domain
+        self.options = options
+
+    def solve(self) -> PlanResult:
+        from .procedural import solve
+        return solve(self.domain, self.options)
+
+    def answer(self, entity: str, attr: str, value: Value, agent: str) -> None:
+        self.domain = with_answer(self.domain, entity, attr, value, agent)
+
+
+def with_answer(domain: Domain, entity: str, attr: str, value: Value, agent: str) -> Domain:
+    """The model with myself's and `agent`'s initial value of E.a set to `value` (S12)."""
+    added = tuple(InitialValue(entity, attr, who, "=", value)
+                  for who in (domain.myself, agent) if who is not None)
+    return dataclasses.replace(domain, initial=domain.initial + added)
+
+
+def _session(domain: Domain, planner: str, options: PlanOptions):
+    if planner == "asp":
+        from .asp.solve import AspSession
+        return AspSession(domain, options)
+    return _ProceduralSession(domain, options)
