@@ -1,0 +1,75 @@
+"""Loading a scenario: read the files, tell HATP from HDDL by content, apply `--costs` and
+`--task`, run the static checks (architecture.md: `load_scenario`)."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from typing import Optional
+
+from .checks import check_domain
+from .errors import HatpError, HatpWarning
+from .model import Domain, Pos, Problem
+from .parser import parse_hatp, parse_task_call
+
+TASK_FILE = "<--task>"
+
+# Whitespace and comments of either language before the first real text (HDDL comments are
+# `;` to the end of the line; HATP has `//` and `/* */`).
+_LEADING = re.compile(r"(?:\s+|;[^\n]*|//[^\n]*|/\*.*?\*/)*", re.S)
+_HDDL_START = re.compile(r"\(\s*define\b", re.I)
+
+
+def load_scenario(paths: tuple[str, ...], costs: Optional[str] = None,
+                  task: Optional[str] = None) -> tuple[Domain, list[HatpWarning]]:
+    """The checked model of a scenario and its warnings; HatpError for any bad input."""
+    paths = tuple(paths)
+    if not paths:
+        raise HatpError(Pos("<command line>", 1, 1), "expected a scenario file")
+    texts = [read_source(p) for p in paths]
+    if is_hddl(texts[0]):
+        domain = _load_hddl(paths, texts)
+    else:
+        if len(paths) != 1:
+            raise HatpError(Pos(paths[1], 1, 1), f"a HATP scenario is one file, got "
+                                                 f"{len(paths)} files")
+        domain = parse_hatp(texts[0], paths[0])
+    if costs is not None:
+        domain = dataclasses.replace(domain, costs_module=costs)
+    if task is not None:
+        domain = with_task(domain, task)
+    return domain, check_domain(domain)
+
+
+def read_source(path: str) -> str:
+    """The text of a file; a missing or unreadable file is an error at FILE:1:1."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    except FileNotFoundError:
+        raise HatpError(Pos(path, 1, 1), "file not found") from None
+    except UnicodeDecodeError as err:
+        raise HatpError(Pos(path, 1, 1), f"not a UTF-8 text file ({err.reason})") from None
+    except OSError as err:
+        raise HatpError(Pos(path, 1, 1), f"cannot read the file: {err.strerror}") from None
+
+
+def is_hddl(text: str) -> bool:
+    """HDDL files start with `(define` after comments and whitespace."""
+    return bool(_HDDL_START.match(text, _LEADING.match(text).end()))
+
+
+def _load_hddl(paths: tuple[str, ...], texts: list[str]) -> Domain:
+    if len(paths) != 2:
+        where = paths[2] if len(paths) > 2 else paths[0]
+        raise HatpError(Pos(where, 1, 1), f"HDDL needs two files (domain and problem), got "
+                                          f"{len(paths)}")
+    from .hddl import parse_hddl  # another module; imported only when HDDL is used
+    return parse_hddl(texts[0], paths[0], texts[1], paths[1])
+
+
+def with_task(domain: Domain, task: str) -> Domain:
+    """Replace the problem's tasks by the one `--task` call, keeping the world block."""
+    subtask = parse_task_call(task, TASK_FILE, domain)
+    problem = domain.problem or Problem((), (), None, subtask.pos)
+    return dataclasses.replace(domain, problem=dataclasses.replace(problem, tasks=(subtask,)))
