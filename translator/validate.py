@@ -1,0 +1,1271 @@
+"""Replaying a plan: the third, independent implementation of docs/semantics.md (S1..S24).
+
+The validator imports neither planner. It rebuilds the states from the model, walks the
+decomposition tree of a PlanResult exactly as `Tree_develop` would have produced it, and checks
+every decision the planners had to take. A disagreement between it and a planner is a bug in
+one of the three.
+
+`validate(domain, result, options) -> list[str]` returns an empty list for a valid result, else
+one message per problem, each saying where ("step 3 Pick(HERAKLES, BLACK_TAPE): ...",
+"task 9 Fetch(JIDO, TAPE): ...", "objective: ...").
+
+What is checked for an OK result:
+  * the tree: task ids canonical (primitives 1..n in step order, compounds n+1.. in pre-order),
+    every task used once, the primitive leaves in tree order are the sequential plan;
+  * the roots are the problem's tasks in an order respecting their `>` orderings (S13);
+  * each compound (S14): a goal that holds forces the goal skip and a skip needs a goal that
+    holds; the method index names an alternative whose preconditions hold; bindings are legal
+    (SELECT: the candidate satisfies the filter; SELECTONCE / SELECTORDERED: the first candidate
+    in declaration / order-function order); the children are the subtasks, arguments bound as
+    above, in an order respecting `>` (communication children excepted); depth bound (S17);
+  * each primitive (S15): the communication actions before it are exactly those S15 inserts, in
+    order, each of the Table 1 type (name from beliefManagement, `communication` label,
+    parameters (myself, P, E, attribute|NULL)); their preconditions hold; then the participants
+    agree with myself on every variable the action's preconditions read, and the preconditions
+    hold; cost, duration, agents and step number are the model's;
+  * no question was needed (S10) by any condition evaluated along the way;
+  * effects (S16) give the states; the problem goal holds at the end (S18); steps bound (S17);
+  * the objective recomputed (S19-S22) equals the reported one field by field: cost, every
+    penalty, objective vector, begin/end of each action, makespan, streams, causal links.
+
+What is checked for a QUESTION result: the single task is the question action mapped in
+beliefManagement, labelled "question", with parameters (myself, Q, E, a); `question` names the
+same Q, E, a; in the *initial* state myself's value of E.a is unknown and Q's is known; cost,
+duration, penalties (none), objective ([[1, cost]]), schedule, streams of the one action.
+NOT checked for a QUESTION: that some branch prefix really reaches that question (that would
+be planning), nor the question's preconditions in the state reached.
+
+A NO_PLAN result is only checked to hold no tasks (proving that no plan exists is planning).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any, Iterable, Optional
+
+from .costs import CostEvaluator
+from .errors import HatpError
+from .model import (AGENT, ATTRIBUTE, PRIMITIVE_TYPES, KNOWN, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
+                    BeliefLit, BinOp, Call, Compare, Domain, EffortBalancing, ForallEff, IfEff,
+                    IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef, Or, Quant, SetAdd,
+                    SetRemove, Size, StrVal, Subtask, UndesirableSequence, UndesirableState,
+                    Value, Var, WastedTime)
+from .options import PlanOptions
+from .plan import Compound, Link, PlanResult, Primitive, Question
+
+COMM_KINDS = ("information", "contradiction", "question")
+
+
+# =========================================================================== values
+
+class _Bot:
+    """The undefined value of S4 (written ⊥)."""
+
+    def __repr__(self) -> str:
+        return "⊥"
+
+
+BOT = _Bot()
+
+
+def is_number(v: Any) -> bool:
+    return isinstance(v, (int, Fraction)) and not isinstance(v, bool)
+
+
+def same(a: Any, b: Any) -> bool:
+    """Structural equality (S5): bool is not a number, a string is not an entity name."""
+    if isinstance(a, bool) or isinstance(b, bool):
+        return isinstance(a, bool) and isinstance(b, bool) and a == b
+    if isinstance(a, frozenset) and isinstance(b, frozenset):
+        return len(a) == len(b) and all(any(same(x, y) for y in b) for x in a)
+    if type(a) is not type(b) and not (is_number(a) and is_number(b)):
+        return False
+    return a == b
+
+
+def num_eq(a: Any, b: Any) -> bool:
+    try:
+        if isinstance(a, float) or isinstance(b, float):
+            return abs(float(a) - float(b)) < 1e-9
+        return Fraction(a) == Fraction(b)
+    except (TypeError, ValueError):
+        return False
+
+
+def show_value(v: Any) -> str:
+    if v is None:
+        return "NULL"
+    if isinstance(v, frozenset):
+        return "{" + ", ".join(sorted(show_value(x) for x in v)) + "}"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, Fraction):
+        return str(float(v)) if v.denominator != 1 else str(v.numerator)
+    return str(v)
+
+
+def show_call(name: str, params: Iterable[Any]) -> str:
+    return f"{name}(" + ", ".join(show_value(p) for p in params) + ")"
+
+
+def show_var(var: tuple) -> str:
+    e, a, x = var
+    return f"{e}.{a}" if x is None else f"{e}({x}).{a}"
+
+
+# =========================================================================== states (S1, S2)
+
+class State:
+    """One value per state variable (E, a) per agent. Key None: myself's state (the only one
+    when belief management is off, S3); other keys: the other agents' beliefs."""
+
+    def __init__(self, vals: dict):
+        self.vals = vals
+
+    def copy(self) -> "State":
+        return State({k: dict(v) for k, v in self.vals.items()})
+
+    def get(self, agent: Optional[str], e: str, a: str) -> Any:
+        return self.vals[agent].get((e, a), BOT)
+
+    def set(self, agent: Optional[str], e: str, a: str, v: Any) -> None:
+        self.vals[agent][(e, a)] = v
+
+
+class Model:
+    """Lookups derived from the Domain, shared by the replay functions."""
+
+    def __init__(self, domain: Domain, costs: Optional[CostEvaluator] = None):
+        self.d = domain
+        self.me = domain.myself
+        self.objects = {o.name: o for o in domain.objects}
+        self.obj_index = {o.name: i for i, o in enumerate(domain.objects)}
+        self.attrs: dict[str, tuple] = {}        # entity -> its attributes, S9 order
+        for o in domain.objects:
+            self.attrs[o.name] = domain.attributes_of(o.type)
+        self.attr_index = {(e, a.name): i for e, lst in self.attrs.items() for i, a in enumerate(lst)}
+        self.others = tuple(a for a in domain.agents if a != self.me) if self.me else ()
+        self.costs = costs if costs is not None else CostEvaluator(domain)
+
+    def var_key(self, var: tuple) -> tuple:
+        """S9: entity declaration index, then attribute index."""
+        e, a = var[0], var[1]
+        return (self.obj_index.get(e, 1 << 30), self.attr_index.get((e, a), 1 << 30), a)
+
+    def agent_key(self, agent: Optional[str]) -> Optional[str]:
+        """The State key of an agent's beliefs: None for myself (and with no myself)."""
+        if agent is None or agent == self.me or self.me is None:
+            return None
+        return agent
+
+    def has_attr(self, e: str, a: str) -> bool:
+        return (e, a) in self.attr_index
+
+    def is_set_attr(self, e: str, a: str) -> bool:
+        for at in self.attrs.get(e, ()):
+            if at.name == a:
+                return at.is_set
+        return False
+
+    def initial_state(self, extra: Iterable = ()) -> State:
+        base = {}
+        for e, lst in self.attrs.items():
+            for at in lst:
+                base[(e, at.name)] = frozenset() if at.is_set else None
+        vals = {None: dict(base)}
+        for x in self.others:
+            vals[x] = dict(base)
+        st = State(vals)
+        for iv in list(self.d.initial) + list(extra):
+            if iv.agent is None:
+                keys = list(vals)
+            else:
+                keys = [self.agent_key(iv.agent)]
+            for k in keys:
+                if k not in vals:
+                    continue
+                if iv.attr is None:
+                    for at in self.attrs.get(iv.entity, ()):
+                        vals[k][(iv.entity, at.name)] = iv.value
+                elif iv.op == "<<=":
+                    old = vals[k].get((iv.entity, iv.attr))
+                    old = old if isinstance(old, frozenset) else frozenset()
+                    vals[k][(iv.entity, iv.attr)] = old | {iv.value}
+                else:
+                    vals[k][(iv.entity, iv.attr)] = iv.value
+        return st
+
+
+# =========================================================================== evaluation (S4-S8)
+
+@dataclass
+class Reads:
+    """What an evaluation read: myself-state variables (E, a) and belief reads (E, a, X)."""
+    state: set = field(default_factory=set)
+    beliefs: set = field(default_factory=set)
+
+
+def _attr_name(m: Model, attr: Any, env: dict) -> Any:
+    """The attribute of an AttrRef: a name, None (an attribute variable bound to NULL), or BOT."""
+    if isinstance(attr, str):
+        return attr
+    v = env.get(attr.name, BOT)
+    if isinstance(v, AttrName):
+        return v.name
+    if v is None:
+        return None
+    if isinstance(v, str):
+        return v
+    return BOT
+
+
+def eval_term(m: Model, t: Any, env: dict, st: State, rd: Reads) -> Any:
+    if isinstance(t, Lit):
+        return t.value
+    if isinstance(t, BeliefLit):
+        return t.value
+    if isinstance(t, ObjRef):
+        return t.name
+    if isinstance(t, Myself):
+        return m.me if m.me is not None else BOT
+    if isinstance(t, Var):
+        return env.get(t.name, BOT)
+    if isinstance(t, AttrRef):
+        base = eval_term(m, t.base, env, st, rd)
+        agent = None
+        if t.agent is not None:
+            agent = eval_term(m, t.agent, env, st, rd)
+            if agent is BOT or not (isinstance(agent, str) and agent in m.objects):
+                return BOT
+        if not (isinstance(base, str) and base in m.objects):
+            return BOT
+        a = _attr_name(m, t.attr, env)
+        if a is BOT:
+            return BOT
+        key = m.agent_key(agent)
+        if a is None:           # every attribute read, no single value
+            for at in m.attrs.get(base, ()):
+                if key is None:
+                    rd.state.add((base, at.name))
+                else:
+                    rd.beliefs.add((base, at.name, key))
+            return BOT
+        if not m.has_attr(base, a):
+            return BOT
+        if key is None:
+            rd.state.add((base, a))
+        else:
+            rd.beliefs.add((base, a, key))
+        return st.get(key, base, a)
+    if isinstance(t, Size):
+        v = eval_term(m, t.ref, env, st, rd)
+        return len(v) if isinstance(v, frozenset) else BOT
+    if isinstance(t, BinOp):
+        a = eval_term(m, t.left, env, st, rd)
+        b = eval_term(m, t.right, env, st, rd)
+        if not (is_number(a) and is_number(b)):
+            return BOT
+        if t.op == "+":
+            return a + b
+        if t.op == "-":
+            return a - b
+        if t.op == "*":
+            return a * b
+        if b == 0:
+            return BOT
+        r = Fraction(a) / Fraction(b)
+        return int(r) if r.denominator == 1 else r
+    if isinstance(t, Call):
+        args = [eval_term(m, x, env, st, rd) for x in t.args]
+        if any(x is BOT for x in args):
+            return BOT
+        try:
+            return m.costs.value(Call(t.name, tuple(Var(f"_{i}") for i in range(len(args))), t.pos),
+                                 {f"_{i}": v for i, v in enumerate(args)})
+        except HatpError:
+            return BOT
+    return BOT
+
+
+def holds(m: Model, c: Any, env: dict, st: State, rd: Reads) -> bool:
+    """Two-valued truth of a condition; reads everything (no short-circuit, S8)."""
+    if isinstance(c, And):
+        res = [holds(m, x, env, st, rd) for x in c.items]
+        return all(res)
+    if isinstance(c, Or):
+        res = [holds(m, x, env, st, rd) for x in c.items]
+        return any(res)
+    if isinstance(c, Not):
+        return not holds(m, c.item, env, st, rd)
+    if isinstance(c, Quant):
+        results = []
+        for o in m.d.objects_of(c.type):
+            e2 = dict(env)
+            e2[c.var] = o.name
+            f = holds(m, c.filter, e2, st, rd)
+            b = holds(m, c.body, e2, st, rd)
+            results.append((f, b))
+        if c.kind == "forall":
+            return all(b for f, b in results if f)
+        return any(f and b for f, b in results)
+    if isinstance(c, Compare):
+        lv = eval_term(m, c.left, env, st, rd)
+        rv = eval_term(m, c.right, env, st, rd)
+        if lv is BOT or rv is BOT:
+            return False
+        if isinstance(c.left, BeliefLit) or isinstance(c.right, BeliefLit):
+            special, other = (lv, rv) if isinstance(c.left, BeliefLit) else (rv, lv)
+            if c.op == "==":
+                return other is special
+            if c.op == "!=":
+                return other is not special
+            return False
+        if lv is UNKNOWN or lv is KNOWN or rv is UNKNOWN or rv is KNOWN:
+            return False
+        if c.op == "==":
+            return same(lv, rv)
+        if c.op == "!=":
+            return not same(lv, rv)
+        if not (is_number(lv) and is_number(rv)):
+            return False
+        return {"<": lv < rv, "<=": lv <= rv, ">": lv > rv, ">=": lv >= rv}.get(c.op, False)
+    if isinstance(c, Member):
+        v = eval_term(m, c.elem, env, st, rd)
+        s = eval_term(m, c.set_ref, env, st, rd)
+        if v is BOT or not isinstance(s, frozenset):
+            return False
+        inside = any(same(v, x) for x in s)
+        return (not inside) if c.negated else inside
+    raise ValueError(f"not a condition: {c!r}")
+
+
+def unknown_reads(m: Model, st: State, rd: Reads) -> list:
+    """S10: the variables read whose myself-value is UNKNOWN, in canonical order (S9)."""
+    return sorted((v for v in rd.state if st.get(None, *v) is UNKNOWN), key=m.var_key)
+
+
+def question_problem(m: Model, st: State, rd: Reads, what: str) -> Optional[str]:
+    """The S10 message when an asking evaluation read an unknown variable, else None."""
+    if m.me is None:
+        return None
+    unk = unknown_reads(m, st, rd)
+    if not unk:
+        return None
+    for v in unk:
+        if not any(st.get(x, *v) is KNOWN for x in m.others):
+            return (f"{what} reads {v[0]}.{v[1]}, unknown to {m.me} and known by nobody "
+                    f"(S10: this branch has no plan)")
+    v = unk[0]
+    knower = next(x for x in m.d.agents if x != m.me and st.get(x, *v) is KNOWN)
+    return (f"{what} reads {v[0]}.{v[1]}, unknown to {m.me} (known by {knower}): "
+            f"a question was needed (S10)")
+
+
+# =========================================================================== actions (S15, S16, S19)
+
+@dataclass
+class Executed:
+    """One action executed: the states around it and what it read and wrote (S19)."""
+    before: State
+    after: State
+    pre_reads: Reads
+    reads: set          # variables (E, a, X|None)
+    writes: set
+    if_question: Optional[str] = None
+
+
+def participants(action: Action, args: tuple) -> list:
+    out = []
+    for i in action.participant_indexes:
+        if i < len(args) and isinstance(args[i], str) and args[i] not in out:
+            out.append(args[i])
+    return out
+
+
+def actor(action: Action, args: tuple) -> Optional[str]:
+    ps = action.participant_indexes
+    return args[ps[0]] if ps and ps[0] < len(args) else None
+
+
+def execute(m: Model, st: State, action: Action, args: tuple, asking: bool = False) -> Executed:
+    """S16: every right-hand side in the state before, effects applied in order."""
+    env = {p.name: a for p, a in zip(action.params, args)}
+    parts = [p for p in participants(action, args) if m.agent_key(p) is not None]
+    pre = Reads()
+    holds(m, action.preconditions, env, st, pre)
+    eff = Reads()                   # reads of effects, every branch and object (S19)
+    ifq: list = []
+    writes_list: list = []          # (key, e, a, op, value)
+
+    def visit(effects, env, live: bool):
+        for ef in effects:
+            if isinstance(ef, IfEff):
+                crd = Reads()
+                c = holds(m, ef.cond, env, st, crd)
+                eff.state |= crd.state
+                eff.beliefs |= crd.beliefs
+                if live and asking and not action.is_comm:
+                    q = question_problem(m, st, crd, f"an IF condition of {action.name}")
+                    if q:
+                        ifq.append(q)
+                visit(ef.then, env, live and c)
+                visit(ef.otherwise, env, live and not c)
+            elif isinstance(ef, ForallEff):
+                for o in m.d.objects_of(ef.type):
+                    e2 = dict(env)
+                    e2[ef.var] = o.name
+                    f = holds(m, ef.filter, e2, st, eff)
+                    visit(ef.body, e2, live and f)
+            else:
+                target = ef.target
+                base = eval_term(m, target.base, env, st, eff)
+                agent = None
+                if target.agent is not None:
+                    agent = eval_term(m, target.agent, env, st, eff)
+                a = _attr_name(m, target.attr, env)
+                ok = isinstance(base, str) and base in m.objects and a is not BOT and \
+                    (target.agent is None or (isinstance(agent, str) and agent in m.objects))
+                attrs = [a]
+                if ok and a is None:
+                    attrs = [at.name for at in m.attrs.get(base, ())]
+                for an in attrs:
+                    e2 = env
+                    if a is None and isinstance(target.attr, Var):
+                        e2 = dict(env)
+                        e2[target.attr.name] = AttrName(an)
+                    val = eval_term(m, ef.value, e2, st, eff)
+                    if not live or not ok or not m.has_attr(base, an):
+                        continue
+                    if val is BOT:
+                        val = None
+                    op = "=" if isinstance(ef, Assign) else ("+" if isinstance(ef, SetAdd) else "-")
+                    key = m.agent_key(agent)
+                    if key is None:
+                        for k in [None] + parts:
+                            writes_list.append((k, base, an, op, val, None))
+                    else:
+                        writes_list.append((key, base, an, op, val, key))
+
+    if action.is_comm and len(args) >= 4 and m.me is not None:
+        a_, b_, e_, t_ = args[0], args[1], args[2], args[3]
+        tnames = [at.name for at in m.attrs.get(e_, ())] if t_ is None else \
+            [t_.name if isinstance(t_, AttrName) else str(t_)]
+        for tn in tnames:
+            if not m.has_attr(e_, tn):
+                continue
+            eff.state.add((e_, tn))
+            src = st.get(m.agent_key(a_), e_, tn)
+            kb = m.agent_key(b_)
+            writes_list.append((kb, e_, tn, "=", src, kb))
+    visit(action.effects, env, True)
+
+    after = st.copy()
+    writes = set()
+    for k, e, a, op, val, belief_key in writes_list:
+        writes.add((e, a, k))
+        if op == "=":
+            after.set(k, e, a, val)
+        else:
+            if belief_key is None:
+                old = st.get(None, e, a)
+            else:
+                old = st.get(belief_key, e, a)
+            old = old if isinstance(old, frozenset) else frozenset()
+            new = old | {val} if op == "+" else frozenset(x for x in old if not same(x, val))
+            after.set(k, e, a, new)
+
+    reads = {(e, a, None) for e, a in pre.state | eff.state}
+    reads |= {(e, a, x) for e, a, x in pre.beliefs | eff.beliefs}
+    if not action.is_comm:
+        for p in parts:
+            for e, a in pre.state:
+                reads.add((e, a, p))
+    return Executed(st, after, pre, reads, writes, ifq[0] if ifq else None)
+
+
+def required_communication(m: Model, st: State, action: Action, args: tuple, pre: Reads):
+    """S15 step 2: the first inconsistency (participants first, then variables in S9 order),
+    as (kind, P, E, attribute-or-None, reason) or None."""
+    if m.me is None or action.is_comm:
+        return None
+    for p in participants(action, args):
+        if p == m.me or m.agent_key(p) is None:
+            continue
+        for v in sorted(pre.state, key=m.var_key):
+            mine = st.get(None, *v)
+            theirs = st.get(p, *v)
+            if theirs is KNOWN:
+                continue
+            if theirs is UNKNOWN:
+                e = v[0]
+                if all(st.get(p, e, at.name) is UNKNOWN for at in m.attrs.get(e, ())):
+                    return ("information", p, e, None, f"{p} knows nothing about {e}")
+                return ("information", p, e, AttrName(v[1]), f"{p} does not know {e}.{v[1]}")
+            if not same(mine, theirs):
+                return ("contradiction", p, v[0], AttrName(v[1]),
+                        f"{p} believes {v[0]}.{v[1]} = {show_value(theirs)}, "
+                        f"{m.me}: {show_value(mine)}")
+    return None
+
+
+def why_communication(m: Model, st: State, prim_params: tuple, kind: Optional[str]) -> str:
+    """Why a communication action with these parameters is there, from the beliefs before it."""
+    if len(prim_params) < 4:
+        return ""
+    a, b, e, t = prim_params[:4]
+    if kind == "question":
+        attr = t.name if isinstance(t, AttrName) else str(t)
+        return f"{a} does not know {e}.{attr}; {b} knows it"
+    if t is None:
+        return f"{b} knows nothing about {e}"
+    attr = t.name if isinstance(t, AttrName) else str(t)
+    if not m.has_attr(e, attr) or m.agent_key(b) is None:
+        return ""
+    theirs = st.get(b, e, attr)
+    mine = st.get(None, e, attr)
+    if theirs is UNKNOWN:
+        return f"{b} does not know {e}.{attr}"
+    if kind == "contradiction" or not same(theirs, mine):
+        return f"{b} believes {e}.{attr} = {show_value(theirs)}, {a}: {show_value(mine)}"
+    return f"{b} already believes {e}.{attr} = {show_value(theirs)}"
+
+
+# =========================================================================== objective (S19-S22)
+
+@dataclass
+class Derived:
+    links: dict                 # (i, j) -> set of variables (1-based step numbers)
+    begin: list
+    end: list
+    makespan: Any
+    streams: dict               # agent -> [step numbers]
+    cost: Any
+    penalties: dict             # rule name -> value
+    objective: list             # [(priority, value)], highest first
+    explain: list               # (name, priority, value, explanation)
+
+
+def derive(m: Model, steps: list, options: PlanOptions) -> Derived:
+    """steps: list of (action, args, Executed, cost, (lo, hi)) in plan order."""
+    n = len(steps)
+    parts = [set(participants(a, args)) for a, args, _, _, _ in steps]
+    actors = [actor(a, args) for a, args, _, _, _ in steps]
+    links: dict = {}
+    last_writer: dict = {}
+    for j, (_, _, ex, _, _) in enumerate(steps):
+        for v in ex.reads:
+            if v in last_writer:
+                links.setdefault((last_writer[v], j), set()).add(v)
+        for v in ex.writes:
+            last_writer[v] = j
+    begin, end = [], []
+    for j in range(n):
+        b = 0
+        for i in range(j):
+            ex_i, ex_j = steps[i][2], steps[j][2]
+            if parts[i] & parts[j] or (i, j) in links or ex_j.writes & (ex_i.reads | ex_i.writes):
+                b = max(b, end[i])
+        begin.append(b)
+        end.append(b + steps[j][4][1])
+    makespan = max(end) if end else 0
+    streams = {}
+    for ag in m.d.agents:
+        ids = [j + 1 for j in range(n) if ag in parts[j]]
+        streams[ag] = ids
+    cost = sum((s[3] for s in steps), 0)
+    penalties: dict = {}
+    explain: list = []
+    by_prio: dict = {1: cost}
+    for rule in m.d.social_rules:
+        if rule.name in options.disabled_rules:
+            continue
+        if isinstance(rule, UndesirableState):
+            count = 0
+            for _, _, ex, _, _ in steps:
+                if holds(m, rule.cond, {}, ex.after, Reads()):
+                    count += 1
+            val = rule.penalty * count
+            text = f"undesirableState: {count} state(s) where it holds x penalty {show_value(rule.penalty)}"
+        elif isinstance(rule, UndesirableSequence):
+            names_comm = any(getattr(m.d.action(ps.action), "is_comm", False) for ps in rule.pattern)
+            seq = [(a.name, args) for a, args, _, _, _ in steps if names_comm or not a.is_comm]
+            count = 0
+            k = len(rule.pattern)
+            for i in range(len(seq) - k + 1) if k else []:
+                if _pattern_matches(m, rule.pattern, seq[i:i + k]):
+                    count += 1
+            val = rule.penalty * count
+            text = f"undesirableSequence: {count} occurrence(s) x penalty {show_value(rule.penalty)}"
+        elif isinstance(rule, EffortBalancing):
+            effort = {ag: 0 for ag in rule.agents}
+            for (a, args, _, c, _), act in zip(steps, actors):
+                if act in effort:
+                    effort[act] += c
+            total = sum((abs(effort[x] - effort[y]) for x, y in itertools.combinations(rule.agents, 2)), 0)
+            val = rule.weight * total
+            text = ("effortBalancing: efforts " + ", ".join(f"{ag} {show_value(effort[ag])}" for ag in rule.agents)
+                    + f"; sum of pairwise differences {show_value(total)} x weight {show_value(rule.weight)}")
+        elif isinstance(rule, WastedTime):
+            total = 0
+            parts_text = []
+            for ag in rule.agents:
+                ids = [j for j in range(n) if ag in parts[j]]
+                idle = 0
+                if ids:
+                    idle = end[ids[-1]] - begin[ids[0]] - sum((steps[j][4][1] for j in ids), 0)
+                total += idle
+                parts_text.append(f"{ag} idle {show_value(idle)}")
+            val = rule.weight * total
+            text = f"wastedTime: {', '.join(parts_text)} x weight {show_value(rule.weight)}"
+        elif isinstance(rule, IntricateLinks):
+            count = sum(1 for (i, j) in links if actors[i] != actors[j])
+            val = rule.weight * count
+            text = f"intricateLinks: {count} causal link(s) between different actors x weight {show_value(rule.weight)}"
+        else:
+            continue
+        val = _norm(val)
+        penalties[rule.name] = _norm(penalties.get(rule.name, 0) + val)
+        by_prio[rule.priority] = by_prio.get(rule.priority, 0) + val
+        explain.append((rule.name, rule.priority, val, text))
+    objective = [(p, _norm(by_prio[p])) for p in sorted(by_prio, reverse=True)]
+    return Derived(links, begin, end, makespan, streams, _norm(cost), penalties, objective, explain)
+
+
+def _norm(x: Any) -> Any:
+    if isinstance(x, Fraction) and x.denominator == 1:
+        return int(x)
+    return x
+
+
+def _pattern_matches(m: Model, pattern, window) -> bool:
+    binding: dict = {}
+    for ps, (name, args) in zip(pattern, window):
+        if ps.action != name or len(ps.args) != len(args):
+            return False
+        for t, v in zip(ps.args, args):
+            if isinstance(t, Var):
+                if t.name in binding:
+                    if not same(binding[t.name], v):
+                        return False
+                else:
+                    binding[t.name] = v
+            else:
+                c = eval_term(m, t, {}, None, Reads()) if isinstance(t, (Lit, ObjRef, Myself)) else BOT
+                if c is BOT or not same(c, v):
+                    return False
+    return True
+
+
+# =========================================================================== sequential replay
+
+def simulate(domain: Domain, result: PlanResult, model: Optional[Model] = None) -> list:
+    """Replay the sequential plan alone (no tree, no checks): [(action, args, Executed, cost,
+    duration)]. Raises KeyError for an action the domain does not have."""
+    m = model or Model(domain)
+    st = m.initial_state()
+    out = []
+    for p in result.primitives:
+        a = domain.action(p.name)
+        if a is None:
+            raise KeyError(p.name)
+        args = tuple(p.parameters)
+        ex = execute(m, st, a, args)
+        out.append((a, args, ex, m.costs.cost(a, args), m.costs.duration(a, args)))
+        st = ex.after
+    return out
+
+
+def objective_explanation(domain: Domain, result: PlanResult, options: PlanOptions = PlanOptions()):
+    """(name, priority, value, explanation) per social rule, recomputed from the plan; [] if the
+    plan cannot be replayed on this domain."""
+    try:
+        return derive(Model(domain), simulate(domain, result), options).explain
+    except (KeyError, HatpError, ValueError, TypeError):
+        return []
+
+
+def communication_reasons(domain: Domain, result: PlanResult) -> dict:
+    """id -> why each communication action was inserted (from the beliefs before it)."""
+    out: dict = {}
+    try:
+        m = Model(domain)
+        steps = simulate(domain, result, m)
+    except (KeyError, HatpError, ValueError, TypeError):
+        return out
+    for p, (a, args, ex, _, _) in zip(result.primitives, steps):
+        if a.is_comm or p.communication:
+            out[p.id] = why_communication(m, ex.before, args, p.communication)
+    return out
+
+
+# =========================================================================== tree replay
+
+class _Fatal(Exception):
+    pass
+
+
+class _Replay:
+    def __init__(self, domain: Domain, result: PlanResult, options: PlanOptions):
+        self.d = domain
+        self.r = result
+        self.o = options
+        self.m = Model(domain)
+        self.errors: list[str] = []
+        self.st = self.m.initial_state()
+        self.steps: list = []            # (action, args, Executed, cost, duration)
+        self.next_step = 0
+        self.prims = {p.id: p for p in result.primitives}
+        self.comps = {c.id: c for c in result.compounds}
+
+    # ---- helpers
+    def err(self, msg: str) -> None:
+        self.errors.append(msg)
+
+    def fatal(self, msg: str) -> None:
+        raise _Fatal(msg)
+
+    def node_text(self, nid: int) -> str:
+        if nid in self.prims:
+            p = self.prims[nid]
+            label = f"[{p.communication}] " if p.communication else ""
+            return f"step {p.step} {label}{show_call(p.name, p.parameters)}"
+        if nid in self.comps:
+            c = self.comps[nid]
+            return f"task {nid} {show_call(c.name, c.parameters)}"
+        return f"task {nid} (no such task)"
+
+    def eval_args(self, terms, env) -> tuple:
+        out = []
+        for t in terms:
+            v = eval_term(self.m, t, env, self.st, Reads())
+            out.append(None if v is BOT else v)
+        return tuple(out)
+
+    def is_comm_node(self, nid: int) -> bool:
+        p = self.prims.get(nid)
+        if p is None:
+            return False
+        a = self.d.action(p.name)
+        return bool(p.communication) or (a is not None and a.is_comm)
+
+    # ---- structure
+    def check_structure(self) -> None:
+        n = len(self.r.primitives)
+        for k, p in enumerate(self.r.primitives, 1):
+            if p.step != k:
+                self.err(f"step {k} {show_call(p.name, p.parameters)}: its step field is {p.step}")
+            if p.id != k:
+                self.err(f"step {k} {show_call(p.name, p.parameters)}: id {p.id}, canonical id is {k}")
+        if n > self.o.max_steps:
+            self.err(f"the plan has {n} steps, more than max_steps = {self.o.max_steps} (S17)")
+        seen: set = set()
+        order: list = []
+        leaves: list = []
+
+        def walk(nid: int):
+            if nid in seen:
+                self.fatal(f"{self.node_text(nid)} is used more than once in the tree")
+            seen.add(nid)
+            if nid in self.prims:
+                leaves.append(nid)
+                return
+            if nid not in self.comps:
+                self.fatal(f"task {nid} is referenced but not in the result")
+            order.append(nid)
+            for ch in self.comps[nid].children:
+                walk(ch)
+
+        for rid in self.r.root:
+            walk(rid)
+        unused = [t for t in list(self.prims) + list(self.comps) if t not in seen]
+        if unused:
+            self.fatal("tasks not in the tree: " + ", ".join(self.node_text(t) for t in unused))
+        if leaves != [p.id for p in self.r.primitives]:
+            self.fatal("the primitive leaves in tree order are not the sequential plan: tree order "
+                       + " ".join(map(str, leaves)) + ", steps " + " ".join(str(p.id) for p in self.r.primitives))
+        canon = list(range(n + 1, n + 1 + len(order)))
+        if order != canon:
+            self.err(f"compound ids are not canonical (pre-order {order}, expected {canon})")
+
+    # ---- task lists
+    def units(self, ids: list, where: str) -> list:
+        """[(comm ids before, node id)]; trailing communication is extra."""
+        out, pending = [], []
+        for nid in ids:
+            if self.is_comm_node(nid):
+                pending.append(nid)
+            else:
+                out.append((pending, nid))
+                pending = []
+        if pending:
+            self.fatal(f"{self.node_text(pending[0])}: extra communication in {where}: "
+                       "it is not followed by the action it would be inserted for")
+        for comms, nid in out:
+            if comms and nid not in self.prims:
+                self.fatal(f"{self.node_text(comms[0])}: extra communication in {where}: it comes "
+                           f"before {self.node_text(nid)}, a compound task")
+        return out
+
+    def match(self, units: list, specs: list, where: str) -> None:
+        """specs: [(Subtask, name, args)]. The non-communication nodes must be the subtasks, in an
+        order respecting `>`."""
+        nodes = [nid for _, nid in units]
+
+        def name_args(nid):
+            t = self.prims.get(nid) or self.comps.get(nid)
+            return t.name, tuple(t.parameters)
+
+        def fits(nid, spec):
+            name, args = name_args(nid)
+            return name == spec[1] and len(args) == len(spec[2]) and all(same(x, y) for x, y in zip(args, spec[2]))
+
+        ids = {s[0].id: i for i, s in enumerate(specs)}
+
+        def search(i, used, ordered):
+            if i == len(nodes):
+                return True
+            for j, spec in enumerate(specs):
+                if used[j] or not fits(nodes[i], spec):
+                    continue
+                if ordered and any(k in ids and not used[ids[k]] for k in spec[0].after):
+                    continue
+                used[j] = True
+                if search(i + 1, used, ordered):
+                    return True
+                used[j] = False
+            return False
+
+        if len(nodes) == len(specs) and search(0, [False] * len(specs), True):
+            return
+        want = ", ".join(show_call(s[1], s[2]) for s in specs)
+        got = ", ".join(show_call(*name_args(n)) for n in nodes)
+        if len(nodes) == len(specs) and search(0, [False] * len(specs), False):
+            self.fatal(f"{where}: violated ordering: the children {got} do not respect the `>` "
+                       f"orderings of the subtasks {want}")
+        self.fatal(f"{where}: the children [{got}] are not the subtasks [{want}]")
+
+    def run_list(self, ids: list, specs: list, depth: int, where: str) -> None:
+        us = self.units(ids, where)
+        self.match(us, specs, where)
+        for comms, nid in us:
+            if nid in self.prims:
+                self.primitive(comms, nid)
+            else:
+                self.compound(nid, depth)
+
+    # ---- compound tasks (S14)
+    def ask(self, cond, env, what) -> bool:
+        rd = Reads()
+        ok = holds(self.m, cond, env, self.st, rd)
+        q = question_problem(self.m, self.st, rd, what)
+        if q:
+            self.fatal(q)
+        return ok
+
+    def compound(self, nid: int, depth: int) -> None:
+        c = self.comps[nid]
+        where = self.node_text(nid)
+        meth = self.d.method(c.name)
+        if meth is None:
+            self.fatal(f"{where}: no method {c.name} in the domain")
+        if len(c.parameters) != len(meth.params):
+            self.fatal(f"{where}: {len(c.parameters)} parameters, method {c.name} has {len(meth.params)}")
+        env = {p.name: v for p, v in zip(meth.params, c.parameters)}
+        if meth.goal is not None:
+            g = self.ask(meth.goal, env, f"{where}: the goal")
+            if g:
+                if c.method is not None or c.children:
+                    self.fatal(f"{where}: its goal holds, so the task must be skipped (no method, no children)")
+                return
+        if c.method is None:
+            self.fatal(f"{where}: goal-skipped, but " + ("its goal does not hold" if meth.goal is not None
+                                                          else "the method has no goal"))
+        idx = c.method
+        if not isinstance(idx, int) or not (0 <= idx < len(meth.alternatives)):
+            self.fatal(f"{where}: method index {idx} out of range ({len(meth.alternatives)} alternatives)")
+        if depth > self.o.depth_bound:
+            self.fatal(f"{where}: decomposed at depth {depth} > max_depth {self.o.depth_bound} (S17)")
+        alt = meth.alternatives[idx]
+        if alt.name is not None and c.method_name is not None and alt.name != c.method_name:
+            self.err(f"{where}: method_name {c.method_name} but alternative {idx} is {alt.name}")
+        where = f"{where} (alternative {idx})"
+        if not self.ask(alt.preconditions, env, f"{where}: the preconditions"):
+            self.fatal(f"{where}: wrong method: the alternative's preconditions do not hold")
+        # bindings: every legal choice is tried until the children match
+        errors: list = []
+
+        def bind(i, env):
+            if i == len(alt.bindings):
+                specs = [(s, s.task, self.eval_args(s.args, env)) for s in alt.subtasks]
+                try:
+                    self.match(self.units(list(c.children), where), specs, where)
+                except _Fatal as exc:
+                    errors.append(str(exc))
+                    return None
+                return specs
+            b = alt.bindings[i]
+            cands = list(self.d.objects_of(b.type))
+            if b.mode == "selectordered" and b.order_fn is not None:
+                keyed = []
+                for o in cands:
+                    e2 = dict(env)
+                    e2[b.var] = o.name
+                    try:
+                        keyed.append((self.m.costs.order_key(b.order_fn, e2), o))
+                    except HatpError as exc:
+                        self.fatal(f"{where}: order function: {exc.message}")
+                keyed.sort(key=lambda x: x[0], reverse=(b.order_dir == ">"))
+                cands = [o for _, o in keyed]
+            tried = False
+            for o in cands:
+                e2 = dict(env)
+                e2[b.var] = o.name
+                rd = Reads()
+                ok = holds(self.m, b.filter, e2, self.st, rd)
+                q = question_problem(self.m, self.st, rd, f"{where}: the filter of {b.var} = {o.name}")
+                if b.mode == "select":
+                    if q or not ok:
+                        if q:
+                            errors.append(q)
+                        continue
+                    tried = True
+                    res = bind(i + 1, e2)
+                    if res is not None:
+                        return res
+                    continue
+                if q:
+                    self.fatal(q)
+                if ok:
+                    tried = True
+                    res = bind(i + 1, e2)
+                    if res is None and errors:
+                        errors.append(f"{where}: {b.mode.upper()} must take the first candidate "
+                                      f"{b.var} = {o.name}")
+                    return res
+            if not tried:
+                errors.append(f"{where}: binding {b.var}: no candidate satisfies the filter")
+            return None
+
+        specs = bind(0, env)
+        if specs is None:
+            firsts = [e for e in errors if "first candidate" in e]
+            if firsts:
+                self.fatal(firsts[-1] + "; " + errors[0])
+            self.fatal(errors[-1] if errors else f"{where}: no binding gives these children")
+        self.run_list(list(c.children), specs, depth + 1, where)
+
+    # ---- primitive tasks (S15)
+    def check_prim_fields(self, p: Primitive, a: Action, args: tuple):
+        where = self.node_text(p.id)
+        cost = self.m.costs.cost(a, args)
+        dur = self.m.costs.duration(a, args)
+        if not num_eq(p.cost, cost):
+            self.err(f"{where}: wrong cost {show_value(p.cost)}, the model gives {show_value(cost)}")
+        if not (num_eq(p.duration[0], dur[0]) and num_eq(p.duration[1], dur[1])):
+            self.err(f"{where}: wrong duration {list(map(show_value, p.duration))}, "
+                     f"the model gives {list(map(show_value, dur))}")
+        parts = participants(a, args)
+        got = []
+        for x in p.agents:
+            if x not in got:
+                got.append(x)
+        if got != parts:
+            self.err(f"{where}: agents {list(p.agents)}, the participants are {parts}")
+        for prm, v in zip(a.params, args):
+            if prm.type == ATTRIBUTE:
+                if not (v is None or isinstance(v, AttrName)):
+                    self.err(f"{where}: parameter {prm.name} is not an attribute name")
+            elif prm.type in PRIMITIVE_TYPES:
+                continue
+            elif not isinstance(v, str) or v not in self.m.objects or \
+                    not self.d.is_subtype(self.m.objects[v].type, prm.type):
+                self.err(f"{where}: parameter {prm.name} = {show_value(v)} is not a {prm.type}")
+        return cost, dur
+
+    def take_step(self, nid: int) -> Primitive:
+        p = self.prims[nid]
+        if self.next_step >= len(self.r.primitives) or self.r.primitives[self.next_step].id != nid:
+            self.fatal(f"{self.node_text(nid)}: reached out of step order")
+        self.next_step += 1
+        return p
+
+    def primitive(self, comms: list, nid: int) -> None:
+        p = self.prims[nid]
+        where = self.node_text(nid)
+        a = self.d.action(p.name)
+        if a is None:
+            self.fatal(f"{where}: no action {p.name} in the domain")
+        if a.is_comm:
+            self.fatal(f"{where}: a communication action used as a subtask")
+        if p.communication:
+            self.err(f"{where}: labelled {p.communication} but it is not a communication action")
+        args = tuple(p.parameters)
+        if len(args) != len(a.params):
+            self.fatal(f"{where}: {len(args)} parameters, {a.name} has {len(a.params)}")
+        env = {q.name: v for q, v in zip(a.params, args)}
+        pending = list(comms)
+        while True:
+            rd = Reads()
+            holds(self.m, a.preconditions, env, self.st, rd)
+            q = question_problem(self.m, self.st, rd, f"{where}: the preconditions")
+            if q:
+                self.fatal(q)
+            need = required_communication(self.m, self.st, a, args, rd)
+            if need is None:
+                break
+            kind, who, ent, attr, reason = need
+            name = self.d.comm_action(kind)
+            want = (self.m.me, who, ent, attr)
+            want_text = f"[{kind}] {show_call(name or '<unmapped ' + kind + '>', want)} ({reason})"
+            if name is None:
+                self.fatal(f"{where}: needs {want_text} but no {kind} action is mapped in beliefManagement")
+            if not pending:
+                self.fatal(f"{where}: missing communication: it needs {want_text} first")
+            cid = pending.pop(0)
+            cp = self.take_step(cid)
+            cwhere = self.node_text(cid)
+            if cp.name != name or cp.communication != kind:
+                self.fatal(f"{cwhere}: wrong type: expected {want_text}")
+            cargs = tuple(cp.parameters)
+            if len(cargs) != 4 or not all(same(x, y) for x, y in zip(cargs, want)):
+                self.fatal(f"{cwhere}: wrong parameters: expected {want_text}")
+            ca = self.d.action(name)
+            if ca is None:
+                self.fatal(f"{cwhere}: no action {name} in the domain")
+            cenv = {q.name: v for q, v in zip(ca.params, cargs)}
+            if not holds(self.m, ca.preconditions, cenv, self.st, Reads()):
+                self.fatal(f"{cwhere}: precondition fails")
+            cost, dur = self.check_prim_fields(cp, ca, cargs)
+            ex = execute(self.m, self.st, ca, cargs)
+            self.steps.append((ca, cargs, ex, cost, dur))
+            self.st = ex.after
+        if pending:
+            self.fatal(f"{self.node_text(pending[0])}: extra communication: {where} needs no "
+                       "(further) communication (participants already agree)")
+        self.take_step(nid)
+        if not holds(self.m, a.preconditions, env, self.st, Reads()):
+            self.fatal(f"{where}: precondition fails")
+        cost, dur = self.check_prim_fields(p, a, args)
+        ex = execute(self.m, self.st, a, args, asking=True)
+        if ex.if_question:
+            self.fatal(f"{where}: {ex.if_question}")
+        self.steps.append((a, args, ex, cost, dur))
+        self.st = ex.after
+
+    # ---- the whole plan
+    def run_ok(self) -> None:
+        self.check_structure()
+        prob = self.d.problem
+        if prob is None:
+            self.fatal("the domain has no problem (no root tasks) to check the plan against")
+        specs = [(s, s.task, self.eval_args(s.args, {})) for s in prob.tasks]
+        self.run_list(list(self.r.root), specs, 1, "the root tasks")
+        if self.next_step != len(self.r.primitives):
+            self.fatal(f"only {self.next_step} of {len(self.r.primitives)} steps were reached")
+        if prob.goal is not None and not holds(self.m, prob.goal, {}, self.st, Reads()):
+            self.err("the problem goal does not hold in the final state (S18)")
+        self.check_objective()
+
+    def check_objective(self) -> None:
+        r = self.r
+        dv = derive(self.m, self.steps, self.o)
+        if not num_eq(r.cost, dv.cost):
+            self.err(f"objective: wrong cost {show_value(r.cost)}, recomputed {show_value(dv.cost)}")
+        for name in sorted(set(r.penalties) | set(dv.penalties)):
+            if name not in dv.penalties:
+                self.err(f"objective: penalty {name} reported but no such active rule")
+            elif name not in r.penalties:
+                self.err(f"objective: penalty {name} = {show_value(dv.penalties[name])} missing")
+            elif not num_eq(r.penalties[name], dv.penalties[name]):
+                self.err(f"objective: wrong penalty {name} = {show_value(r.penalties[name])}, "
+                         f"recomputed {show_value(dv.penalties[name])}")
+        got = [(p, v) for p, v in r.objective]
+        if len(got) != len(dv.objective) or any(p1 != p2 or not num_eq(v1, v2)
+                                                for (p1, v1), (p2, v2) in zip(got, dv.objective)):
+            self.err(f"objective: wrong objective {[[p, show_value(v)] for p, v in got]}, "
+                     f"recomputed {[[p, show_value(v)] for p, v in dv.objective]}")
+        for k, p in enumerate(r.primitives):
+            if k >= len(dv.begin):
+                break
+            if not (num_eq(p.begin, dv.begin[k]) and num_eq(p.end, dv.end[k])):
+                self.err(f"{self.node_text(p.id)}: scheduled {show_value(p.begin)}-{show_value(p.end)}, "
+                         f"recomputed {show_value(dv.begin[k])}-{show_value(dv.end[k])} (S21)")
+        if not num_eq(r.makespan, dv.makespan):
+            self.err(f"objective: wrong makespan {show_value(r.makespan)}, recomputed {show_value(dv.makespan)}")
+        ids = [p.id for p in r.primitives]
+        for ag in sorted(set(r.streams) | set(dv.streams)):
+            want = [ids[j - 1] for j in dv.streams.get(ag, [])]
+            if list(r.streams.get(ag, [])) != want:
+                self.err(f"streams: {ag} is {list(r.streams.get(ag, []))}, recomputed {want}")
+        want_links = {(ids[i], ids[j]): {show_var(v) for v in vs} for (i, j), vs in dv.links.items()}
+        got_links: dict = {}
+        for l in r.links:
+            if l.kind != "causal":
+                continue
+            if (l.source, l.target) in got_links:
+                self.err(f"links: {l.source} -> {l.target} listed twice")
+            got_links[(l.source, l.target)] = set(l.variables)
+        for key in sorted(set(want_links) | set(got_links)):
+            if key not in want_links:
+                self.err(f"links: {key[0]} -> {key[1]} is not a causal link (S20)")
+            elif key not in got_links:
+                self.err(f"links: causal link {key[0]} -> {key[1]} missing "
+                         f"({', '.join(sorted(want_links[key]))})")
+            elif got_links[key] != want_links[key]:
+                self.err(f"links: {key[0]} -> {key[1]} carries {sorted(got_links[key])}, "
+                         f"recomputed {sorted(want_links[key])}")
+
+    def run_question(self) -> None:
+        r = self.r
+        if len(r.primitives) != 1 or r.compounds:
+            self.fatal(f"a QUESTION result must hold exactly one task, the question action "
+                       f"(it has {len(r.primitives)} primitive and {len(r.compounds)} compound tasks)")
+        p = r.primitives[0]
+        where = self.node_text(p.id)
+        name = self.d.comm_action("question")
+        if self.m.me is None:
+            self.fatal("a QUESTION result but no agent is myself (S3: no question is ever asked)")
+        if name is None:
+            self.fatal("a QUESTION result but no question action is mapped in beliefManagement")
+        if p.name != name or p.communication != "question":
+            self.fatal(f"{where}: the question must be [question] {name}(...)")
+        if r.root != [p.id]:
+            self.err(f"root is {r.root}, the question action {p.id} must be the only root")
+        if p.id != 1 or p.step != 1:
+            self.err(f"{where}: id {p.id} / step {p.step}, expected 1 / 1")
+        args = tuple(p.parameters)
+        a = self.d.action(name)
+        if a is None:
+            self.fatal(f"{where}: no action {name} in the domain")
+        if len(args) != 4:
+            self.fatal(f"{where}: a question has 4 parameters (myself, Q, E, attribute)")
+        me, q, e, t = args
+        if me != self.m.me:
+            self.err(f"{where}: the first parameter must be myself ({self.m.me})")
+        attr = t.name if isinstance(t, AttrName) else None
+        if attr is None or not self.m.has_attr(e, attr):
+            self.fatal(f"{where}: {show_value(e)}.{show_value(t)} is not a state variable")
+        if q not in self.m.others:
+            self.fatal(f"{where}: {show_value(q)} is not another agent")
+        if r.question is None or (r.question.agent, r.question.entity, r.question.attribute) != (q, e, attr):
+            self.err(f"question field {r.question} does not match the action ({q}, {e}, {attr})")
+        if self.st.get(None, e, attr) is not UNKNOWN:
+            self.err(f"{where}: {self.m.me} knows {e}.{attr} initially "
+                     f"({show_value(self.st.get(None, e, attr))}): no question about it")
+        if self.st.get(q, e, attr) is not KNOWN:
+            self.err(f"{where}: {q} is not known to know {e}.{attr} initially "
+                     f"({show_value(self.st.get(q, e, attr))})")
+        cost, dur = self.check_prim_fields(p, a, args)
+        if not num_eq(r.cost, cost):
+            self.err(f"objective: wrong cost {show_value(r.cost)}, the question costs {show_value(cost)}")
+        if r.penalties:
+            self.err(f"objective: a QUESTION result has no penalties, got {r.penalties} (S11)")
+        if len(r.objective) != 1 or r.objective[0][0] != 1 or not num_eq(r.objective[0][1], cost):
+            self.err(f"objective: wrong objective {r.objective}, expected [[1, {show_value(cost)}]] (S11)")
+        if not (num_eq(p.begin, 0) and num_eq(p.end, dur[1])):
+            self.err(f"{where}: scheduled {show_value(p.begin)}-{show_value(p.end)}, expected 0-{show_value(dur[1])}")
+        if not num_eq(r.makespan, dur[1]):
+            self.err(f"objective: wrong makespan {show_value(r.makespan)}, expected {show_value(dur[1])}")
+        for ag in participants(a, args):
+            if r.streams.get(ag) != [p.id]:
+                self.err(f"streams: {ag} is {r.streams.get(ag)}, expected [{p.id}]")
+
+
+def validate(domain: Domain, result: PlanResult, options: PlanOptions = PlanOptions()) -> list[str]:
+    """Replay `result` on `domain`; [] when valid, else one message per problem found.
+
+    The replay stops at the first structural problem (a wrong decision makes the rest
+    meaningless); field mismatches (cost, schedule, ...) are all collected."""
+    rp = _Replay(domain, result, options)
+    try:
+        if result.report == "OK":
+            rp.run_ok()
+        elif result.report == "QUESTION":
+            rp.run_question()
+        elif result.report == "NO_PLAN":
+            if result.primitives or result.compounds or result.root:
+                rp.err("a NO_PLAN result must hold no tasks")
+        else:
+            rp.err(f"unknown report {result.report!r}")
+    except _Fatal as exc:
+        rp.err(str(exc))
+    except HatpError as exc:
+        rp.err(f"evaluating a cost or duration: {exc.message}")
+    return rp.errors
+
+
+# =========================================================================== JSON back to a result
+
+def _number(x: Any) -> Any:
+    if isinstance(x, bool):
+        return x
+    if isinstance(x, float):
+        f = Fraction(str(x))
+        return int(f) if f.denominator == 1 else f
+    return x
+
+
+def _param(domain: Domain, v: Any, type_name: Optional[str]) -> Value:
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, (int, float)):
+        return _number(v)
+    if isinstance(v, list):
+        return frozenset(_param(domain, x, None) for x in v)
+    if not isinstance(v, str):
+        return v
+    if v == "NULL":
+        return None
+    if type_name == ATTRIBUTE:
+        return AttrName(v)
+    if len(v) >= 2 and v[0] == '"' and v[-1] == '"':
+        return StrVal(v[1:-1])
+    if v == "unknown":
+        return UNKNOWN
+    if v == "known":
+        return KNOWN
+    if type_name is None and domain.object(v) is None and any(at.name == v for at in domain.attributes):
+        return AttrName(v)
+    return v
+
+
+def result_from_json(domain: Domain, obj: dict) -> PlanResult:
+    """Read OUTPUT.md's JSON back into a PlanResult, parameters resolved to model values
+    (entity names, AttrName for Attribute parameters, None for "NULL", StrVal for strings)."""
+    prims, comps = [], []
+    for t in obj.get("tasks", []):
+        if t.get("primitive"):
+            a = domain.action(t["name"])
+            types = [p.type for p in a.params] if a else []
+            params = tuple(_param(domain, v, types[i] if i < len(types) else None)
+                           for i, v in enumerate(t.get("parameters", [])))
+            dur = t.get("duration", [1, 1])
+            prims.append(Primitive(id=t["id"], name=t["name"], parameters=params,
+                                   agents=tuple(t.get("agents", [])), communication=t.get("communication"),
+                                   cost=_number(t.get("cost", 0)),
+                                   duration=(_number(dur[0]), _number(dur[1])), step=t.get("step", 0),
+                                   begin=_number(t.get("begin", 0)), end=_number(t.get("end", 0))))
+        else:
+            meth = domain.method(t["name"])
+            types = [p.type for p in meth.params] if meth else []
+            params = tuple(_param(domain, v, types[i] if i < len(types) else None)
+                           for i, v in enumerate(t.get("parameters", [])))
+            comps.append(Compound(id=t["id"], name=t["name"], parameters=params, method=t.get("method"),
+                                  children=list(t.get("children", [])), method_name=t.get("method_name")))
+    prims.sort(key=lambda p: p.step)
+    q = obj.get("question")
+    return PlanResult(
+        report=obj.get("report", "NO_PLAN"), planner=obj.get("planner", ""),
+        optimal=obj.get("optimal", True),
+        objective=[(int(p), _number(v)) for p, v in obj.get("objective", [])],
+        cost=_number(obj.get("cost", 0)),
+        penalties={k: _number(v) for k, v in obj.get("penalties", {}).items()},
+        primitives=prims, compounds=comps,
+        streams={k: list(v) for k, v in obj.get("streams", {}).items()},
+        links=[Link(l["from"], l["to"], l.get("kind", "causal"), list(l.get("variables", [])))
+               for l in obj.get("links", [])],
+        root=list(obj.get("root", [])), makespan=_number(obj.get("makespan", 0)),
+        question=None if q is None else Question(q.get("agent"), q.get("entity"), q.get("attribute")),
+        rounds=list(obj.get("rounds", [])), stats=dict(obj.get("stats", {})))
