@@ -1,0 +1,1230 @@
+"""The procedural reference planner: HATP's `Tree_develop`, searched exhaustively.
+
+This is docs/semantics.md (S1..S24) written as a program. The search is the paper's depth-first
+decomposition of a task list (section 4.3.3), explored over *every* branch (alternatives,
+binding candidates, linearizations of unordered siblings) with branch and bound on the
+lexicographic objective, so that the plan returned is the true optimum within the bounds.
+
+Reading guide (the sections below, in order):
+  values and equality          S5 structural equality, numbers, the undefined value
+  World                         static facts derived once from the Domain (indexes, lookups)
+  State                         S1-S3 one value per state variable per agent
+  Evaluation                    S4-S9 terms and conditions, with their reads
+  effects                       S16 executing an action, S19 what it reads and writes
+  Scorer / Prefix               S19-S22 the partial order, schedule and objective, incrementally
+  Planner                       S10-S18 the search
+  result                        canonical ids, streams, links (plan.py)
+
+Nothing here is shared with the ASP planner or the validator: a disagreement finds a bug.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import sys
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any, Iterator, Optional, Union
+
+from .costs import CostEvaluator
+from .errors import HatpError
+from .model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
+                    BeliefLit, BinOp, Call, Compare, Domain, EffortBalancing, ForallEff, IfEff,
+                    IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef, Or, Quant, SetAdd,
+                    SetRemove, Size, Subtask, UndesirableSequence, UndesirableState, Value, Var,
+                    WastedTime)
+from .options import PlanOptions
+from .plan import Compound, Link, PlanResult, Primitive, Question
+
+Number = Union[int, Fraction]
+
+
+# =========================================================================== values
+
+class _Bottom:
+    """The undefined value ⊥ of S4 (a chain through NULL or a non-entity)."""
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "⊥"
+
+
+BOTTOM = _Bottom()
+SHARED = "<shared state>"          # S3: the one state when no agent is `myself`
+
+
+def is_number(v: object) -> bool:
+    """S5: int and Fraction are numbers; bool is not."""
+    return isinstance(v, (int, Fraction)) and not isinstance(v, bool)
+
+
+def same(a: object, b: object) -> bool:
+    """S5 structural equality: bool is not a number, a string is not an entity name."""
+    if isinstance(a, bool) or isinstance(b, bool):
+        return type(a) is type(b) and a == b
+    if is_number(a) or is_number(b):
+        return is_number(a) and is_number(b) and a == b
+    if isinstance(a, frozenset) and isinstance(b, frozenset):
+        return len(a) == len(b) and all(any(same(x, y) for y in b) for x in a)
+    return type(a) is type(b) and a == b
+
+
+def num(x: Number) -> Number:
+    """Exact numbers, reported as int when integral (S23)."""
+    if isinstance(x, Fraction) and x.denominator == 1:
+        return int(x)
+    return x
+
+
+# =========================================================================== the world
+
+class World:
+    """Static facts derived once from the Domain: indexes, lookups, the canonical order (S9)."""
+
+    def __init__(self, domain: Domain):
+        self.domain = domain
+        self.myself: Optional[str] = domain.myself
+        self.agents: tuple[str, ...] = domain.agents
+        self.others: tuple[str, ...] = tuple(a for a in self.agents if a != self.myself)
+        self.agent_set = frozenset(self.agents)
+        self.agent_index = {a: i for i, a in enumerate(self.agents)}
+        # the keys of the per-agent maps of a State; the first is myself's (the planner's) state
+        self.self_key: str = self.myself if self.myself is not None else SHARED
+        self.state_keys: tuple[str, ...] = ((self.myself,) + self.others
+                                            if self.myself is not None else (SHARED,))
+        self.obj_type = {o.name: o.type for o in domain.objects}
+        self.obj_index = {o.name: i for i, o in enumerate(domain.objects)}
+        self.attrs: dict[str, tuple[str, ...]] = {}            # entity -> attribute names
+        self.attr_index: dict[tuple[str, str], int] = {}
+        self.is_set: dict[tuple[str, str], bool] = {}
+        for o in domain.objects:
+            attrs = domain.attributes_of(o.type)
+            self.attrs[o.name] = tuple(a.name for a in attrs)
+            for i, a in enumerate(attrs):
+                self.attr_index[(o.name, a.name)] = i
+                self.is_set[(o.name, a.name)] = a.is_set
+        self.all_attr_names = frozenset(a.name for a in domain.attributes)
+        self.methods = {m.name: m for m in domain.methods}
+        self.actions = {a.name: a for a in domain.actions}
+        self._objects_of: dict[str, tuple[str, ...]] = {}
+
+    def objects_of(self, type_name: str) -> tuple[str, ...]:
+        if type_name not in self._objects_of:
+            self._objects_of[type_name] = tuple(o.name for o in self.domain.objects_of(type_name))
+        return self._objects_of[type_name]
+
+    def is_entity(self, v: object) -> bool:
+        return isinstance(v, str) and v in self.obj_type
+
+    def var_key(self, var: tuple[Optional[str], str, str]) -> tuple[int, int, int]:
+        """S9, extended to belief variables: entity, attribute, then myself's state first and
+        other agents' beliefs in declaration order."""
+        agent, e, a = var
+        return (self.obj_index[e], self.attr_index[(e, a)],
+                -1 if agent is None else self.agent_index.get(agent, len(self.agents)))
+
+    def state_var_key(self, ea: tuple[str, str]) -> tuple[int, int]:
+        return (self.obj_index[ea[0]], self.attr_index[ea])
+
+    def var_name(self, var: tuple[Optional[str], str, str]) -> str:
+        agent, e, a = var
+        return f"{e}.{a}" if agent is None else f"{e}({agent}).{a}"
+
+    def participants(self, action: Action, args: tuple[Value, ...]) -> tuple[str, ...]:
+        """The values of the Agent parameters, in parameter order (the first is the actor)."""
+        return tuple(args[i] for i in action.participant_indexes
+                     if i < len(args) and args[i] in self.agent_set)
+
+
+# =========================================================================== states (S1-S3)
+
+class State:
+    """One value per state variable (E, a) per agent key (S1). Never mutated once built."""
+    __slots__ = ("maps",)
+
+    def __init__(self, maps: dict[str, dict[tuple[str, str], Value]]):
+        self.maps = maps
+
+    def get(self, agent: str, entity: str, attr: str) -> Value:
+        return self.maps[agent][(entity, attr)]
+
+
+class StateWriter:
+    """Copy-on-write construction of the state after an action."""
+
+    def __init__(self, state: State):
+        self.maps = dict(state.maps)
+        self.copied: set[str] = set()
+
+    def get(self, agent: str, entity: str, attr: str) -> Value:
+        return self.maps[agent][(entity, attr)]
+
+    def set(self, agent: str, entity: str, attr: str, value: Value) -> None:
+        if agent not in self.copied:
+            self.maps[agent] = dict(self.maps[agent])
+            self.copied.add(agent)
+        self.maps[agent][(entity, attr)] = value
+
+    def done(self) -> State:
+        return State(self.maps)
+
+
+def initial_state(w: World) -> State:
+    """S2: defaults (NULL, empty set), then Domain.initial in file order."""
+    maps: dict[str, dict[tuple[str, str], Value]] = {k: {} for k in w.state_keys}
+    for e, attrs in w.attrs.items():
+        for a in attrs:
+            default: Value = frozenset() if w.is_set[(e, a)] else None
+            for k in w.state_keys:
+                maps[k][(e, a)] = default
+    for iv in w.domain.initial:
+        if iv.entity not in w.attrs:
+            raise HatpError(iv.pos, f"unknown entity '{iv.entity}'")
+        if iv.agent is None:
+            keys = w.state_keys
+        elif w.myself is None:
+            raise HatpError(iv.pos, f"'{iv.entity}({iv.agent})' needs an agent declared myself")
+        elif iv.agent not in w.agent_set:
+            raise HatpError(iv.pos, f"unknown agent '{iv.agent}'")
+        else:
+            keys = (iv.agent,)
+        attrs = w.attrs[iv.entity] if iv.attr is None else (iv.attr,)
+        for a in attrs:
+            if (iv.entity, a) not in w.attr_index:
+                raise HatpError(iv.pos, f"'{iv.entity}' has no attribute '{a}'")
+            for k in keys:
+                if iv.attr is None:
+                    maps[k][(iv.entity, a)] = UNKNOWN
+                elif iv.op == "<<=":
+                    cur = maps[k][(iv.entity, a)]
+                    base = cur if isinstance(cur, frozenset) else frozenset()   # UNKNOWN: {v}
+                    maps[k][(iv.entity, a)] = base | {iv.value}
+                else:
+                    maps[k][(iv.entity, a)] = iv.value
+    return State(maps)
+
+
+def set_world_value(w: World, state: State, entity: str, attr: str, value: Value,
+                    agents: tuple[str, ...]) -> State:
+    """A helper for tests and drivers: the state with (entity, attr) set for some agent keys."""
+    wr = StateWriter(state)
+    for k in agents:
+        wr.set(k, entity, attr, value)
+    return wr.done()
+
+
+# =========================================================================== evaluation (S4-S9)
+
+class Evaluation:
+    """Evaluates terms and conditions in a state and records what they read.
+
+    `reads`: myself's state variables (E, a) read (S8); `belief_reads`: (X, E, a) for belief
+    reads of another agent X (S4), which are not in `reads`.
+    """
+
+    def __init__(self, w: World, state: State):
+        self.w = w
+        self.state = state
+        self.reads: set[tuple[str, str]] = set()
+        self.belief_reads: set[tuple[str, str, str]] = set()
+
+    # ----------------------------------------------------------------- terms (S4)
+
+    def term(self, t: Any, env: dict[str, Value]) -> Any:
+        if isinstance(t, Lit):
+            return t.value
+        if isinstance(t, BeliefLit):
+            return t.value
+        if isinstance(t, ObjRef):
+            return t.name
+        if isinstance(t, Myself):
+            return self.w.myself if self.w.myself is not None else BOTTOM
+        if isinstance(t, Var):
+            if t.name not in env:
+                raise HatpError(t.pos, f"unbound variable '{t.name}'")
+            return env[t.name]
+        if isinstance(t, AttrRef):
+            return self.attr_ref(t, env)
+        if isinstance(t, Size):
+            s = self.term(t.ref, env)
+            return len(s) if isinstance(s, frozenset) else BOTTOM
+        if isinstance(t, BinOp):
+            a, b = self.term(t.left, env), self.term(t.right, env)
+            if not (is_number(a) and is_number(b)):
+                return BOTTOM
+            if t.op == "+":
+                return num(Fraction(a) + b)
+            if t.op == "-":
+                return num(Fraction(a) - b)
+            if t.op == "*":
+                return num(Fraction(a) * b)
+            return BOTTOM if b == 0 else num(Fraction(a) / b)
+        if isinstance(t, Call):
+            raise HatpError(t.pos, f"function '{t.name}' may be called only in costs and durations")
+        raise HatpError(getattr(t, "pos", NOPOS), f"not a term: {t!r}")
+
+    def attr_name(self, attr: Union[str, Var], env: dict[str, Value]) -> Any:
+        """The attribute of a reference: a name, NULL (None) for an Attribute variable bound to
+        NULL, or ⊥."""
+        if isinstance(attr, str):
+            return attr
+        v = self.term(attr, env)
+        if isinstance(v, AttrName):
+            return v.name
+        if v is None:
+            return None
+        return BOTTOM
+
+    def belief_agent(self, ref: AttrRef, env: dict[str, Value]) -> Any:
+        """None for myself's state (no agent, `myself`, or belief management off); the agent X
+        for a belief of another agent; ⊥ when the agent term is not an agent."""
+        if ref.agent is None:
+            return None
+        x = self.term(ref.agent, env)
+        if self.w.myself is None:
+            return None                                   # S3: one shared state
+        if x == self.w.myself:
+            return None
+        if isinstance(x, str) and x in self.w.agent_set:
+            return x
+        return BOTTOM
+
+    def check_attr(self, entity: str, attr: str, pos) -> None:
+        if (entity, attr) not in self.w.attr_index:
+            raise HatpError(pos, f"'{entity}' (type {self.w.obj_type[entity]}) has no attribute "
+                                 f"'{attr}'")
+
+    def attr_ref(self, ref: AttrRef, env: dict[str, Value]) -> Any:
+        base = self.term(ref.base, env)
+        agent = self.belief_agent(ref, env)
+        attr = self.attr_name(ref.attr, env)
+        if agent is BOTTOM or not self.w.is_entity(base) or attr is None or attr is BOTTOM:
+            return BOTTOM
+        self.check_attr(base, attr, ref.pos)
+        if agent is None:
+            self.reads.add((base, attr))
+            return self.state.get(self.w.self_key, base, attr)
+        self.belief_reads.add((agent, base, attr))
+        return self.state.get(agent, base, attr)
+
+    # ----------------------------------------------------------------- conditions (S5-S7)
+
+    def cond(self, c: Any, env: dict[str, Value]) -> bool:
+        """Two-valued; every part is evaluated (no short-circuit), so that reads are complete."""
+        if isinstance(c, And):
+            results = [self.cond(i, env) for i in c.items]
+            return all(results)
+        if isinstance(c, Or):
+            results = [self.cond(i, env) for i in c.items]
+            return any(results)
+        if isinstance(c, Not):
+            return not self.cond(c.item, env)
+        if isinstance(c, Compare):
+            return self.compare(c, env)
+        if isinstance(c, Member):
+            v = self.term(c.elem, env)
+            s = self.term(c.set_ref, env)
+            if v is BOTTOM or not isinstance(s, frozenset):     # ⊥, UNKNOWN, KNOWN sets: false
+                return False
+            inside = any(same(v, x) for x in s)
+            return not inside if c.negated else inside
+        if isinstance(c, Quant):
+            results = []
+            for o in self.w.objects_of(c.type):
+                env2 = {**env, c.var: o}
+                f = self.cond(c.filter, env2)
+                b = self.cond(c.body, env2)
+                results.append((f, b))
+            if c.kind == "forall":
+                return all(b for f, b in results if f)
+            return any(f and b for f, b in results)
+        raise HatpError(getattr(c, "pos", NOPOS), f"not a condition: {c!r}")
+
+    def compare(self, c: Compare, env: dict[str, Value]) -> bool:
+        left = self.term(c.left, env)
+        right = self.term(c.right, env)
+        if left is BOTTOM or right is BOTTOM:
+            return False
+        if isinstance(c.left, BeliefLit) or isinstance(c.right, BeliefLit):
+            special, other = (left, right) if isinstance(c.left, BeliefLit) else (right, left)
+            if c.op == "==":
+                return other == special
+            if c.op == "!=":
+                return other != special
+            return False
+        if left in (UNKNOWN, KNOWN) or right in (UNKNOWN, KNOWN):
+            return False
+        if c.op == "==":
+            return same(left, right)
+        if c.op == "!=":
+            return not same(left, right)
+        if not (is_number(left) and is_number(right)):
+            return False
+        return {"<": left < right, "<=": left <= right,
+                ">": left > right, ">=": left >= right}[c.op]
+
+
+# =========================================================================== questions (S10)
+
+@dataclass(frozen=True)
+class Asked:
+    """The branch ends with a question about (entity, attr) to agent."""
+    entity: str
+    attr: str
+    agent: str
+
+
+class _NoKnower:
+    __repr__ = lambda self: "NO_KNOWER"
+
+
+NO_KNOWER = _NoKnower()      # S10: a variable myself does not know and nobody knows: no plan
+
+
+def question_for(w: World, state: State, reads: set[tuple[str, str]],
+                 participants: tuple[str, ...] = ()) -> Union[None, Asked, _NoKnower]:
+    """S10: None when myself knows every variable read; else NO_KNOWER or the question."""
+    if w.myself is None:
+        return None
+    unknown = sorted((v for v in reads if state.get(w.myself, *v) is UNKNOWN),
+                     key=w.state_var_key)
+    if not unknown:
+        return None
+    for e, a in unknown:
+        if not any(state.get(x, e, a) is KNOWN for x in w.others):
+            return NO_KNOWER
+    e, a = unknown[0]
+    for p in participants:
+        if p != w.myself and state.get(p, e, a) is KNOWN:
+            return Asked(e, a, p)
+    q = next(x for x in w.others if state.get(x, e, a) is KNOWN)
+    return Asked(e, a, q)
+
+
+# =========================================================================== effects (S16, S19)
+
+Var3 = tuple[Optional[str], str, str]     # (None, E, a) myself's state "E.a"; (X, E, a) "E(X).a"
+
+
+@dataclass(frozen=True)
+class Step:
+    """One action of the sequential plan, with what it reads and writes (S19)."""
+    uid: int
+    parent: Optional[int]                  # uid of the compound it belongs to (None: a root)
+    action: Action
+    args: tuple[Value, ...]
+    participants: tuple[str, ...]          # parameter order, duplicates kept (first: actor)
+    comm: Optional[str]                    # "information" | "contradiction" | "question" | None
+    cost: Number
+    duration: tuple[Number, Number]
+    reads: frozenset
+    writes: frozenset
+
+    @property
+    def actor(self) -> Optional[str]:
+        return self.participants[0] if self.participants else None
+
+    @property
+    def agents(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(self.participants))
+
+
+@dataclass
+class _Write:
+    agent: Optional[str]          # None: a plain target (myself and the participants)
+    entity: str
+    attr: str
+    op: str                       # "=", "<<=", "=>>"
+    value: Any
+
+
+def _implicit_comm_effect(action: Action) -> Assign:
+    """The implicit effect of a communication action: E(B).T = E(A).T (S16)."""
+    a, b, e, t = (p.name for p in action.params[:4])
+    return Assign(target=AttrRef(Var(e), Var(t), Var(b)), value=AttrRef(Var(e), Var(t), Var(a)))
+
+
+class Executor:
+    """Executes an action in a state (S16) and tells what it reads and writes (S19)."""
+
+    def __init__(self, w: World):
+        self.w = w
+
+    def run(self, action: Action, args: tuple[Value, ...], state: State, asking: bool
+            ) -> Union[tuple[State, frozenset, frozenset], Asked, _NoKnower]:
+        w = self.w
+        env = {p.name: v for p, v in zip(action.params, args)}
+        participants = w.participants(action, args)
+        ev = Evaluation(w, state)
+        ev.cond(action.preconditions, env)
+        pre_reads = set(ev.reads)
+        effects = action.effects
+        if action.is_comm:
+            effects = (_implicit_comm_effect(action),) + tuple(effects)
+        out: list[_Write] = []
+        stop = self.walk(effects, env, ev, out, True, asking, participants)
+        if stop is not None:
+            return stop
+        new_state, writes = self.apply(state, out, participants)
+        reads: set[Var3] = {(None, e, a) for e, a in ev.reads}
+        reads |= set(ev.belief_reads)
+        if not action.is_comm and w.myself is not None:
+            reads |= {(p, e, a) for p in participants if p != w.myself for e, a in pre_reads}
+        return new_state, frozenset(reads), frozenset(writes)
+
+    def walk(self, effects, env, ev: Evaluation, out: list[_Write], active: bool, asking: bool,
+             participants) -> Union[None, Asked, _NoKnower]:
+        """Evaluate every effect in the state before the action, recording the writes of the
+        active ones. Every part is evaluated (both IF branches, every FORALL object), so that
+        the reads are complete (LANGUAGE.md section 5: all branches of OR and IF count)."""
+        for eff in effects:
+            if isinstance(eff, (Assign, SetAdd, SetRemove)):
+                self.simple(eff, env, ev, out, active)
+            elif isinstance(eff, IfEff):
+                sub = Evaluation(self.w, ev.state)
+                holds = sub.cond(eff.cond, env)
+                ev.reads |= sub.reads
+                ev.belief_reads |= sub.belief_reads
+                if asking:
+                    q = question_for(self.w, ev.state, sub.reads, participants)
+                    if q is not None:
+                        return q
+                r = self.walk(eff.then, env, ev, out, active and holds, asking, participants)
+                if r is not None:
+                    return r
+                r = self.walk(eff.otherwise, env, ev, out, active and not holds, asking,
+                              participants)
+                if r is not None:
+                    return r
+            elif isinstance(eff, ForallEff):
+                for o in self.w.objects_of(eff.type):
+                    env2 = {**env, eff.var: o}
+                    f = ev.cond(eff.filter, env2)
+                    r = self.walk(eff.body, env2, ev, out, active and f, asking, participants)
+                    if r is not None:
+                        return r
+            else:
+                raise HatpError(getattr(eff, "pos", NOPOS), f"not an effect: {eff!r}")
+        return None
+
+    def simple(self, eff, env, ev: Evaluation, out: list[_Write], active: bool) -> None:
+        target: AttrRef = eff.target
+        op = "=" if isinstance(eff, Assign) else "<<=" if isinstance(eff, SetAdd) else "=>>"
+        base = ev.term(target.base, env)
+        agent = ev.belief_agent(target, env)
+        attr = ev.attr_name(target.attr, env)
+        if attr is None and isinstance(target.attr, Var) and self.w.is_entity(base):
+            # an Attribute variable bound to NULL: once per attribute of E, in order (S16)
+            for a in self.w.attrs[base]:
+                env2 = {**env, target.attr.name: AttrName(a)}
+                value = ev.term(eff.value, env2)
+                if active and agent is not BOTTOM:
+                    out.append(_Write(agent, base, a, op, value))
+            return
+        value = ev.term(eff.value, env)
+        if not self.w.is_entity(base) or attr is None or attr is BOTTOM or agent is BOTTOM:
+            return
+        ev.check_attr(base, attr, target.pos)
+        if active:
+            out.append(_Write(agent, base, attr, op, value))
+
+    def apply(self, state: State, out: list[_Write], participants) -> tuple[State, set[Var3]]:
+        """Apply the writes in the order written (S16)."""
+        w = self.w
+        wr = StateWriter(state)
+        writes: set[Var3] = set()
+        others = tuple(dict.fromkeys(p for p in participants if p != w.myself))
+        for x in out:
+            value = None if x.value is BOTTOM else x.value
+            if x.agent is None:
+                new = _updated(wr.get(w.self_key, x.entity, x.attr), x.op, value)
+                keys = (w.self_key,) + (others if w.myself is not None else ())
+                for k in keys:
+                    wr.set(k, x.entity, x.attr, new)
+                writes.add((None, x.entity, x.attr))
+                if w.myself is not None:
+                    writes |= {(p, x.entity, x.attr) for p in others}
+            else:
+                new = _updated(wr.get(x.agent, x.entity, x.attr), x.op, value)
+                wr.set(x.agent, x.entity, x.attr, new)
+                writes.add((x.agent, x.entity, x.attr))
+        return wr.done(), writes
+
+
+def _updated(current: Value, op: str, value: Value) -> Value:
+    if op == "=":
+        return value
+    base = current if isinstance(current, frozenset) else frozenset()   # UNKNOWN counts as empty
+    if op == "<<=":
+        return base if any(same(value, x) for x in base) else base | {value}
+    return frozenset(x for x in base if not same(x, value))
+
+
+# =========================================================================== objective (S19-S22)
+
+@dataclass(frozen=True)
+class Prefix:
+    """The plan built so far on a branch, with its schedule and partial objective.
+
+    Appending an action never changes the schedule or the links of earlier ones, so each field
+    is computed once, when its action is appended.
+    """
+    steps: tuple[Step, ...] = ()
+    times: tuple[tuple[Number, Number], ...] = ()          # (begin, end) per step (S21)
+    links: tuple[tuple[int, int, frozenset], ...] = ()     # causal links (i, j, variables)
+    last_writer: dict = field(default_factory=dict)        # variable -> index of its last writer
+    events: tuple = ()              # tree events in processing order: ("C", ...) or ("S", index)
+    cost: Number = 0
+    partials: tuple = ()            # per active social rule: its value so far (a lower bound)
+    agent_time: dict = field(default_factory=dict)         # agent -> (first begin, last end, sum)
+
+
+class Scorer:
+    """Social rules and the lexicographic objective (S22), computed incrementally."""
+
+    def __init__(self, w: World, options: PlanOptions):
+        self.w = w
+        self.rules = tuple(r for r in w.domain.social_rules
+                           if r.name not in options.disabled_rules)
+        self.priorities = tuple(sorted({1} | {r.priority for r in self.rules}, reverse=True))
+        self.pidx = {p: i for i, p in enumerate(self.priorities)}
+        comm_names = {a.name for a in w.domain.actions if a.is_comm}
+        # S22: communication actions are skipped unless some pattern step names one
+        self.seq_all = {id(r): any(s.action in comm_names for s in r.pattern)
+                        for r in self.rules if isinstance(r, UndesirableSequence)}
+
+    def empty(self) -> Prefix:
+        return Prefix(partials=tuple(0 for _ in self.rules))
+
+    def compound(self, prefix: Prefix, event: tuple) -> Prefix:
+        return dataclasses.replace(prefix, events=prefix.events + (event,))
+
+    def append(self, prefix: Prefix, step: Step, after: State) -> Prefix:
+        j = len(prefix.steps)
+        link_vars: dict[int, set] = {}
+        for v in step.reads:
+            i = prefix.last_writer.get(v)
+            if i is not None:
+                link_vars.setdefault(i, set()).add(v)
+        mine = set(step.participants)
+        begin: Number = 0
+        for i, s in enumerate(prefix.steps):
+            if (i in link_vars or mine & set(s.participants)
+                    or step.writes & (s.reads | s.writes)):
+                begin = max(begin, prefix.times[i][1])
+        end = begin + step.duration[1]
+        new_links = tuple((i, j, frozenset(vs)) for i, vs in sorted(link_vars.items()))
+        last_writer = dict(prefix.last_writer)
+        for v in step.writes:
+            last_writer[v] = j
+        agent_time = dict(prefix.agent_time)
+        for a in step.agents:
+            if a in agent_time:
+                first, _, total = agent_time[a]
+                agent_time[a] = (first, end, total + step.duration[1])
+            else:
+                agent_time[a] = (begin, end, step.duration[1])
+        steps = prefix.steps + (step,)
+        partials = tuple(self._partial(r, old, steps, new_links, agent_time, after)
+                         for r, old in zip(self.rules, prefix.partials))
+        return Prefix(steps=steps, times=prefix.times + ((begin, end),),
+                      links=prefix.links + new_links, last_writer=last_writer,
+                      events=prefix.events + (("S", j),), cost=prefix.cost + step.cost,
+                      partials=partials, agent_time=agent_time)
+
+    def _partial(self, rule, old, steps, new_links, agent_time, after: State) -> Number:
+        """The rule's value over the prefix `steps` (the newest step last); never decreases
+        when an action is appended, except effort balancing, which counts 0 here."""
+        if isinstance(rule, UndesirableState):
+            holds = Evaluation(self.w, after).cond(rule.cond, {})
+            return old + (rule.penalty if holds else 0)
+        if isinstance(rule, UndesirableSequence):
+            return old + rule.penalty * self._matches_ending(rule, steps)
+        if isinstance(rule, IntricateLinks):
+            n = sum(1 for i, j, _ in new_links if steps[i].actor != steps[j].actor)
+            return old + rule.weight * n
+        if isinstance(rule, WastedTime):
+            return rule.weight * sum(_idle(agent_time, a) for a in rule.agents)
+        return 0            # effortBalancing: can shrink, so it bounds nothing
+
+    def _matches_ending(self, rule: UndesirableSequence, steps: tuple[Step, ...]) -> int:
+        """1 if the pattern matches the last actions ending with the newest step, else 0."""
+        last = steps[-1]
+        if last.action.is_comm and not self.seq_all[id(rule)]:
+            return 0
+        seq = steps if self.seq_all[id(rule)] else [s for s in steps if not s.action.is_comm]
+        k = len(rule.pattern)
+        if k == 0 or len(seq) < k:
+            return 0
+        return 1 if self._match(rule, seq[len(seq) - k:]) else 0
+
+    def _match(self, rule: UndesirableSequence, window) -> bool:
+        binding: dict[str, Value] = {}
+        for pstep, s in zip(rule.pattern, window):
+            if pstep.action != s.action.name or len(pstep.args) != len(s.args):
+                return False
+            for term, value in zip(pstep.args, s.args):
+                if isinstance(term, Var):
+                    if term.name in binding:
+                        if not same(binding[term.name], value):
+                            return False
+                    else:
+                        binding[term.name] = value
+                elif isinstance(term, ObjRef):
+                    if value != term.name:
+                        return False
+                elif isinstance(term, Lit):
+                    if not same(term.value, value):
+                        return False
+                elif isinstance(term, Myself):
+                    if value != self.w.myself:
+                        return False
+                else:
+                    raise HatpError(getattr(term, "pos", NOPOS),
+                                    "a pattern argument must be a variable or a constant")
+        return True
+
+    def bound(self, prefix: Prefix, pending_cost: Number) -> tuple:
+        vec = [0] * len(self.priorities)
+        vec[self.pidx[1]] += prefix.cost + pending_cost
+        for r, v in zip(self.rules, prefix.partials):
+            vec[self.pidx[r.priority]] += v
+        return tuple(vec)
+
+    def final(self, prefix: Prefix) -> tuple[tuple, dict[str, Number]]:
+        vec = [0] * len(self.priorities)
+        vec[self.pidx[1]] += prefix.cost
+        penalties: dict[str, Number] = {}
+        for r, v in zip(self.rules, prefix.partials):
+            if isinstance(r, EffortBalancing):
+                effort = {a: 0 for a in r.agents}
+                for s in prefix.steps:
+                    if s.actor in effort:
+                        effort[s.actor] += s.cost
+                agents = list(dict.fromkeys(r.agents))
+                v = r.weight * sum(abs(effort[a] - effort[b])
+                                   for a, b in itertools.combinations(agents, 2))
+            vec[self.pidx[r.priority]] += v
+            penalties[r.name] = num(Fraction(penalties.get(r.name, 0)) + v)
+        return tuple(num(Fraction(x)) for x in vec), penalties
+
+
+def _idle(agent_time: dict, agent: str) -> Number:
+    if agent not in agent_time:
+        return 0
+    first, last, total = agent_time[agent]
+    return last - first - total
+
+
+# =========================================================================== the search (S10-S18)
+
+@dataclass(frozen=True)
+class Pending:
+    """A task of the task list."""
+    uid: int
+    parent: Optional[int]
+    name: str
+    args: tuple[Value, ...]
+    depth: int
+    pos: Any = NOPOS
+
+
+class _Stop(Exception):
+    """Ends the search: the time limit is reached, or `first` found a plan."""
+
+
+@dataclass
+class _Best:
+    objective: tuple
+    penalties: dict
+    prefix: Prefix
+
+
+@dataclass
+class _BestQuestion:
+    cost: Number
+    action: Action
+    args: tuple
+    asked: Asked
+
+
+class Planner:
+    def __init__(self, domain: Domain, options: PlanOptions):
+        self.w = World(domain)
+        self.options = options
+        self.costs = CostEvaluator(domain)
+        self.exe = Executor(self.w)
+        self.scorer = Scorer(self.w, options)
+        self.best: Optional[_Best] = None
+        self.best_question: Optional[_BestQuestion] = None
+        self.nodes = 0
+        self.timed_out = False
+        self._uid = itertools.count(1)
+        self._cost_cache: dict = {}
+        self._dur_cache: dict = {}
+        self.deadline = (time.monotonic() + options.time_limit
+                         if options.time_limit is not None else None)
+        self.min_actions = self._min_actions()
+        self.questions_possible = self._questions_possible()
+
+    # ----------------------------------------------------------------- helpers
+
+    def cost(self, action: Action, args: tuple) -> Number:
+        key = (action.name, args)
+        if key not in self._cost_cache:
+            self._cost_cache[key] = self.costs.cost(action, args)
+        return self._cost_cache[key]
+
+    def duration(self, action: Action, args: tuple) -> tuple[Number, Number]:
+        key = (action.name, args)
+        if key not in self._dur_cache:
+            self._dur_cache[key] = self.costs.duration(action, args)
+        return self._dur_cache[key]
+
+    def ask(self, cond: And, env: dict, state: State, participants: tuple[str, ...] = ()
+            ) -> Union[bool, Asked, _NoKnower]:
+        """Evaluate a condition myself evaluates (S10 applies): its truth, or the question."""
+        ev = Evaluation(self.w, state)
+        holds = ev.cond(cond, env)
+        q = question_for(self.w, state, ev.reads, participants)
+        return holds if q is None else q
+
+    def holds(self, cond: Optional[And], env: dict, state: State) -> bool:
+        """Evaluate a condition that never asks (S10: social rules, communication actions,
+        the problem goal)."""
+        return cond is None or Evaluation(self.w, state).cond(cond, env)
+
+    def _min_actions(self) -> dict[str, int]:
+        """A lower bound on the number of actions each compound task needs (0 with a goal),
+        the least fixpoint computed from below, capped at max_steps + 1."""
+        cap = self.options.max_steps + 1
+        ms = {m: 0 for m in self.w.methods}
+
+        def of(name: str) -> int:
+            if name in self.w.methods:
+                return ms[name]
+            return 1 if name in self.w.actions else 0
+        for _ in range(cap + 1):
+            changed = False
+            for m in self.w.methods.values():
+                if m.goal is not None:
+                    v = 0
+                else:
+                    v = min((sum(of(s.task) for s in alt.subtasks) for alt in m.alternatives),
+                            default=cap)
+                v = min(v, cap)
+                if v != ms[m.name]:
+                    ms[m.name], changed = v, True
+            if not changed:
+                break
+        return ms
+
+    def _questions_possible(self) -> bool:
+        """Can a branch end with a question at all? (Only then must branches that cannot
+        complete within max_steps still be explored.)"""
+        w = self.w
+        if w.myself is None or w.domain.comm_action("question") is None:
+            return False
+        state = initial_state(w)
+        if any(v is UNKNOWN for v in state.maps[w.myself].values()):
+            return True
+        # an effect may copy an unknown value into myself's state
+        found = False
+
+        def visit(x: Any) -> None:
+            nonlocal found
+            if found:
+                return
+            if isinstance(x, BeliefLit) or (isinstance(x, AttrRef) and x.agent is not None):
+                found = True
+            elif dataclasses.is_dataclass(x) and not isinstance(x, type):
+                for f in dataclasses.fields(x):
+                    visit(getattr(x, f.name))
+            elif isinstance(x, tuple):
+                for y in x:
+                    visit(y)
+        for a in w.domain.actions:
+            visit(a.effects)
+        # a communication action used as a task may write myself's state (E(B).T = E(A).T)
+        comm = {a.name for a in w.domain.actions if a.is_comm}
+        tasks = [s.task for m in w.domain.methods for alt in m.alternatives for s in alt.subtasks]
+        tasks += [s.task for s in (w.domain.problem.tasks if w.domain.problem else ())]
+        return found or any(t in comm for t in tasks)
+
+    def new_uid(self) -> int:
+        return next(self._uid)
+
+    def tick(self) -> None:
+        self.nodes += 1
+        if self.deadline is not None and time.monotonic() > self.deadline:
+            self.timed_out = True
+            raise _Stop()
+
+    # ----------------------------------------------------------------- the driver
+
+    def run(self) -> PlanResult:
+        t0 = time.monotonic()
+        w = self.w
+        problem = w.domain.problem
+        tasks = problem.tasks if problem is not None else ()
+        state = initial_state(w)
+        old_limit = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(old_limit, 20000))
+        stopped = False
+        try:
+            for order in self.linearize(tasks, {}, state):                      # S13
+                roots = tuple(Pending(self.new_uid(), None, s.task, args, 1, s.pos)
+                              for s, args in order)
+                self.search(roots, state, self.scorer.empty())
+        except _Stop:
+            stopped = True
+        finally:
+            sys.setrecursionlimit(old_limit)
+        optimal = not stopped
+        stats = {"solve_s": round(time.monotonic() - t0, 6), "nodes": self.nodes}
+        if self.best is not None:
+            return build_plan(self, self.best, optimal, stats)
+        if self.best_question is not None:
+            return build_question(self, self.best_question, optimal, stats)
+        return PlanResult(report="NO_PLAN", planner="procedural", optimal=optimal, stats=stats)
+
+    # ----------------------------------------------------------------- one node
+
+    def search(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> None:
+        self.tick()
+        if self.pruned(tasks, prefix):
+            return
+        if not tasks:                                                          # S18
+            goal = self.w.domain.problem.goal if self.w.domain.problem else None
+            if self.holds(goal, {}, state):
+                self.complete(prefix)
+            return
+        t, rest = tasks[0], tasks[1:]
+        if t.name in self.w.methods:
+            self.decompose(t, rest, state, prefix)
+        elif t.name in self.w.actions:
+            self.primitive(t, rest, state, prefix)
+        else:
+            raise HatpError(t.pos, f"unknown task '{t.name}'")
+
+    def pruned(self, tasks: tuple[Pending, ...], prefix: Prefix) -> bool:
+        """Branch and bound, with bounds that are valid for every completion of the branch."""
+        if self.best is None and self.questions_possible:
+            return False        # a branch that cannot complete may still end with a question
+        need = sum(self.min_actions.get(t.name, 1) if t.name in self.w.methods else 1
+                   for t in tasks)
+        if len(prefix.steps) + need > self.options.max_steps:                    # S17
+            return True
+        if self.best is None:
+            return False
+        pending = sum(self.cost(self.w.actions[t.name], t.args) for t in tasks
+                      if t.name in self.w.actions
+                      and len(t.args) == len(self.w.actions[t.name].params))
+        return self.scorer.bound(prefix, pending) >= self.best.objective
+
+    def complete(self, prefix: Prefix) -> None:
+        objective, penalties = self.scorer.final(prefix)
+        if self.best is None or objective < self.best.objective:
+            self.best = _Best(objective, penalties, prefix)
+        if self.options.first:
+            raise _Stop()
+
+    def offer_question(self, state: State, asked: Asked) -> None:
+        """S11: the question plan, if the question action is mapped and applicable."""
+        w = self.w
+        name = w.domain.comm_action("question")
+        if name is None:
+            return
+        action = self.comm_action_named(name, "question")
+        args = (w.myself, asked.agent, asked.entity, AttrName(asked.attr))
+        env = {p.name: v for p, v in zip(action.params, args)}
+        if not self.holds(action.preconditions, env, state):
+            return
+        cost = self.cost(action, args)
+        if self.best_question is None or cost < self.best_question.cost:
+            self.best_question = _BestQuestion(cost, action, args, asked)
+
+    def comm_action_named(self, name: str, kind: str) -> Action:
+        action = self.w.actions.get(name)
+        if action is None or not action.is_comm or len(action.params) < 4:
+            raise HatpError(self.w.domain.pos,
+                            f"beliefManagement {kind}: '{name}' is not a communication action "
+                            "with parameters (Agent, Agent, Entity, Attribute)")
+        return action
+
+    # ----------------------------------------------------------------- compound tasks (S14)
+
+    def decompose(self, t: Pending, rest: tuple, state: State, prefix: Prefix) -> None:
+        m: Method = self.w.methods[t.name]
+        if len(t.args) != len(m.params):
+            raise HatpError(t.pos, f"'{t.name}' takes {len(m.params)} arguments, "
+                                   f"got {len(t.args)}")
+        if t.depth > self.options.depth_bound:                                   # S17
+            return
+        env = {p.name: v for p, v in zip(m.params, t.args)}
+        if m.goal is not None:
+            r = self.ask(m.goal, env, state)
+            if isinstance(r, Asked):
+                self.offer_question(state, r)
+                return
+            if r is NO_KNOWER:
+                return
+            if r:
+                event = ("C", t.uid, t.parent, t.name, t.args, None, None)
+                self.search(rest, state, self.scorer.compound(prefix, event))
+                return
+        for i, alt in enumerate(m.alternatives):
+            r = self.ask(alt.preconditions, env, state)
+            if isinstance(r, Asked):
+                self.offer_question(state, r)
+                continue
+            if r is not True:
+                continue
+            event = ("C", t.uid, t.parent, t.name, t.args, i, alt.name)
+            after = self.scorer.compound(prefix, event)
+            for env2 in self.bind(alt.bindings, env, state):
+                for order in self.linearize(alt.subtasks, env2, state):
+                    children = tuple(Pending(self.new_uid(), t.uid, s.task, args, t.depth + 1,
+                                             s.pos)
+                                     for s, args in order)
+                    self.search(children + rest, state, after)
+
+    def bind(self, bindings: tuple, env: dict, state: State) -> Iterator[dict]:
+        """S14.2: every way of binding the variables, in order."""
+        if not bindings:
+            yield env
+            return
+        b, rest = bindings[0], bindings[1:]
+        candidates = self.w.objects_of(b.type)
+        if b.mode == "select":
+            for o in candidates:
+                env2 = {**env, b.var: o}
+                r = self.ask(b.filter, env2, state)
+                if isinstance(r, Asked):
+                    self.offer_question(state, r)       # ends only this candidate's branch
+                elif r is True:
+                    yield from self.bind(rest, env2, state)
+            return
+        if b.mode == "selectordered":
+            if b.order_fn is None:
+                raise HatpError(b.pos, "SELECTORDERED needs an order function")
+            keys = {o: self.costs.order_key(b.order_fn, {**env, b.var: o}) for o in candidates}
+            candidates = tuple(sorted(candidates, key=lambda o: keys[o],
+                                      reverse=(b.order_dir == ">")))   # stable for ties
+        elif b.mode != "selectonce":
+            raise HatpError(b.pos, f"unknown binding mode '{b.mode}'")
+        for o in candidates:
+            env2 = {**env, b.var: o}
+            r = self.ask(b.filter, env2, state)
+            if isinstance(r, Asked):
+                self.offer_question(state, r)           # ends the branch
+                return
+            if r is NO_KNOWER:
+                return
+            if r:
+                yield from self.bind(rest, env2, state)
+                return
+
+    def linearize(self, subtasks: tuple[Subtask, ...], env: dict, state: State
+                  ) -> Iterator[list[tuple[Subtask, tuple]]]:
+        """Every order of the subtasks consistent with `>` (S13, S14.3); orders giving the same
+        sequence of ground tasks are one branch (they give the same plans)."""
+        ev = Evaluation(self.w, state)
+        ground = []
+        for s in subtasks:
+            args = tuple(None if v is BOTTOM else v for v in (ev.term(a, env) for a in s.args))
+            ground.append((s, args))
+        ids = {s.id for s in subtasks}
+        preds = {s.id: frozenset(k for k in s.after if k in ids) for s in subtasks}
+        seen: set = set()
+
+        def rec(done: frozenset, order: list) -> Iterator[list]:
+            if len(order) == len(ground):
+                key = tuple((s.task, args) for s, args in order)
+                if key not in seen:
+                    seen.add(key)
+                    yield list(order)
+                return
+            for s, args in ground:
+                if s.id not in done and preds[s.id] <= done:
+                    order.append((s, args))
+                    yield from rec(done | {s.id}, order)
+                    order.pop()
+        yield from rec(frozenset(), [])
+
+    # ----------------------------------------------------------------- primitive tasks (S15)
+
+    def primitive(self, t: Pending, rest: tuple, state: State, prefix: Prefix) -> None:
+        w = self.w
+        action: Action = w.actions[t.name]
+        if len(t.args) != len(action.params):
+            raise HatpError(t.pos, f"'{t.name}' takes {len(action.params)} arguments, "
+                                   f"got {len(t.args)}")
+        env = {p.name: v for p, v in zip(action.params, t.args)}
+        participants = w.participants(action, t.args)
+        belief = w.myself is not None and not action.is_comm
+        while True:
+            if belief:
+                r = self.ask(action.preconditions, env, state, participants)     # S15.1
+                if isinstance(r, Asked):
+                    self.offer_question(state, r)
+                    return
+                if r is NO_KNOWER:
+                    return
+                need = self.inconsistency(action, env, state, participants)      # S15.2
+                if need is not None:
+                    step_state = self.communicate(need, t, state, prefix)
+                    if step_state is None:
+                        return
+                    state, prefix = step_state
+                    self.tick()
+                    if self.pruned((t,) + rest, prefix):
+                        return
+                    continue
+            if not self.holds(action.preconditions, env, state):                 # S15.3
+                return
+            r = self.exe.run(action, t.args, state, asking=belief)
+            if isinstance(r, Asked):
+                self.offer_question(state, r)
+                return
+            if r is NO_KNOWER:
+                return
+            if len(prefix.steps) + 1 > self.options.max_steps:                   # S17
+                return
+            new_state, reads, writes = r
+            step = Step(t.uid, t.parent, action, t.args, participants,
+                        self.kind_of(action), self.cost(action, t.args),
+                        self.duration(action, t.args), reads, writes)
+            self.search(rest, new_state, self.scorer.append(prefix, step, new_state))
+            return
+
+    def kind_of(self, action: Action) -> Optional[str]:
+        if not action.is_comm:
+            return None
+        return next((k for k, n in self.w.domain.belief_management if n == action.name), None)
+
+    def inconsistency(self, action: Action, env: dict, state: State,
+                      participants: tuple[str, ...]) -> Optional[tuple]:
+        """S15.2: the first participant and variable whose belief differs from myself's."""
+        w = self.w
+        ev = Evaluation(w, state)
+        ev.cond(action.preconditions, env)
+        variables = sorted(ev.reads, key=w.state_var_key)
+        for p in participants:
+            if p == w.myself:
+                continue
+            for e, a in variables:
+                theirs = state.get(p, e, a)
+                if theirs is KNOWN:
+                    continue
+                if theirs is UNKNOWN:
+                    whole = all(state.get(p, e, x) is UNKNOWN for x in w.attrs[e])
+                    return ("information", p, e, None if whole else a)
+                if not same(theirs, state.get(w.myself, e, a)):
+                    return ("contradiction", p, e, a)
+        return None
+
+    def communicate(self, need: tuple, t: Pending, state: State, prefix: Prefix
+                    ) -> Optional[tuple[State, Prefix]]:
+        """Insert and execute one communication action before t (S15.2, S16)."""
+        w = self.w
+        kind, p, e, a = need
+        name = w.domain.comm_action(kind)
+        if name is None:
+            return None                       # S15: the type is not mapped: no plan
+        action = self.comm_action_named(name, kind)
+        args = (w.myself, p, e, None if a is None else AttrName(a))
+        env = {q.name: v for q, v in zip(action.params, args)}
+        if not self.holds(action.preconditions, env, state):
+            return None
+        if len(prefix.steps) + 1 > self.options.max_steps:                       # S17
+            return None
+        new_state, reads, writes = self.exe.run(action, args, state, asking=False)
+        step = Step(self.new_uid(), t.parent, action, args, w.participants(action, args),
+                    kind, self.cost(action, args), self.duration(action, args), reads, writes)
+        return new_state, self.scorer.append(prefix, step, new_state)
+
+
+# =========================================================================== results
+
+def _primitive(step: Step, pid: int, index: int, times) -> Primitive:
+    begin, end = times
+    return Primitive(id=pid, name=step.action.name, parameters=step.args, agents=step.agents,
+                     communication=step.comm, cost=num(step.cost),
+                     duration=(num(step.duration[0]), num(step.duration[1])), step=index + 1,
+                     begin=num(begin), end=num(end))
+
+
+def build_plan(planner: Planner, best: _Best, optimal: bool, stats: dict) -> PlanResult:
+    """The PlanResult of a complete plan, with the canonical ids of plan.py."""
+    w = planner.w
+    prefix = best.prefix
+    steps = prefix.steps
+    n = len(steps)
+    pid = {s.uid: i + 1 for i, s in enumerate(steps)}
+    compounds: dict[int, tuple] = {}
+    children: dict[Optional[int], list[int]] = {None: []}
+    for ev in prefix.events:
+        if ev[0] == "C":
+            _, uid, parent, name, args, method, method_name = ev
+            compounds[uid] = (name, args, method, method_name)
+            children.setdefault(uid, [])
+            children.setdefault(parent, []).append(uid)
+        else:
+            s = steps[ev[1]]
+            children.setdefault(s.parent, []).append(s.uid)
+    cid: dict[int, int] = {}
+
+    def number(uid: int) -> None:            # pre-order, root tasks in execution order
+        if uid in compounds:
+            cid[uid] = n + 1 + len(cid)
+            for c in children[uid]:
+                number(c)
+    for r in children[None]:
+        number(r)
+    ident = {**pid, **cid}
+    result_compounds = sorted(
+        (Compound(id=cid[uid], name=name, parameters=args, method=method,
+                  children=[ident[c] for c in children[uid]], method_name=method_name)
+         for uid, (name, args, method, method_name) in compounds.items()),
+        key=lambda c: c.id)
+    primitives = [_primitive(s, i + 1, i, prefix.times[i]) for i, s in enumerate(steps)]
+    streams = {a: [i + 1 for i, s in enumerate(steps) if a in s.participants]
+               for a in w.agents}
+    streams = {a: ids for a, ids in streams.items() if ids}
+    links = [Link(source=i + 1, target=j + 1, kind="causal",
+                  variables=[w.var_name(v) for v in sorted(vs, key=w.var_key)])
+             for i, j, vs in sorted(prefix.links, key=lambda l: (l[0], l[1]))]
+    makespan = max((e for _, e in prefix.times), default=0)
+    objective = [(p, num(v)) for p, v in zip(planner.scorer.priorities, best.objective)]
+    return PlanResult(report="OK", planner="procedural", optimal=optimal and not planner.options.first,
+                      objective=objective, cost=num(Fraction(prefix.cost)),
+                      penalties=dict(best.penalties), primitives=primitives,
+                      compounds=result_compounds, streams=streams, links=links,
+                      root=[ident[r] for r in children[None]], makespan=num(makespan),
+                      stats=stats)
+
+
+def build_question(planner: Planner, q: _BestQuestion, optimal: bool, stats: dict) -> PlanResult:
+    """S11: the question action alone."""
+    w = planner.w
+    action, args = q.action, q.args
+    lo, hi = planner.duration(action, args)
+    agents = tuple(dict.fromkeys(w.participants(action, args)))
+    prim = Primitive(id=1, name=action.name, parameters=args, agents=agents,
+                     communication="question", cost=num(q.cost), duration=(num(lo), num(hi)),
+                     step=1, begin=0, end=num(hi))
+    return PlanResult(report="QUESTION", planner="procedural", optimal=optimal,
+                      objective=[(1, num(q.cost))], cost=num(q.cost), penalties={},
+                      primitives=[prim], compounds=[], streams={a: [1] for a in agents},
+                      links=[], root=[1], makespan=num(hi),
+                      question=Question(agent=q.asked.agent, entity=q.asked.entity,
+                                        attribute=q.asked.attr),
+                      stats=stats)
+
+
+def solve(domain: Domain, options: Optional[PlanOptions] = None) -> PlanResult:
+    """Plan for the domain's problem: the optimal plan, a question, or NO_PLAN."""
+    return Planner(domain, options or PlanOptions()).run()
