@@ -166,7 +166,8 @@ def test_binding_scope():
     # a binding is not in scope in the preconditions ...
     with pytest.raises(HatpError) as err:
         parse("method M() { { preconditions { L == L1; }; subtasks { L = SELECT(Location, {}); }; } }")
-    assert "unknown name L" in err.value.message and err.value.pos.line == 1
+    assert "unknown name L" in err.value.message
+    assert (err.value.pos.line, err.value.pos.col) == (17, 37)
     # ... but in its own filter, later filters and the subtasks (even written before it)
     d = parse("""method M() { { subtasks { 1: A(L, K); L = SELECT(Location, { L != L1; });
                  K = SELECT(Location, { K != L; }); }; } }
