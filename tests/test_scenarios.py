@@ -1,0 +1,222 @@
+"""The hand-worked optimum of every scenario, for both planners (scenarios/*.hatp).
+
+Each expected value below is worked out by hand from docs/semantics.md in the comment at the
+top of the scenario file (and summarised in docs/scenarios.md); none is copied from a planner's
+output. Every result must also pass the validator: `validate(domain, result, options) == []`.
+
+The planners are imported inside the tests, so that a planner that is missing or broken fails
+only its own tests.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import pytest
+
+from translator.model import AttrName
+from translator.options import PlanOptions
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+PLANNERS = ("asp", "procedural")
+
+J, H = "JIDO", "HERAKLES"
+JR, HH = "JIDO_ROBOT", "HERAKLES_HUMAN"
+PINK = "PINK_TRASHBIN"
+
+
+def planner(name: str):
+    if name == "asp":
+        from translator.asp.solve import solve
+    else:
+        from translator.procedural import solve
+    return solve
+
+
+def load(name: str, costs: Optional[str] = None):
+    from translator.frontend import load_scenario
+    domain, _warnings = load_scenario((str(SCENARIOS / name),),
+                                      costs=str(SCENARIOS / costs) if costs else None)
+    return domain
+
+
+def run(name: str, planner_name: str, options: PlanOptions = PlanOptions(),
+        costs: Optional[str] = None):
+    domain = load(name, costs)
+    return domain, planner(planner_name)(domain, options)
+
+
+def objective(result) -> list[tuple[int, object]]:
+    return [(int(p), v) for p, v in result.objective]
+
+
+def assert_valid(domain, result, options: PlanOptions = PlanOptions()) -> None:
+    from translator.validate import validate
+    problems = validate(domain, result, options)
+    assert problems == [], "\n".join(problems)
+
+
+# name -> the hand-worked optimum. steps: the unique optimal sequential plan (None when several
+# plans are optimal); makespan: from the schedule S21 of that plan.
+CASES = {
+    "figure3.hatp": dict(
+        report="OK", objective=[(1, 1)], cost=1, makespan=1,
+        steps=[("PickObject", (J, "WHITE_TAPE"))]),
+    "fetch_deliver.hatp": dict(
+        costs="fetch_deliver_costs.py", report="OK", objective=[(1, 19)], cost=19, makespan=16,
+        steps=[("SayGoingOut", (J,)),
+               ("Travelto", (J, "SHELF1")),
+               ("CheckScan", (J, "SHELF1")),
+               ("Pick", (J, "LOTR_TAPE")),
+               ("SayGoingOut", (J,)),
+               ("Travelto", (J, "SOFA")),
+               ("Handover", (J, "LOTR_TAPE", H))]),
+    "second_decomposition.hatp": dict(
+        report="OK", objective=[(1, 4)], cost=4, makespan=3,
+        steps=[("Unlock", (J, "DOOR1")), ("Push", (J, "DOOR1"))]),
+    "select_later_candidate.hatp": dict(
+        report="OK", objective=[(1, 3)], cost=3, makespan=2,
+        steps=[("FetchCup", (J, "CUP_B")), ("GiveCup", (J, "CUP_B", H))]),
+    "recursion.hatp": dict(
+        report="OK", objective=[(1, 6)], cost=6, makespan=9,
+        steps=[("Carry", (J, item, "STORE", "DEST")) for item in ("ITEM1", "ITEM3", "ITEM4")]),
+    "clean_table_6_1.hatp": dict(
+        report="OK", objective=[(1, 7)], cost=7, makespan=4,
+        steps=[("GiveInformationAbout", (JR, HH, "BLACK_TAPE", AttrName("isIn"))),
+               ("PickObject", (HH, "BLACK_TAPE")),
+               ("ThrowObject", (HH, "BLACK_TAPE", PINK)),
+               ("PickObject", (JR, "GREY_TAPE")),
+               ("ThrowObject", (JR, "GREY_TAPE", PINK))]),
+    "clean_table_6_2.hatp": dict(
+        report="QUESTION", objective=[(1, 1)], cost=1, makespan=1,
+        steps=[("AskForInformation", (JR, HH, "BLACK_TAPE", AttrName("isIn")))]),
+    # six root-task orders, all optimal: the actions are checked as a multiset
+    "clean_table_7.hatp": dict(
+        report="OK", objective=[(1, 14)], cost=14, makespan=None, steps=None,
+        multiset=[("PickObject", (JR, "WHITE_TAPE")),
+                  ("GiveObject", (JR, "WHITE_TAPE", HH)),
+                  ("ThrowObject", (HH, "WHITE_TAPE", PINK)),
+                  ("ForceInformation", (JR, HH, "GREY_TAPE", AttrName("isBehind"))),
+                  ("PickObject", (HH, "GREY_TAPE")),
+                  ("ThrowObject", (HH, "GREY_TAPE", PINK)),
+                  ("GiveInformationAbout", (JR, HH, "BLACK_TAPE", None)),
+                  ("PickObject", (HH, "BLACK_TAPE")),
+                  ("ThrowObject", (HH, "BLACK_TAPE", PINK))]),
+    # social rules on (their "off" side is in tests/test_social_rules.py)
+    "wasted_time.hatp": dict(
+        report="OK", objective=[(1, 9)], cost=9, makespan=9,
+        steps=[("Pick", (H, "BLACK_TAPE")),
+               ("Throw", (H, "BLACK_TAPE", "BIN")),
+               ("PutDown", (J, "SPONGE")),
+               ("Pick", (J, "GREY_TAPE")),
+               ("Give", (J, "GREY_TAPE", H)),
+               ("Throw", (H, "GREY_TAPE", "BIN")),
+               ("Pick", (J, "SPONGE")),
+               ("Wipe", (J, "TABLE"))]),
+    "effort_balancing.hatp": dict(
+        report="OK", objective=[(1, 8)], cost=7, makespan=1,
+        steps=[("Store", (H, "BOOK1", "SHELF")), ("Store", (J, "BOOK2", "SHELF"))]),
+    "handover.hatp": dict(
+        report="OK", objective=[(1, 4)], cost=4, makespan=3,
+        steps=[("Pick", (J, "MUG")), ("Handover", (J, "MUG", H))]),
+}
+
+
+def test_every_scenario_file_has_a_case():
+    files = {p.name for p in SCENARIOS.glob("*.hatp")}
+    assert files == set(CASES)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_scenario_loads(name):
+    domain = load(name, CASES[name].get("costs"))
+    assert domain.problem is not None and domain.problem.tasks
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_hand_worked_optimum(name, planner_name):
+    case = CASES[name]
+    domain, result = run(name, planner_name, costs=case.get("costs"))
+    assert result.report == case["report"]
+    assert result.planner == planner_name
+    assert result.optimal is True
+    assert objective(result) == case["objective"]
+    assert result.cost == case["cost"]
+    if case["steps"] is not None:
+        assert result.steps() == case["steps"]
+    if case.get("multiset") is not None:
+        assert sorted(map(repr, result.steps())) == sorted(map(repr, case["multiset"]))
+    if case["makespan"] is not None:
+        assert result.makespan == case["makespan"]
+    assert [p.step for p in result.primitives] == list(range(1, len(result.primitives) + 1))
+    assert_valid(domain, result)
+
+
+# ------------------------------------------------------------------ scenario-specific details
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_second_decomposition_uses_alternative_1(planner_name):
+    domain, result = run("second_decomposition.hatp", planner_name)
+    [open_door] = [c for c in result.compounds if c.name == "OpenDoor"]
+    assert open_door.method == 1
+    assert open_door.parameters == (J, "DOOR1")
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_select_later_candidate_is_not_the_first_nor_the_filtered_one(planner_name):
+    domain, result = run("select_later_candidate.hatp", planner_name)
+    cups = {p.parameters[1] for p in result.primitives}
+    assert cups == {"CUP_B"}
+    assert [p.cost for p in result.primitives] == [2, 1]
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_recursion_tree(planner_name):
+    domain, result = run("recursion.hatp", planner_name)
+    moves = sorted((c for c in result.compounds if c.name == "MoveAll"), key=lambda c: c.id)
+    # pre-order: the root, then each recursive call; the last one's goal holds
+    assert [c.method for c in moves] == [0, 0, 0, None]
+    assert moves[-1].children == []
+    assert result.root == [moves[0].id]
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_recursion_beyond_the_step_bound_has_no_plan(planner_name):
+    # 3 Carry steps are needed; with max_steps = 2 no plan exists (S17). The depth bound is
+    # set apart (it defaults to max_steps, and the recursion reaches depth 4).
+    domain, result = run("recursion.hatp", planner_name, PlanOptions(max_steps=2, max_depth=10))
+    assert result.report == "NO_PLAN"
+    assert result.primitives == []
+    # and the bound 3 is enough
+    domain, result = run("recursion.hatp", planner_name, PlanOptions(max_steps=3, max_depth=10))
+    assert result.report == "OK" and result.cost == 6
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_fetch_deliver_costs_and_durations_come_from_the_module(planner_name):
+    domain, result = run("fetch_deliver.hatp", planner_name, costs="fetch_deliver_costs.py")
+    by_name = {}
+    for p in result.primitives:
+        by_name.setdefault(p.name, []).append(p)
+    assert [p.cost for p in by_name["Travelto"]] == [6, 6]          # costFn(3) = 6
+    assert [tuple(p.duration) for p in by_name["Travelto"]] == [(2, 4), (2, 4)]
+    assert [p.cost for p in by_name["SayGoingOut"]] == [pytest.approx(0.5)] * 2
+    assert by_name["Handover"][0].cost == 3                          # costFn(1) + 1
+    assert tuple(by_name["Handover"][0].duration) == (1, 3)
+    # SELECTONCE takes JIDO, the first robot, not the closer PR2
+    assert all("PR2" not in p.agents for p in result.primitives)
+    # the schedule is a chain on the hi durations
+    assert [(p.begin, p.end) for p in result.primitives] == [
+        (0, 1), (1, 5), (5, 6), (6, 8), (8, 9), (9, 13), (13, 16)]
+    assert result.streams["JIDO"] == [1, 2, 3, 4, 5, 6, 7]
+    assert result.streams["HERAKLES"] == [7]
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_figure3_plans_without_belief_management(planner_name):
+    domain, result = run("figure3.hatp", planner_name)
+    assert domain.myself is None
+    assert all(p.communication is None for p in result.primitives)
+    assert result.streams == {"JIDO": [1]}
