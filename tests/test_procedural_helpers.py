@@ -138,7 +138,8 @@ def domain(*, types=(), attributes=(), objects=(), myself=None, initial=(), meth
     return Domain(types=tuple(EntityType(t) for t in types), attributes=tuple(attributes),
                   objects=tuple(objs), myself=myself, initial=tuple(initial),
                   methods=tuple(methods), actions=tuple(actions), belief_management=tuple(bm),
-                  social_rules=tuple(rules), problem=Problem(tuple(tasks), (), goal),
+                  social_rules=tuple(rules),
+                  problem=Problem(tuple(tasks), (), None if goal is None else And(tuple(goal))),
                   costs_module=costs_module)
 
 
