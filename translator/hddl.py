@@ -241,6 +241,8 @@ class HddlReader:
         self.fresh_counter = 0
         self.domain_name: Optional[str] = None
         self.domain_file = "<domain>"
+        self.lift = True
+        self.compiled_actions: dict[str, Action] = {}
 
     # ------------------------------------------------------------------ helpers
 
@@ -973,6 +975,10 @@ class HddlReader:
                     impossible = True
         if impossible:
             pre_items.append(Or(()))
+        if self.lift and not impossible:
+            for c in self.lifted(subtasks):
+                if all(c != x for x, _ in conj):
+                    conj.append((c, _cond_vars(c) & free_names))
         order = _binding_order([n for n, _, _ in free], conj)
         filters: dict[str, list[Cond]] = {n: [] for n in order}
         for c, fv in conj:
@@ -1002,6 +1008,58 @@ class HddlReader:
             add(t)
         return out
 
+    def lifted(self, subtasks: list[Subtask]) -> list[Cond]:
+        """Preconditions of the method's actions that can be checked when the method is chosen
+        (a pure pruning: no plan is lost, docs/hddl.md): the static parts of every primitive
+        subtask's preconditions, and all of the first subtask's if it is primitive and comes
+        first in every linearization (decomposition is contiguous, S14, and nothing runs between
+        choosing a method and its first action without belief management, S3)."""
+        minimal = [s.id for s in subtasks if not s.after]
+        first = minimal[0] if len(minimal) == 1 else None
+        static = self.static_names()
+        out: list[Cond] = []
+        for s in subtasks:
+            a = self.compiled_actions.get(s.task)
+            if a is None:
+                continue
+            mapping = {p.name: arg for p, arg in zip(a.params, s.args)}
+            for c in a.preconditions.items:
+                if s.id == first or _attrs_read(c) <= static:
+                    out.append(self.subst(c, mapping))
+        return out
+
+    def static_names(self) -> set[str]:
+        names = {p.name for p in self.preds.values() if p.static}
+        names |= {f.name for f in self.funcs.values()}
+        k = max((p.arity for p in self.preds.values()), default=0)
+        names |= {tuple_attr(i + 1) for i in range(k)}
+        return names
+
+    def subst(self, x, mapping: dict):
+        """A copy of a condition or term with variables replaced (bound variables renamed)."""
+        if isinstance(x, Var):
+            return mapping.get(x.name, x)
+        if isinstance(x, (Lit, ObjRef)):
+            return x
+        if isinstance(x, AttrRef):
+            return AttrRef(self.subst(x.base, mapping), x.attr, None, x.pos)
+        if isinstance(x, Compare):
+            return Compare(x.op, self.subst(x.left, mapping), self.subst(x.right, mapping), x.pos)
+        if isinstance(x, Member):
+            return Member(self.subst(x.elem, mapping), self.subst(x.set_ref, mapping), x.negated, x.pos)
+        if isinstance(x, And):
+            return And(tuple(self.subst(c, mapping) for c in x.items), x.pos)
+        if isinstance(x, Or):
+            return Or(tuple(self.subst(c, mapping) for c in x.items), x.pos)
+        if isinstance(x, Not):
+            return Not(self.subst(x.item, mapping), x.pos)
+        if isinstance(x, Quant):
+            v = self.fresh(x.var.lstrip("?_").rstrip("0123456789") or "v")
+            inner = dict(mapping)
+            inner[x.var] = Var(v)
+            return Quant(x.kind, x.type, v, self.subst(x.filter, inner), self.subst(x.body, inner), x.pos)
+        raise TypeError(f"cannot substitute in {x!r}")  # pragma: no cover
+
     def object(self, name: str) -> Optional[Obj]:
         return self.objects.get(name.lower())
 
@@ -1016,6 +1074,7 @@ class HddlReader:
 
     def build(self, problem: dict[str, SExp], problem_file: str) -> Domain:
         actions = [self.action(sec) for sec in self._actions_raw]
+        self.compiled_actions = {a.name: a for a in actions}
         alts: dict[str, list[Decomposition]] = {}
         for sec in self._methods_raw:
             tname, dec = self.method(sec)
@@ -1228,6 +1287,63 @@ def _mentions(f: SExp, scope: _Scope) -> set[str]:
     return out
 
 
+def _attrs_read(x) -> set[str]:
+    """The attribute names a condition (or term) reads."""
+    out: set[str] = set()
+
+    def walk(y) -> None:
+        if isinstance(y, AttrRef):
+            if isinstance(y.attr, str):
+                out.add(y.attr)
+            walk(y.base)
+        elif isinstance(y, Compare):
+            walk(y.left)
+            walk(y.right)
+        elif isinstance(y, Member):
+            walk(y.elem)
+            walk(y.set_ref)
+        elif isinstance(y, (And, Or)):
+            for c in y.items:
+                walk(c)
+        elif isinstance(y, Not):
+            walk(y.item)
+        elif isinstance(y, Quant):
+            walk(y.filter)
+            walk(y.body)
+
+    walk(x)
+    return out
+
+
+def _cond_vars(x) -> set[str]:
+    """The free variable names of a condition (or term)."""
+    out: set[str] = set()
+
+    def walk(y, bound: frozenset) -> None:
+        if isinstance(y, Var):
+            if y.name not in bound:
+                out.add(y.name)
+        elif isinstance(y, AttrRef):
+            walk(y.base, bound)
+        elif isinstance(y, Compare):
+            walk(y.left, bound)
+            walk(y.right, bound)
+        elif isinstance(y, Member):
+            walk(y.elem, bound)
+            walk(y.set_ref, bound)
+        elif isinstance(y, (And, Or)):
+            for c in y.items:
+                walk(c, bound)
+        elif isinstance(y, Not):
+            walk(y.item, bound)
+        elif isinstance(y, Quant):
+            walk(y.filter, bound | {y.var})
+            walk(y.body, bound | {y.var})
+
+    walk(x, frozenset())
+    return out
+
+
 def _name_taken(name: str, scope: _Scope) -> bool:
     return any(v[0] == name for v in scope.vars.values())
 
@@ -1273,9 +1389,13 @@ def _check_acyclic(afters: list[list[int]], node) -> None:
 # --------------------------------------------------------------------------- entry point
 
 def parse_hddl(domain_text: str, domain_file: str, problem_text: Optional[str],
-               problem_file: Optional[str]) -> Domain:
-    """An HDDL domain and problem as one model Domain (Domain.problem from the problem file)."""
+               problem_file: Optional[str], *, lift: bool = True) -> Domain:
+    """An HDDL domain and problem as one model Domain (Domain.problem from the problem file).
+
+    lift: copy the checkable preconditions of a method's actions into the method's
+    preconditions and binding filters (HddlReader.lifted; prunes, loses no plan)."""
     r = HddlReader()
+    r.lift = lift
     r.read_domain(read_sexps(domain_text, domain_file), domain_file)
     r.uses_cost = TOTAL_COST in r.funcs
     problem: dict[str, SExp] = {}
