@@ -144,7 +144,10 @@ class _Checker:
                                   f"with 'define entityType {name};'")
 
     def check_tasks_declared(self) -> None:
-        for task in list(self.d.methods) + list(self.d.actions):
+        tasks = sorted(list(self.d.methods) + list(self.d.actions),
+                       key=lambda t: (_pos(t, self.d.pos).file, _pos(t, self.d.pos).line,
+                                      _pos(t, self.d.pos).col))
+        for task in tasks:
             if task.name in self.tasks:
                 first = self.tasks[task.name]
                 kind = "method" if isinstance(task, Method) else "action"
@@ -573,7 +576,8 @@ class _Checker:
             return
         for kind, node, message in _needed_communications(self.d):
             if self.d.comm_action(kind) is None:
-                raise self.fail(node, f"{message}: a '{kind}' communication action is needed; "
+                article = "an" if kind[0] in "aeiou" else "a"
+                raise self.fail(node, f"{message}: {article} '{kind}' communication action is needed; "
                                       f"expected '{kind} {{ Name; }}' in beliefManagement")
 
     # ------------------------------------------------------------------ warnings

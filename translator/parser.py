@@ -94,6 +94,9 @@ def _syntax_error(err: UnexpectedInput, text: str, filename: str) -> HatpError:
     tail = f", expected {expected}" if expected else ""
     if isinstance(err, UnexpectedToken) and err.token.type != "$END":
         pos = Pos(filename, err.token.line or 1, err.token.column or 1)
+        start = getattr(err.token, "start_pos", None)
+        if start is not None and text.startswith("/*", start):
+            return HatpError(pos, "unterminated comment: expected '*/'")
         return HatpError(pos, f"unexpected {_describe_token(err.token)}{tail}")
     if isinstance(err, UnexpectedCharacters):
         pos = Pos(filename, err.line, err.column)
@@ -225,8 +228,7 @@ class _Builder:
             blocks[block.data] = block
         for required in ("factdatabase", "htn"):
             if required not in blocks:
-                raise HatpError(_end_pos(self.text, self.file) if tree.children else Pos(self.file, 1, 1),
-                                f"expected a {_BLOCK_NAMES[required]} block")
+                raise HatpError(Pos(self.file, 1, 1), f"expected a {_BLOCK_NAMES[required]} block")
         htn = blocks["htn"]
         bm_trees += [c for c in htn.children if isinstance(c, Tree) and c.data == "belief_mgmt"]
         types, attributes, objects, initial = self.factdatabase(blocks["factdatabase"])
