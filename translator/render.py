@@ -1,0 +1,277 @@
+"""The streams picture (the paper's Figures 1, 2, 6, 10): one lane per agent on a time axis.
+
+`render_file(domain, result, path)`: `.svg` writes a standalone SVG; `.html` writes a page with
+the same SVG inline, the decomposition tree (foldable with <details>, no JavaScript needed) and
+the objective.
+
+In the SVG every primitive action is one box (`<g class="action" data-id=...>`) in its actor's
+lane, as long as its scheduled duration (begin to end on the time axis); a joint action also
+shows a dashed outline (`class="joint"`) in the other participants' lanes. Communication actions
+are coloured by type (information, contradiction, question, see the legend). Every causal link
+whose source and target actors differ is an arrow between lanes (`<path class="link"
+data-from=... data-to=...>`). Hovering a box (its <title>) shows the parameters with their
+names, cost, duration and times, and for a communication action why it was inserted (from the
+beliefs replayed by translator.validate, e.g. "HERAKLES does not know BLACK_TAPE.isIn").
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any, Optional
+from xml.sax.saxutils import escape, quoteattr
+
+from .model import Domain
+from .output import action_label, call, lane_agents, num, objective_lines, param, report_line
+from .plan import PlanResult, Primitive
+
+COMM_COLOURS = {"information": "#2ca02c", "contradiction": "#d62728", "question": "#9467bd"}
+AGENT_COLOURS = ["#f2c14e", "#5b9bd5", "#ed7d31", "#70ad47", "#a5a5a5", "#4bacc6", "#c55a9e"]
+
+LEFT = 170          # lane labels
+TOP = 78            # title and legend
+LANE_H = 64
+BOX_H = 34
+AXIS_H = 34
+RIGHT = 30
+
+
+def _f(x: Any) -> float:
+    return float(Fraction(x)) if not isinstance(x, float) else x
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.1f}".rstrip("0").rstrip(".")
+
+
+def _attrs(**kw) -> str:
+    return "".join(f" {k.rstrip('_').replace('_', '-')}={quoteattr(str(v))}" for k, v in kw.items()
+                   if v is not None)
+
+
+def agent_colours(domain: Domain, agents: list[str]) -> dict[str, str]:
+    """myself in the paper's yellow, the others blue, then the rest of the palette."""
+    out = {}
+    rest = iter(AGENT_COLOURS[1:] + AGENT_COLOURS)
+    for a in agents:
+        out[a] = AGENT_COLOURS[0] if a == domain.myself else next(rest)
+    if domain.myself is None and agents:
+        out[agents[0]] = AGENT_COLOURS[0]
+    return out
+
+
+def tooltip(domain: Domain, result: PlanResult, p: Primitive, reasons: dict) -> str:
+    """What hovering an action shows."""
+    lines = [f"step {p.step}: {action_label(p)}"]
+    act = domain.action(p.name)
+    if act is not None and len(act.params) == len(p.parameters):
+        lines.append("parameters: " + ", ".join(f"{q.name} = {param(v)}" for q, v in zip(act.params, p.parameters)))
+    lines.append(f"agents: {', '.join(p.agents)}")
+    dur = num(p.duration[0]) if p.duration[0] == p.duration[1] else f"[{num(p.duration[0])}, {num(p.duration[1])}]"
+    lines.append(f"cost {num(p.cost)}, duration {dur}, time {num(p.begin)}-{num(p.end)}")
+    if p.communication:
+        why = reasons.get(p.id)
+        if why:
+            lines.append(f"why ({p.communication}): {why}")
+        after = [q for q in result.primitives if q.step > p.step and not q.communication]
+        if after and p.communication != "question":
+            lines.append(f"inserted before step {after[0].step} {call(after[0].name, after[0].parameters)}")
+    ins = [l for l in result.links if l.target == p.id]
+    for l in ins:
+        lines.append(f"after {l.source} (causal: {', '.join(l.variables)})")
+    return "\n".join(lines)
+
+
+def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
+    from .validate import communication_reasons
+    reasons = communication_reasons(domain, result)
+    agents = lane_agents(domain, result)
+    colours = agent_colours(domain, agents)
+    lane_of = {a: i for i, a in enumerate(agents)}
+    span = max([_f(result.makespan)] + [_f(p.end) for p in result.primitives] + [1.0])
+    scale = max(24.0, min(110.0, 900.0 / span))
+    width = LEFT + span * scale + RIGHT
+    height = TOP + LANE_H * max(len(agents), 1) + AXIS_H + 10
+
+    def x_of(t: Any) -> float:
+        return LEFT + _f(t) * scale
+
+    def lane_y(a: Optional[str]) -> float:
+        return TOP + LANE_H * lane_of.get(a, 0)
+
+    out: list[str] = []
+    ns = ' xmlns="http://www.w3.org/2000/svg"'
+    out.append(f'<svg{ns}{_attrs(width=_fmt(width), height=_fmt(height), viewBox=f"0 0 {_fmt(width)} {_fmt(height)}", class_="streams", font_family="sans-serif", font_size="11")}>')
+    out.append('<defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="7" '
+               'markerHeight="7" orient="auto-start-reverse"><path d="M 0 0 L 10 5 L 0 10 z" fill="#333"/></marker></defs>')
+    out.append('<style>.action:hover rect{stroke:#000;stroke-width:2.5} .link{fill:none;stroke:#333;'
+               'stroke-width:1.4;marker-end:url(#arrow)} .link:hover{stroke:#c00;stroke-width:2.5}</style>')
+    title = f"{domain.source}: {result.report}"
+    if result.report != "NO_PLAN":
+        title += f", {len(result.primitives)} actions, makespan {num(result.makespan)}, objective " + \
+            "[" + ", ".join(f"[{p}, {num(v)}]" for p, v in result.objective) + "]"
+    out.append(f'<text x="10" y="20" font-size="14" font-weight="bold" class="title">{escape(title)}</text>')
+    # legend
+    out.append('<g class="legend">')
+    lx = 10
+    items = [(k, c, "comm") for k, c in COMM_COLOURS.items()] + [(a, colours[a], "agent") for a in agents]
+    for label, colour, kind in items:
+        lx = round(lx)
+        shape = (f'<rect x="{lx}" y="34" width="16" height="12" rx="6" fill="{colour}"/>' if kind == "comm"
+                 else f'<rect x="{lx}" y="34" width="16" height="12" fill="{colour}" stroke="#555"/>')
+        out.append(f'<g class="legend-item"{_attrs(data_kind=kind, data_label=label)}>{shape}'
+                   f'<text x="{lx + 20}" y="44">{escape(label)}</text></g>')
+        lx += 36 + 7.2 * len(label)
+    out.append(f'<g class="legend-item" data-kind="link"><path d="M {lx} 40 L {lx + 26} 40" class="link-sample" '
+               f'stroke="#333" stroke-width="1.4" marker-end="url(#arrow)"/><text x="{lx + 32}" y="44">'
+               'causal link between agents</text></g>')
+    out.append('</g>')
+    # lanes
+    for a in agents:
+        y = lane_y(a)
+        out.append(f'<g class="lane"{_attrs(data_agent=a)}>'
+                   f'<rect x="0" y="{_fmt(y)}" width="{_fmt(width)}" height="{LANE_H}" '
+                   f'fill="{"#f7f7f7" if lane_of[a] % 2 == 0 else "#ffffff"}" stroke="#ddd"/>'
+                   f'<text x="10" y="{_fmt(y + LANE_H / 2 + 4)}" font-size="12" font-weight="bold">'
+                   f'{escape(a)}{" (myself)" if a == domain.myself else ""}</text></g>')
+    # time axis
+    axis_y = TOP + LANE_H * max(len(agents), 1)
+    step = next(s for s in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 10 ** 9) if span / s <= 20)
+    out.append(f'<g class="axis"><line x1="{LEFT}" y1="{_fmt(axis_y)}" x2="{_fmt(x_of(span))}" '
+               f'y2="{_fmt(axis_y)}" stroke="#333"/>')
+    t = 0.0
+    while t <= span + 1e-9:
+        x = x_of(t)
+        out.append(f'<line x1="{_fmt(x)}" y1="{TOP}" x2="{_fmt(x)}" y2="{_fmt(axis_y + 5)}" stroke="#ccc" '
+                   f'stroke-dasharray="2,3"/><text x="{_fmt(x)}" y="{_fmt(axis_y + 18)}" '
+                   f'text-anchor="middle">{_fmt(t)}</text>')
+        t += step
+    out.append(f'<text x="{_fmt(x_of(span))}" y="{_fmt(axis_y + 31)}" text-anchor="end" fill="#555">time</text></g>')
+    if result.report == "NO_PLAN":
+        out.append(f'<text x="{LEFT + 10}" y="{TOP + 24}" font-size="14" fill="#a00">no plan within the bounds</text>')
+    # actions
+    pos: dict[int, tuple[float, float, float]] = {}     # id -> (x0, x1, lane centre y)
+    for p in result.primitives:
+        actor = p.agents[0] if p.agents else None
+        x0, x1 = x_of(p.begin), x_of(p.end)
+        w = max(x1 - x0, 6.0)
+        y = lane_y(actor) + (LANE_H - BOX_H) / 2
+        pos[p.id] = (x0, x0 + w, y + BOX_H / 2)
+        fill = COMM_COLOURS.get(p.communication or "", colours.get(actor, "#ccc"))
+        rx = 12 if p.communication else 3
+        tip = tooltip(domain, result, p, reasons)
+        label = p.name if not p.communication else f"{p.name}"
+        max_chars = int((w - 6) / 6.2)
+        if len(label) > max_chars:
+            label = label[:max(max_chars - 1, 0)] + "…" if max_chars > 1 else ""
+        sub = ",".join(param(v) for v in p.parameters)
+        if len(sub) > max_chars:
+            sub = sub[:max(max_chars - 1, 0)] + "…" if max_chars > 1 else ""
+        txt_colour = "#fff" if p.communication else "#000"
+        out.append(f'<g class="action"{_attrs(data_id=p.id, data_step=p.step, data_agent=actor, data_name=p.name, data_begin=num(p.begin), data_end=num(p.end), data_communication=p.communication)}>'
+                   f'<title>{escape(tip)}</title>'
+                   f'<rect x="{_fmt(x0)}" y="{_fmt(y)}" width="{_fmt(w)}" height="{BOX_H}" rx="{rx}" '
+                   f'fill="{fill}" stroke="#333"/>'
+                   f'<text x="{_fmt(x0 + 3)}" y="{_fmt(y + 14)}" fill="{txt_colour}">{escape(label)}</text>'
+                   f'<text x="{_fmt(x0 + 3)}" y="{_fmt(y + 27)}" font-size="9" fill="{txt_colour}">{escape(sub)}</text>'
+                   '</g>')
+        for other in p.agents[1:]:
+            if other == actor or other not in lane_of:
+                continue
+            oy = lane_y(other) + (LANE_H - BOX_H) / 2
+            out.append(f'<g class="joint"{_attrs(data_of=p.id, data_agent=other)}><title>{escape(tip)}</title>'
+                       f'<line x1="{_fmt(x0 + w / 2)}" y1="{_fmt(min(y, oy) + BOX_H)}" x2="{_fmt(x0 + w / 2)}" '
+                       f'y2="{_fmt(max(y, oy))}" stroke="{fill}" stroke-width="2" stroke-dasharray="3,2"/>'
+                       f'<rect x="{_fmt(x0)}" y="{_fmt(oy)}" width="{_fmt(w)}" height="{BOX_H}" rx="{rx}" '
+                       f'fill="{fill}" fill-opacity="0.25" stroke="{fill}" stroke-dasharray="4,2"/></g>')
+    # causal links between agents
+    actor_of = {p.id: (p.agents[0] if p.agents else None) for p in result.primitives}
+    for l in result.links:
+        if actor_of.get(l.source) == actor_of.get(l.target) or l.source not in pos or l.target not in pos:
+            continue
+        sx, _, sy = pos[l.source][1], None, pos[l.source][2]
+        tx, ty = pos[l.target][0], pos[l.target][2]
+        dy = BOX_H / 2 if ty > sy else -BOX_H / 2
+        sy2, ty2 = sy + dy * 0.6, ty - dy
+        mid = (sx + tx) / 2
+        d = f"M {_fmt(sx - 3)} {_fmt(sy2)} C {_fmt(mid + 20)} {_fmt(sy2)}, {_fmt(mid - 20)} {_fmt(ty2)}, {_fmt(tx + 4)} {_fmt(ty2)}"
+        out.append(f'<path class="link"{_attrs(data_from=l.source, data_to=l.target, d=d)}>'
+                   f'<title>{escape(f"causal link {l.source} -> {l.target}: " + ", ".join(l.variables))}</title></path>')
+    out.append("</svg>")
+    body = "\n".join(out)
+    if standalone:
+        return '<?xml version="1.0" encoding="UTF-8"?>\n' + body + "\n"
+    return body
+
+
+def tree_html(domain: Domain, result: PlanResult) -> str:
+    """The decomposition tree as nested <details> (open), primitives as leaves."""
+    from .validate import communication_reasons
+    reasons = communication_reasons(domain, result)
+    prims = {p.id: p for p in result.primitives}
+    comps = {c.id: c for c in result.compounds}
+
+    def node(i: int, depth: int) -> str:
+        if i in prims:
+            p = prims[i]
+            cls = "prim comm-" + p.communication if p.communication else "prim"
+            return (f'<li class="{cls}" title={quoteattr(tooltip(domain, result, p, reasons))}>'
+                    f'<span class="step">{p.step}</span> {escape(action_label(p))} '
+                    f'<span class="time">[{num(p.begin)}-{num(p.end)}]</span></li>')
+        if i not in comps:
+            return f"<li>? {i}</li>"
+        c = comps[i]
+        if c.method is None:
+            how = "goal already holds: nothing to do"
+        else:
+            how = c.method_name or f"alternative {c.method}"
+        kids = "".join(node(k, depth + 1) for k in c.children)
+        return (f'<li class="compound"><details open><summary>{escape(call(c.name, c.parameters))} '
+                f'<span class="method">— {escape(how)}</span></summary><ul>{kids}</ul></details></li>')
+
+    return '<ul class="tree">' + "".join(node(r, 1) for r in result.root) + "</ul>"
+
+
+CSS = """
+body { font-family: sans-serif; margin: 18px; color: #222; }
+h1 { font-size: 18px; } h2 { font-size: 15px; margin-top: 22px; }
+.tree, .tree ul { list-style: none; padding-left: 18px; }
+.tree li { margin: 2px 0; }
+.tree summary { cursor: pointer; font-weight: bold; }
+.tree .method { font-weight: normal; color: #666; }
+.tree .prim:hover { background: #ffd; }
+.tree .step { display: inline-block; min-width: 20px; color: #888; }
+.tree .time { color: #888; }
+.comm-information { color: #2ca02c; } .comm-contradiction { color: #d62728; } .comm-question { color: #9467bd; }
+pre { background: #f6f6f6; padding: 8px; }
+"""
+
+
+def html(domain: Domain, result: PlanResult) -> str:
+    parts = ['<!DOCTYPE html>', '<html lang="en"><head><meta charset="utf-8"/>',
+             f'<title>{escape(domain.source)}: plan</title><style>{CSS}</style></head><body>',
+             f'<h1>{escape(domain.source)}</h1>',
+             f'<p class="report">{escape(report_line(result))}</p>',
+             '<h2>Streams</h2>', '<div class="streams">', svg(domain, result, standalone=False), '</div>',
+             '<p class="hint">Hover an action for its parameters and, for a communication action, why it '
+             'was inserted.</p>']
+    if result.root:
+        parts += ['<h2>Decomposition tree</h2>', tree_html(domain, result)]
+    if result.report != "NO_PLAN":
+        parts += ['<h2>Objective</h2>', f'<pre class="objective">{escape(chr(10).join(objective_lines(domain, result)))}</pre>']
+    parts.append('</body></html>')
+    return "\n".join(parts) + "\n"
+
+
+def render_file(domain: Domain, result: PlanResult, path: str) -> None:
+    """Write `path`: .svg a standalone SVG, .html a page with the SVG and the tree."""
+    lower = path.lower()
+    if lower.endswith(".svg"):
+        content = svg(domain, result)
+    elif lower.endswith(".html") or lower.endswith(".htm"):
+        content = html(domain, result)
+    else:
+        from .errors import HatpError
+        from .model import Pos
+        raise HatpError(Pos(path, 1, 1), "the output must end with .svg or .html")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(content)
