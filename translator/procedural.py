@@ -487,7 +487,7 @@ class Executor:
                 holds = sub.cond(eff.cond, env)
                 ev.reads |= sub.reads
                 ev.belief_reads |= sub.belief_reads
-                if asking:
+                if asking and active:       # an IF of a branch not taken is not asked about
                     q = question_for(self.w, ev.state, sub.reads, participants)
                     if q is not None:
                         return q
@@ -531,7 +531,9 @@ class Executor:
             out.append(_Write(agent, base, attr, op, value))
 
     def apply(self, state: State, out: list[_Write], participants) -> tuple[State, set[Var3]]:
-        """Apply the writes in the order written (S16)."""
+        """Apply the writes in the order written (S16), each on the value left by the writes
+        before it: `<<=` / `=>>` add to / remove from the current set (myself's current set
+        for a plain target, so that a FORALL of additions accumulates)."""
         w = self.w
         wr = StateWriter(state)
         writes: set[Var3] = set()
