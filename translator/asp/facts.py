@@ -1,0 +1,787 @@
+"""The domain reified as clingo facts (potassco style), and the tables to read a model back.
+
+Python does only what grounding needs and nothing that plans: it enumerates the ground tasks
+reachable from the problem's tasks (every binding candidate of the right type, every argument
+tuple that a subtask can receive), expands FORALL / EXIST over the objects (declaration order),
+substitutes parameters, computes costs and durations (S24: functions of the arguments only,
+translator/costs.py) and SELECTORDERED orders, and hash-conses every condition and term node so
+that equal ground sub-conditions are evaluated once per tick. Which alternative, which candidate,
+which linearization, which communication, which question, and every state and belief, are
+decided by the encodings (encodings/*.lp).
+
+Every user name is a clingo string ("JIDO"); values: "E" entity, s("text") string, num(N)
+number scaled by the number scale NS (S23), true/false, null (NULL), unknown, known,
+attr("a") an attribute name. A state variable is var("E","a").
+
+Fact vocabulary (see encodings/*.lp for the rules that read them):
+  myself(M). bm.                       myself's name; belief management on (S3)
+  agent(A,I).                          agents in declaration order
+  hasattr(E,A,atom|set). varord(V,O).  state variables and their canonical order (S9)
+  init(Ag,V,X). initm(Ag,V,X).         initial value / set member per agent (S2)
+  answerable(V). ansval(V,X).          variables myself does not know initially, candidate answers
+  task(G). prim(G). comp(G).           ground tasks; G = t("Name",args...)
+  goal(G,R).                           method goal (condition root R)
+  alt(G,P,I,R).                        alternative I of G: partial decomposition P, preconditions R
+  bsel(P,Q,R). bonce(P,Q,Rank,R).      SELECT / SELECTONCE-SELECTORDERED candidate Q of P, filter R
+  full(P,D). dl(D,L). dlsub(L,I,G). dllen(L,M).   a decomposition, its linearizations
+  rootl(L,I,G). rootlen(L,M).          linearizations of the problem's tasks (S13)
+  pre(G,R). participant(G,P,I). actor(G,P). cost(G,C). comm(G,Type).
+  commact(Type,P,E,T,G).               communication action G of Type to P about E.T (T null: all)
+  qact(Q,V,G).                         the question action asking Q about V
+  eff(G,I,Op,TB,TAg,A,VN). eguard(G,I,R,pos|neg).   leaf effects in written order, their guards
+  tconst(N,X). tattr(N,B,A). tbel(N,B,AgN,A). tsize(N,S).  terms
+  ccmp(N,Op,L,R). cmem(N,X,S,pos|neg). cand(N). cor(N). cnot(N,C). cimp(N,F,B). edge(N,C).
+  pgoal(R).                            the problem goal
+  ustate(Name,R,Pen,Pri). useq(Name,Pri). effort(Name,A,B,W,Pri). ...   social rules
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from fractions import Fraction
+from math import lcm
+from typing import Any, Optional
+
+from ..costs import CostEvaluator
+from ..errors import HatpError
+from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, Binding, Call,
+                     Compare, Domain, EffortBalancing, ForallEff, IfEff, IntricateLinks, Lit,
+                     Member, Myself, Not, ObjRef, Or, Quant, SetAdd, SetRemove, Assign, Size,
+                     StrVal, Subtask, UndesirableSequence, UndesirableState, Var, WastedTime,
+                     NOPOS)
+from ..options import PlanOptions
+
+NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
+MAX_LINEARIZATIONS = 5040
+
+
+def q(s: str) -> str:
+    """A clingo string literal."""
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def decimals(x) -> int:
+    x = Fraction(x)
+    d = 0
+    while (x * 10 ** d).denominator != 1 and d < 6:
+        d += 1
+    return d
+
+
+@dataclass
+class GroundTask:
+    name: str
+    args: tuple
+    sym: str
+    primitive: bool
+    comm: Optional[str] = None        # communication type of a commAction mapped in beliefManagement
+
+
+@dataclass
+class Facts:
+    text: str
+    ns: int                            # number scale of values (S23)
+    unit: int                          # objective unit: weights are value * unit
+    unit_cost: int                     # scale of costs
+    unit_time: int                     # scale of durations
+    horizon: int                       # ticks
+    tasks: dict[str, GroundTask] = field(default_factory=dict)      # sym -> task
+    dls: dict[int, tuple[int, int, tuple[str, ...]]] = field(default_factory=dict)  # L -> (alt, D, children syms)
+    dec_task: dict[int, str] = field(default_factory=dict)
+    roots: dict[int, tuple[str, ...]] = field(default_factory=dict)
+    costs: dict[str, Any] = field(default_factory=dict)
+    durations: dict[str, tuple] = field(default_factory=dict)
+    answerable: dict[tuple[str, str], str] = field(default_factory=dict)   # (E,a) -> var symbol
+    ansvals: dict[tuple[str, str], dict[str, Any]] = field(default_factory=dict)  # (E,a) -> {value sym: value}
+    myself: str = NOMYSELF
+    rules: list = field(default_factory=list)      # social rules kept (not disabled)
+
+
+class Reifier:
+    def __init__(self, domain: Domain, options: PlanOptions):
+        self.d = domain
+        self.o = options
+        self.ev = CostEvaluator(domain)
+        self.me = domain.myself or NOMYSELF
+        self.bm = domain.myself is not None
+        self.out: list[str] = []
+        self.nodes: dict[Any, int] = {}
+        self.next_id = 1
+        self.ns = self._number_scale()
+        self.set_attrs = {a.name for a in domain.attributes if a.is_set}
+        self.obj_index = {o.name: i for i, o in enumerate(domain.objects)}
+        self.tasks: dict[str, GroundTask] = {}
+        self.pending: list[str] = []
+        self.partial_id = 0
+        self.dl_id = 0
+        self.dls = {}
+        self.dec_task = {}
+        self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
+        self.prim_comm_bound: dict[str, int] = {}
+
+    # ------------------------------------------------------------------ values
+    def _number_scale(self) -> int:
+        d = 0
+        def visit(v):
+            nonlocal d
+            if isinstance(v, Fraction) and not isinstance(v, bool):
+                d = max(d, decimals(v))
+        for iv in self.d.initial:
+            if isinstance(iv.value, frozenset):
+                for x in iv.value:
+                    visit(x)
+            else:
+                visit(iv.value)
+        def walk(x):
+            if isinstance(x, Lit):
+                visit(x.value)
+            elif isinstance(x, tuple):
+                for y in x:
+                    walk(y)
+            elif hasattr(x, "__dataclass_fields__"):
+                for f in x.__dataclass_fields__:
+                    walk(getattr(x, f))
+        walk(self.d.methods)
+        walk(tuple(a.preconditions for a in self.d.actions))
+        walk(tuple(a.effects for a in self.d.actions))
+        walk(self.d.social_rules)
+        return 10 ** d
+
+    def val(self, v) -> str:
+        if v is None:
+            return "null"
+        if v is UNKNOWN:
+            return "unknown"
+        if v is KNOWN:
+            return "known"
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, (int, Fraction)):
+            n = Fraction(v) * self.ns
+            if n.denominator != 1:
+                raise HatpError(NOPOS, f"number {v} has more decimals than the domain allows")
+            return f"num({int(n)})"
+        if isinstance(v, StrVal):
+            return f"s({q(v.text)})"
+        if isinstance(v, AttrName):
+            return f"attr({q(v.name)})"
+        if isinstance(v, str):
+            return q(v)
+        raise HatpError(NOPOS, f"value {v!r} cannot be used here")
+
+    def var(self, e: str, a: str) -> str:
+        return f"var({q(e)},{q(a)})"
+
+    def emit(self, s: str) -> None:
+        self.out.append(s)
+
+    # ------------------------------------------------------------------ nodes (hash-consed)
+    def node(self, key, facts) -> int:
+        n = self.nodes.get(key)
+        if n is None:
+            n = self.next_id
+            self.next_id += 1
+            self.nodes[key] = n
+            for f in facts(n):
+                self.emit(f)
+        return n
+
+    def const(self, v) -> int:
+        s = self.val(v)
+        return self.node(("c", s), lambda n: [f"tconst({n},{s})."])
+
+    def term(self, t, env) -> int:
+        if isinstance(t, Lit):
+            return self.const(t.value)
+        if isinstance(t, BeliefLit):
+            return self.const(t.value)
+        if isinstance(t, ObjRef):
+            return self.const(t.name)
+        if isinstance(t, Myself):
+            return self.const(self.me)
+        if isinstance(t, Var):
+            if t.name not in env:
+                raise HatpError(t.pos, f"unbound variable {t.name}")
+            return self.const(env[t.name])
+        if isinstance(t, AttrRef):
+            b = self.term(t.base, env)
+            a = self.attr_name(t.attr, env)
+            if a is None:   # attribute variable bound to NULL in a condition: undefined
+                return self.node(("undef",), lambda n: [f"tundef({n})."])
+            if t.agent is None:
+                return self.node(("a", b, a), lambda n: [f"tattr({n},{b},{q(a)}).", f"edge({n},{b})."])
+            g = self.term(t.agent, env)
+            return self.node(("b", b, g, a), lambda n: [f"tbel({n},{b},{g},{q(a)}).", f"edge({n},{b}).",
+                                                         f"edge({n},{g})."])
+        if isinstance(t, Size):
+            s = self.term(t.ref, env)
+            return self.node(("size", s), lambda n: [f"tsize({n},{s}).", f"edge({n},{s})."])
+        raise HatpError(getattr(t, "pos", NOPOS), f"this term cannot be used in a condition: {t!r}")
+
+    def attr_name(self, a, env) -> Optional[str]:
+        if isinstance(a, str):
+            return a
+        v = env.get(a.name)
+        if isinstance(v, AttrName):
+            return v.name
+        if v is None:
+            return None
+        raise HatpError(a.pos, f"{a.name} is not an attribute")
+
+    def cond(self, c, env) -> int:
+        if isinstance(c, And):
+            kids = tuple(self.cond(x, env) for x in c.items)
+            if len(kids) == 1:
+                return kids[0]
+            return self.node(("and", kids), lambda n: [f"cand({n})."] + [f"edge({n},{k})." for k in kids])
+        if isinstance(c, Or):
+            kids = tuple(self.cond(x, env) for x in c.items)
+            return self.node(("or", kids), lambda n: [f"cor({n})."] + [f"edge({n},{k})." for k in kids])
+        if isinstance(c, Not):
+            k = self.cond(c.item, env)
+            return self.node(("not", k), lambda n: [f"cnot({n},{k}).", f"edge({n},{k})."])
+        if isinstance(c, Compare):
+            l = self.term(c.left, env)
+            r = self.term(c.right, env)
+            op = {"==": "eq", "!=": "ne", "<": "lt", "<=": "le", ">": "gt", ">=": "ge"}[c.op]
+            return self.node(("cmp", op, l, r), lambda n: [f"ccmp({n},{op},{l},{r}).", f"edge({n},{l}).",
+                                                           f"edge({n},{r})."])
+        if isinstance(c, Member):
+            x = self.term(c.elem, env)
+            s = self.term(c.set_ref, env)
+            pol = "neg" if c.negated else "pos"
+            return self.node(("mem", x, s, pol), lambda n: [f"cmem({n},{x},{s},{pol}).", f"edge({n},{x}).",
+                                                            f"edge({n},{s})."])
+        if isinstance(c, Quant):
+            parts = []
+            for o in self.d.objects_of(c.type):
+                e2 = dict(env)
+                e2[c.var] = o.name
+                f = self.cond(c.filter, e2)
+                b = self.cond(c.body, e2)
+                if c.kind == "forall":
+                    parts.append(self.node(("imp", f, b), lambda n, f=f, b=b: [f"cimp({n},{f},{b}).",
+                                                                              f"edge({n},{f}).", f"edge({n},{b})."]))
+                else:
+                    parts.append(self.node(("and", (f, b)), lambda n, f=f, b=b: [f"cand({n}).", f"edge({n},{f}).",
+                                                                                f"edge({n},{b})."]))
+            kids = tuple(parts)
+            kind = "and" if c.kind == "forall" else "or"
+            return self.node((kind, kids), lambda n: [f"c{kind}({n})."] + [f"edge({n},{k})." for k in kids])
+        raise HatpError(getattr(c, "pos", NOPOS), f"unsupported condition {c!r}")
+
+    # ------------------------------------------------------------------ state
+    def state(self) -> None:
+        d = self.d
+        agents = d.agents if self.bm else ()
+        self.emit(f"myself({q(self.me)}).")
+        if self.bm:
+            self.emit("bm.")
+        for i, a in enumerate(d.agents):
+            self.emit(f"agent({q(a)},{i}).")
+        holders = [self.me] + [a for a in agents if a != self.me]
+        order = 0
+        self.vars = []
+        for o in d.objects:
+            self.emit(f"object({q(o.name)}).")
+            for a in d.attributes_of(o.type):
+                self.emit(f"hasattr({q(o.name)},{q(a.name)},{'set' if a.is_set else 'atom'}).")
+                self.emit(f"varord({self.var(o.name, a.name)},{order}).")
+                order += 1
+                self.vars.append((o.name, a))
+        self.nvars = max(order, 1)
+        # S2: apply the initial statements in file order, per agent
+        vals: dict[tuple[str, str, str], Any] = {}
+        for (e, a) in self.vars:
+            for h in holders:
+                vals[(h, e, a.name)] = frozenset() if a.is_set else None
+        obj = {o.name: o for o in d.objects}
+        for iv in d.initial:
+            targets = holders if iv.agent is None else [iv.agent if self.bm else self.me]
+            if iv.entity not in obj:
+                continue
+            attrs = [a.name for a in d.attributes_of(obj[iv.entity].type)] if iv.attr is None else [iv.attr]
+            for h in targets:
+                if h not in holders:
+                    continue
+                for an in attrs:
+                    key = (h, iv.entity, an)
+                    if key not in vals:
+                        continue
+                    if iv.attr is None:
+                        vals[key] = UNKNOWN
+                    elif iv.op == "<<=":
+                        old = vals[key]
+                        if not isinstance(old, frozenset):
+                            old = frozenset()
+                        vals[key] = old | {iv.value}
+                    else:
+                        v = iv.value
+                        if an in self.set_attrs and v is None:
+                            v = frozenset()
+                        vals[key] = v
+        self.init_vals = vals
+        self.answerable = {}
+        self.ansvals = {}
+        for (h, e, an), v in vals.items():
+            vs = self.var(e, an)
+            if isinstance(v, frozenset):
+                self.emit(f"init({q(h)},{vs},elems).")
+                for x in v:
+                    self.emit(f"initm({q(h)},{vs},{self.val(x)}).")
+            else:
+                self.emit(f"init({q(h)},{vs},{self.val(v)}).")
+            if self.bm and h == self.me and v is UNKNOWN and an not in self.set_attrs:
+                self.answerable[(e, an)] = vs
+        # candidate answers (S12): objects of the attribute's type, NULL, and the world block
+        for (e, an), vs in self.answerable.items():
+            attr = d.attribute(obj[e].type, an)
+            cands = {}
+            if attr.value_type in ("bool",):
+                cands = {self.val(True): True, self.val(False): False}
+            elif attr.value_type not in ("string", "int", "number"):
+                for o in d.objects_of(attr.value_type) if attr.value_type != "Entity" else d.objects:
+                    cands[self.val(o.name)] = o.name
+            cands["null"] = None
+            if d.problem:
+                for iv in d.problem.world:
+                    if iv.entity == e and iv.attr == an and iv.op == "=":
+                        cands[self.val(iv.value)] = iv.value
+            self.ansvals[(e, an)] = cands
+            self.emit(f"answerable({vs}).")
+            for s in cands:
+                self.emit(f"ansval({vs},{s}).")
+
+    # ------------------------------------------------------------------ tasks
+    def task_sym(self, name: str, args: tuple) -> str:
+        return "t(" + ",".join([q(name)] + [self.val(a) for a in args]) + ")"
+
+    def ground_args(self, st: Subtask, env) -> tuple:
+        out = []
+        for t in st.args:
+            if isinstance(t, Var):
+                if t.name not in env:
+                    raise HatpError(t.pos, f"unbound variable {t.name}")
+                out.append(env[t.name])
+            elif isinstance(t, ObjRef):
+                out.append(t.name)
+            elif isinstance(t, Myself):
+                out.append(self.me)
+            elif isinstance(t, Lit):
+                out.append(t.value)
+            else:
+                raise HatpError(getattr(t, "pos", NOPOS), "a subtask argument must be a name, variable or literal")
+        return tuple(out)
+
+    def use_task(self, name: str, args: tuple, pos=NOPOS) -> str:
+        sym = self.task_sym(name, args)
+        if sym not in self.tasks:
+            m = self.d.method(name)
+            a = self.d.action(name)
+            if m is None and a is None:
+                raise HatpError(pos, f"unknown task {name}")
+            if m is not None and len(m.params) != len(args) or a is not None and len(a.params) != len(args):
+                raise HatpError(pos, f"{name} takes {len((m or a).params)} arguments")
+            comm = None
+            if a is not None and a.is_comm:
+                comm = next((k for k, v in self.d.belief_management if v == name), "information")
+            self.tasks[sym] = GroundTask(name, args, sym, a is not None, comm if a is not None and a.is_comm else None)
+            self.pending.append(sym)
+        return sym
+
+    def linearizations(self, subs: tuple[Subtask, ...]) -> list[tuple[int, ...]]:
+        ids = [s.id for s in subs]
+        after = {s.id: set(x for x in s.after if x in ids) for s in subs}
+        out: list[tuple[int, ...]] = []
+
+        def rec(prefix, left):
+            if len(out) >= MAX_LINEARIZATIONS:
+                return
+            if not left:
+                out.append(tuple(prefix))
+                return
+            for i in ids:
+                if i in left and not (after[i] & left):
+                    rec(prefix + [i], left - {i})
+        rec([], set(ids))
+        return out
+
+    def roots(self) -> None:
+        p = self.d.problem
+        tasks = p.tasks if p else ()
+        self.root_lins = {}
+        syms = {s.id: self.use_task(s.task, self.ground_args(s, {}), s.pos) for s in tasks}
+        for li, lin in enumerate(self.linearizations(tasks)):
+            self.root_lins[li] = tuple(syms[i] for i in lin)
+            self.emit(f"rootlen({li},{len(lin)}).")
+            for k, i in enumerate(lin, 1):
+                self.emit(f"rootl({li},{k},{syms[i]}).")
+        if p and p.goal is not None:
+            self.emit(f"pgoal({self.cond(p.goal, {})}).")
+
+    def expand_all(self) -> None:
+        while self.pending:
+            sym = self.pending.pop()
+            gt = self.tasks[sym]
+            self.emit(f"task({sym}).")
+            if gt.primitive:
+                self.action(gt)
+            else:
+                self.method(gt)
+
+    def method(self, gt: GroundTask) -> None:
+        m = self.d.method(gt.name)
+        env = {p.name: a for p, a in zip(m.params, gt.args)}
+        self.emit(f"comp({gt.sym}).")
+        if m.goal is not None:
+            self.emit(f"goal({gt.sym},{self.cond(m.goal, env)}).")
+        kids_all: list[list[str]] = []
+        for ai, dec in enumerate(m.alternatives):
+            p0 = self.new_partial()
+            self.emit(f"alt({gt.sym},{p0},{ai},{self.cond(dec.preconditions, env)}).")
+            self.bindings(gt, ai, dec, 0, p0, env, kids_all)
+        self.task_children[gt.sym] = kids_all
+
+    def new_partial(self) -> int:
+        self.partial_id += 1
+        return self.partial_id
+
+    def bindings(self, gt, ai, dec, bi, p, env, kids_all) -> None:
+        if bi == len(dec.bindings):
+            self.emit(f"full({p}).")
+            subs = {s.id: self.use_task(s.task, self.ground_args(s, env), s.pos) for s in dec.subtasks}
+            self.dec_task[p] = gt.sym
+            for lin in self.linearizations(dec.subtasks):
+                self.dl_id += 1
+                L = self.dl_id
+                ch = tuple(subs[i] for i in lin)
+                self.dls[L] = (ai, p, ch)
+                self.emit(f"dl({p},{L}). dllen({L},{len(ch)}).")
+                for k, s in enumerate(ch, 1):
+                    self.emit(f"dlsub({L},{k},{s}).")
+                kids_all.append(list(ch))
+            return
+        b: Binding = dec.bindings[bi]
+        cands = list(self.d.objects_of(b.type))
+        if b.mode == "selectordered":
+            keyed = []
+            for o in cands:
+                e2 = dict(env)
+                e2[b.var] = o.name
+                keyed.append((self.ev.order_key(b.order_fn, e2), o))
+            keyed.sort(key=lambda t: t[0], reverse=(b.order_dir == ">"))
+            cands = [o for _, o in keyed]
+        for rank, o in enumerate(cands, 1):
+            e2 = dict(env)
+            e2[b.var] = o.name
+            r = self.cond(b.filter, e2)
+            qn = self.new_partial()
+            if b.mode == "select":
+                self.emit(f"bsel({p},{qn},{r}).")
+            else:
+                self.emit(f"bonce({p},{qn},{rank},{r}).")
+            self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all)
+
+    def action(self, gt: GroundTask) -> None:
+        a = self.d.action(gt.name)
+        env = {p.name: v for p, v in zip(a.params, gt.args)}
+        sym = gt.sym
+        self.emit(f"prim({sym}).")
+        self.emit(f"pre({sym},{self.cond(a.preconditions, env)}).")
+        seen = set()
+        parts = []
+        for i in a.participant_indexes:
+            ag = gt.args[i]
+            if ag in seen or not isinstance(ag, str):
+                continue
+            seen.add(ag)
+            parts.append(ag)
+            self.emit(f"participant({sym},{q(ag)},{i}).")
+        if parts:
+            self.emit(f"actor({sym},{q(parts[0])}).")
+        if gt.comm:
+            self.emit(f"comm({sym},{gt.comm}).")
+        c = self.ev.cost(a, gt.args)
+        lo, hi = self.ev.duration(a, gt.args)
+        self.costs[sym] = c
+        self.durs[sym] = (lo, hi)
+        # effects, leaves in written order; a communication action first applies E(B).T = E(A).T
+        effs = list(a.effects)
+        if a.is_comm:
+            pa, pb, pe, pt = a.params
+            effs = [Assign(AttrRef(Var(pe.name), Var(pt.name), Var(pb.name)),
+                           AttrRef(Var(pe.name), Var(pt.name), Var(pa.name)))] + effs
+        self.eff_idx = 0
+        self.effects(sym, effs, env, ())
+        others = [p for p in parts if p != self.me]
+        self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions)
+
+    def count_reads(self, c) -> int:
+        n = 0
+        def walk(x, mult):
+            nonlocal n
+            if isinstance(x, AttrRef):
+                n += mult
+                walk(x.base, mult)
+            elif isinstance(x, Quant):
+                k = len(self.d.objects_of(x.type))
+                walk(x.filter, mult * k)
+                walk(x.body, mult * k)
+            elif isinstance(x, (tuple, list)):
+                for y in x:
+                    walk(y, mult)
+            elif hasattr(x, "__dataclass_fields__"):
+                for f in x.__dataclass_fields__:
+                    if f != "pos":
+                        walk(getattr(x, f), mult)
+        walk(c, 1)
+        return n
+
+    def effects(self, sym, effs, env, guards) -> None:
+        for e in effs:
+            if isinstance(e, IfEff):
+                r = self.cond(e.cond, env)
+                self.effects(sym, e.then, env, guards + ((r, "pos"),))
+                self.effects(sym, e.otherwise, env, guards + ((r, "neg"),))
+            elif isinstance(e, ForallEff):
+                for o in self.d.objects_of(e.type):
+                    e2 = dict(env)
+                    e2[e.var] = o.name
+                    r = self.cond(e.filter, e2)
+                    self.effects(sym, e.body, e2, guards + ((r, "pos"),))
+            else:
+                op = "set" if isinstance(e, Assign) else ("add" if isinstance(e, SetAdd) else "rem")
+                t = e.target
+                tb = self.term(t.base, env)
+                tag = "plain"
+                if t.agent is not None:
+                    ag = self.term_value(t.agent, env)
+                    if ag != self.me:
+                        tag = q(ag)
+                attr = self.attr_name(t.attr, env)
+                names = [attr] if attr is not None else None
+                if names is None:   # T bound to NULL: once per attribute of E, attribute order
+                    ev = self.term_value(t.base, env)
+                    ob = self.d.object(ev)
+                    names = [a.name for a in self.d.attributes_of(ob.type)] if ob else []
+                for an in names:
+                    vt = e.value
+                    if isinstance(vt, AttrRef) and attr is None:
+                        vt = AttrRef(vt.base, an, vt.agent)
+                    vn = self.term(vt, env)
+                    self.eff_idx += 1
+                    i = self.eff_idx
+                    self.emit(f"eff({sym},{i},{op},{tb},{tag},{q(an)},{vn}).")
+                    for (r, pol) in guards:
+                        self.emit(f"eguard({sym},{i},{r},{pol}).")
+
+    def term_value(self, t, env):
+        if isinstance(t, Var):
+            return env[t.name]
+        if isinstance(t, ObjRef):
+            return t.name
+        if isinstance(t, Myself):
+            return self.me
+        raise HatpError(getattr(t, "pos", NOPOS), "an agent of a belief write must be a name or a variable")
+
+    # ------------------------------------------------------------------ communication
+    def communication(self) -> None:
+        if not self.bm:
+            return
+        d = self.d
+        read_attrs = set()
+        def walk(x):
+            if isinstance(x, AttrRef):
+                if isinstance(x.attr, str):
+                    read_attrs.add(x.attr)
+                walk(x.base)
+            elif isinstance(x, (tuple, list)):
+                for y in x:
+                    walk(y)
+            elif hasattr(x, "__dataclass_fields__"):
+                for f in x.__dataclass_fields__:
+                    if f != "pos":
+                        walk(getattr(x, f))
+        for a in d.actions:
+            if not a.is_comm:
+                walk(a.preconditions)
+        others = [a for a in d.agents if a != self.me]
+        for kind in ("information", "contradiction"):
+            name = d.comm_action(kind)
+            if name is None or d.action(name) is None:
+                continue
+            for p in others:
+                for o in d.objects:
+                    attrs = [a.name for a in d.attributes_of(o.type) if a.name in read_attrs]
+                    if not attrs:
+                        continue
+                    for an in attrs + ([None] if kind == "information" else []):
+                        t = AttrName(an) if an is not None else None
+                        sym = self.use_task(name, (self.me, p, o.name, t))
+                        self.tasks[sym].comm = kind
+                        self.emit(f"commact({kind},{q(p)},{q(o.name)},{self.val(t)},{sym}).")
+        name = d.comm_action("question")
+        if name is not None and d.action(name) is not None:
+            for (e, an), vs in self.answerable.items():
+                for p in others:
+                    sym = self.use_task(name, (self.me, p, e, AttrName(an)))
+                    self.tasks[sym].comm = "question"
+                    self.emit(f"qact({q(p)},{vs},{sym}).")
+
+    # ------------------------------------------------------------------ social rules
+    def social(self) -> None:
+        self.kept_rules = []
+        for r in self.d.social_rules:
+            if r.name in self.o.disabled_rules:
+                continue
+            self.kept_rules.append(r)
+        prios = sorted({r.priority for r in self.kept_rules} | {1})
+        self.emit(f"top({max(prios) + 1}).")
+        for r in self.kept_rules:
+            if isinstance(r, UndesirableState):
+                self.emit(f"ustate({q(r.name)},{self.cond(r.cond, {})},{self.w(r.penalty)},{r.priority}).")
+            elif isinstance(r, EffortBalancing):
+                ags = list(r.agents)
+                for a, b in itertools.combinations(ags, 2):
+                    self.emit(f"effort({q(r.name)},{q(a)},{q(b)},{self.wc(r.weight)},{r.priority}).")
+            elif isinstance(r, UndesirableSequence):
+                self.sequence_rule(r)
+            elif isinstance(r, WastedTime):
+                for a in r.agents:
+                    self.emit(f"wasted({q(r.name)},{q(a)},{self.wt(r.weight)},{r.priority}).")
+            elif isinstance(r, IntricateLinks):
+                self.emit(f"intricate({q(r.name)},{self.w(r.weight)},{r.priority}).")
+
+    def sequence_rule(self, r: UndesirableSequence) -> None:
+        # Generated per rule (grounding demands it): the pattern's variables must bind
+        # consistently across its steps, which a fixed rule over reified patterns cannot
+        # express without enumerating every ground match in Python.
+        names = {s.action for s in r.pattern}
+        with_comm = any(self.d.action(n) is not None and self.d.action(n).is_comm for n in names)
+        rid = q(r.name)
+        self.emit(f"useq({rid},{self.w(r.penalty)},{r.priority},{'all' if with_comm else 'plain'}).")
+        body = []
+        vars_ = {}
+        for i, st in enumerate(r.pattern):
+            args = []
+            for t in st.args:
+                if isinstance(t, Var):
+                    v = vars_.setdefault(t.name, f"V{len(vars_)}")
+                    args.append(v)
+                elif isinstance(t, ObjRef):
+                    args.append(q(t.name))
+                elif isinstance(t, Myself):
+                    args.append(q(self.me))
+                elif isinstance(t, Lit):
+                    args.append(self.val(t.value))
+                else:
+                    args.append("_")
+            body.append(f"occurs(K{i},t({','.join([q(st.action)] + args)}))")
+            if i > 0:
+                body.append(f"seqnext({rid},K{i-1},K{i})")
+        self.emit(f"seqmatch({rid},K0) :- {', '.join(body)}.")
+
+    # weights in the objective's unit
+    def w(self, x) -> int:
+        return int(Fraction(x) * self.unit)
+
+    def wc(self, x) -> int:      # weight x cost: cost already carries unit_cost
+        return int(Fraction(x) * self.unit // self.unit_cost)
+
+    def wt(self, x) -> int:      # weight x time: time carries unit_time
+        return int(Fraction(x) * self.unit // self.unit_time)
+
+    # ------------------------------------------------------------------ bounds
+    def horizon(self) -> int:
+        depth = self.o.depth_bound
+        memo: dict[tuple[str, int], int] = {}
+        cap = 4 * self.o.max_steps + 64
+        NEG = -1
+
+        def B(sym, dd):
+            key = (sym, dd)
+            if key in memo:
+                return memo[key]
+            gt = self.tasks[sym]
+            if gt.primitive:
+                r = 1 + self.prim_comm_bound.get(sym, 0)
+            elif dd > depth:
+                r = 1
+            else:
+                memo[key] = cap
+                best = 1
+                for ch in self.task_children.get(sym, []):
+                    s = 1 + sum(B(c, dd + 1) for c in ch)
+                    best = max(best, s)
+                r = min(best, cap)
+            memo[key] = r
+            return r
+        import sys
+        old = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(old, 20000))
+        try:
+            total = max((sum(B(s, 1) for s in lin) for lin in self.root_lins.values()), default=0)
+        finally:
+            sys.setrecursionlimit(old)
+        return max(1, min(total, cap))
+
+    def list_bound(self) -> int:
+        # the task list is at most the roots plus, per level of depth, the widest decomposition
+        widest = max((len(ch) for v in self.task_children.values() for ch in v), default=1)
+        roots = max((len(l) for l in self.root_lins.values()), default=1)
+        return roots + max(widest - 1, 0) * min(self.o.depth_bound, self.h)
+
+    # ------------------------------------------------------------------ all
+    def run(self) -> Facts:
+        self.costs = {}
+        self.durs = {}
+        self.state()
+        # objective units (S23)
+        dc = max([0] + [decimals(self.ev.cost(a, ())) if False else 0 for a in ()])
+        self.roots()
+        self.expand_all()
+        self.communication()
+        self.expand_all()
+        dcost = max([0] + [decimals(c) for c in self.costs.values()])
+        dtime = max([0] + [decimals(x) for d in self.durs.values() for x in d])
+        dw = 0
+        for r in self.d.social_rules:
+            dw = max(dw, decimals(getattr(r, "penalty", getattr(r, "weight", 0))))
+        self.unit_cost = 10 ** dcost
+        self.unit_time = 10 ** dtime
+        self.unit = self.unit_cost * self.unit_time * 10 ** dw
+        for sym, c in self.costs.items():
+            self.emit(f"cost({sym},{int(Fraction(c) * self.unit)}). rawcost({sym},{int(Fraction(c) * self.unit_cost)}).")
+            lo, hi = self.durs[sym]
+            self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
+        self.social()
+        self.h = self.horizon()
+        self.emit(f"#const horizon={self.h}.")
+        self.emit(f"#const maxlist={self.list_bound()}.")
+        self.emit(f"#const maxsteps={self.o.max_steps}.")
+        self.emit(f"#const maxdepth={self.o.depth_bound}.")
+        self.emit(f"#const nvars={self.nvars}.")
+        self.emit(f"#const ns={self.ns}.")
+        f = Facts(text="\n".join(self.out) + "\n", ns=self.ns, unit=self.unit, unit_cost=self.unit_cost,
+                  unit_time=self.unit_time, horizon=self.h)
+        f.tasks = self.tasks
+        f.dls = self.dls
+        f.dec_task = self.dec_task
+        f.roots = self.root_lins
+        f.costs = self.costs
+        f.durations = self.durs
+        f.answerable = self.answerable
+        f.ansvals = self.ansvals
+        f.myself = self.me
+        f.rules = self.kept_rules
+        return f
+
+
+def reify(domain: Domain, options: PlanOptions) -> Facts:
+    return Reifier(domain, options).run()
+
+
+def domain_facts(domain: Domain, options: PlanOptions) -> str:
+    """The domain reified as facts (the interface of architecture.md)."""
+    return reify(domain, options).text
