@@ -361,3 +361,24 @@ def test_question_result_checks():
 def test_question_unknown_to_the_asked_agent():
     d = make_domain(initial_extra=(InitialValue(BT, "isIn", J, "=", UNKNOWN),))
     assert has(validate(d, question_result()), "HERAKLES is not known to know BLACK_TAPE.isIn")
+
+
+def test_select_message_names_the_candidates():
+    msgs = validate(anyone_domain(), anyone_result(tape=BT))
+    assert has(msgs, "no SELECT candidate for O (of GREY_TAPE, WHITE_TAPE) gives these children",
+               "Clean(JIDO, BLACK_TAPE)")
+
+
+def test_set_effects_accumulate_in_the_order_written():
+    """S16: each <<= / =>> works on the set the writes before it left."""
+    from translator.model import Action, And, AttrRef, ForallEff, Lit, Param, SetAdd, SetRemove, Var
+    from translator.validate import Model, execute
+    d = make_domain()
+    share = Action("Share", (Param("A", "Agent"), Param("O", "GameArtifact")), And(()),
+                   (ForallEff("Agent", "X", And(()), (SetAdd(AttrRef(Var("O"), "isReachableBy"), Var("X")),)),
+                    SetRemove(AttrRef(Var("O"), "isReachableBy"), Var("A"))), Lit(1), Lit(1))
+    m = Model(d)
+    ex = execute(m, m.initial_state(), share, (H, WT))
+    assert ex.after.get(None, WT, "isReachableBy") == frozenset({J})
+    assert ex.after.get(H, WT, "isReachableBy") == frozenset({J})      # the participant too
+    assert (WT, "isReachableBy", H) in ex.writes and (WT, "isReachableBy", None) in ex.writes

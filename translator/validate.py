@@ -468,10 +468,10 @@ def execute(m: Model, st: State, action: Action, args: tuple, asking: bool = Fal
         if op == "=":
             after.set(k, e, a, val)
         else:
-            if belief_key is None:
-                old = st.get(None, e, a)
-            else:
-                old = st.get(belief_key, e, a)
+            # each write on the value the writes before it left (a FORALL of additions
+            # accumulates; `<<= H; =>> R` on one set does both): myself's set for a plain
+            # target, X's set for a belief target (UNKNOWN counts as empty)
+            old = after.get(belief_key, e, a)
             old = old if isinstance(old, frozenset) else frozenset()
             new = old | {val} if op == "+" else frozenset(x for x in old if not same(x, val))
             after.set(k, e, a, new)
@@ -919,6 +919,7 @@ class _Replay:
                 keyed.sort(key=lambda x: x[0], reverse=(b.order_dir == ">"))
                 cands = [o for _, o in keyed]
             tried = False
+            held: list = []
             for o in cands:
                 e2 = dict(env)
                 e2[b.var] = o.name
@@ -931,6 +932,7 @@ class _Replay:
                             errors.append(q)
                         continue
                     tried = True
+                    held.append(o.name)
                     res = bind(i + 1, e2)
                     if res is not None:
                         return res
@@ -946,13 +948,19 @@ class _Replay:
                     return res
             if not tried:
                 errors.append(f"{where}: binding {b.var}: no candidate satisfies the filter")
+            elif b.mode == "select":
+                errors.append(f"{where}: no SELECT candidate for {b.var} (of {', '.join(held)}) "
+                              "gives these children")
             return None
 
         specs = bind(0, env)
         if specs is None:
             firsts = [e for e in errors if "first candidate" in e]
+            selects = [e for e in errors if "no SELECT candidate" in e]
             if firsts:
                 self.fatal(firsts[-1] + "; " + errors[0])
+            if selects:
+                self.fatal(selects[-1] + "; " + errors[0])
             self.fatal(errors[-1] if errors else f"{where}: no binding gives these children")
         self.run_list(list(c.children), specs, depth + 1, where)
 
