@@ -33,7 +33,10 @@ _NUMERIC = ("int", "number")
 def check_domain(domain: Domain) -> list[HatpWarning]:
     """Raise HatpError for the first error found; return the warnings."""
     checker = _Checker(domain)
-    checker.run()
+    try:
+        checker.run()
+    except RecursionError:
+        raise HatpError(domain.pos, "the scenario is nested too deeply to check") from None
     return checker.warnings
 
 

@@ -67,7 +67,11 @@ class BmEntry(tuple):
 def parse_hatp(text: str, filename: str) -> Domain:
     """Parse a HATP scenario (factdatabase, HTN, optional socialrules, problem, beliefManagement)."""
     tree = _parse(text, filename, "start")
-    return _Builder(filename, text).domain(tree)
+    try:
+        return _Builder(filename, text).domain(tree)
+    except RecursionError:
+        raise HatpError(Pos(filename, 1, 1), "the file is nested too deeply: expected fewer "
+                                             "nested parentheses or blocks") from None
 
 
 def parse_task_call(text: str, filename: str, domain: Domain) -> Subtask:
