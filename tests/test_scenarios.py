@@ -103,6 +103,13 @@ CASES = {
                   ("GiveInformationAbout", (JR, HH, "BLACK_TAPE", None)),
                   ("PickObject", (HH, "BLACK_TAPE")),
                   ("ThrowObject", (HH, "BLACK_TAPE", PINK))]),
+    "copresence.hatp": dict(
+        report="OK", objective=[(1, 5)], cost=5, makespan=3,
+        steps=[("GiveInformationAbout", (J, "ANNA", "TAPE", AttrName("isIn"))),
+               ("LookAt", ("ANNA", "TAPE")),
+               ("LookAt", ("BOB", "TAPE")),
+               ("GiveInformationAbout", (J, "CARL", "TAPE", AttrName("isIn"))),
+               ("LookAt", ("CARL", "TAPE"))]),
     # social rules on (their "off" side is in tests/test_social_rules.py)
     "wasted_time.hatp": dict(
         report="OK", objective=[(1, 9)], cost=9, makespan=9,
@@ -132,6 +139,17 @@ def test_every_scenario_file_has_a_case():
 def test_scenario_loads(name):
     domain = load(name, CASES[name].get("costs"))
     assert domain.problem is not None and domain.problem.tasks
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_cli_check_accepts_the_scenario(name):
+    from click.testing import CliRunner
+    from cli import main
+    args = ["check", str(SCENARIOS / name)]
+    if CASES[name].get("costs"):
+        args += ["--costs", str(SCENARIOS / CASES[name]["costs"])]
+    outcome = CliRunner().invoke(main, args)
+    assert outcome.exit_code == 0, outcome.output
 
 
 @pytest.mark.parametrize("planner_name", PLANNERS)
@@ -220,3 +238,15 @@ def test_figure3_plans_without_belief_management(planner_name):
     assert domain.myself is None
     assert all(p.communication is None for p in result.primitives)
     assert result.streams == {"JIDO": [1]}
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_copresence_the_bystander_hears_the_information(planner_name):
+    domain, result = run("copresence.hatp", planner_name)
+    assert [p.communication for p in result.primitives] == [
+        "information", None, None, "information", None]
+    # BOB's LookAt reads his belief, written by the information to ANNA (co-presence effect)
+    assert any(l.source == 1 and l.target == 3 and "TAPE(BOB).isIn" in l.variables
+               for l in result.links)
+    assert [(p.begin, p.end) for p in result.primitives] == [
+        (0, 1), (1, 2), (1, 2), (1, 2), (2, 3)]
