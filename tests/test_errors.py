@@ -199,12 +199,12 @@ def test_object_of_the_wrong_type_file():
         load_scenario((str(BAD / "wrong_argument_type.hatp"),))
     assert (info.value.pos.line, info.value.pos.col) == (12, 21)
     assert info.value.message == ("type mismatch: parameter L of Goto is an entity (Location), "
-                                  "CUP is a Object")
+                                  "CUP is of type Object")
 
 
 @pytest.mark.parametrize("marked, fragment", [
     (htn("method M(Agent A) { { subtasks { 1: Go(A, §CUP); }; } }"),
-     "parameter L of Go is an entity (Location), CUP is a Object"),
+     "parameter L of Go is an entity (Location), CUP is of type Object"),
     (htn("method M(Agent A) { { subtasks { 1: Go(A, §\"kitchen\"); }; } }"),
      "parameter L of Go is an entity (Location), got a string"),
     (htn('action X(Agent A) { preconditions { §A.isAt == "kitchen"; }; }'),
@@ -212,13 +212,13 @@ def test_object_of_the_wrong_type_file():
     (htn('action X(Agent A) { preconditions { §"robot" != A; }; }'),
      "cannot compare a string with an entity (Agent)"),
     (htn("action X(Agent A) { effects { A.isAt = §CUP; }; }"),
-     "attribute isAt is an entity (Location), CUP is a Object"),
+     "attribute isAt is an entity (Location), CUP is of type Object"),
     (htn("action X(Agent A, Object O) { effects { A.isAt = §O; }; }"),
      "attribute isAt is an entity (Location), got an entity (Object)"),
     (htn("action X(Agent A) { effects { A.isAt = §3; }; }"),
      "attribute isAt is an entity (Location), got a number"),
     (FACTS.rstrip().rstrip("}") + "§CUP.isAt = H;\n}\nHTN { }",
-     "isAt holds an entity (Location), H is a Agent"),
+     "isAt holds an entity (Location), H is of type Agent"),
     (FACTS.rstrip().rstrip("}") + "§ME.type = 3;\n}\nHTN { }", "type holds a string, got a number"),
 ])
 def test_type_mismatches(tmp_path, marked, fragment):

@@ -201,7 +201,7 @@ class _Checker:
                 raise self.fail(node, f"undeclared object {value}")
             if _category(vt) != "entity" or not self.d.is_subtype(obj.type, vt):
                 raise self.fail(node, f"type mismatch: {attr.name} holds {_describe(vt)}, "
-                                      f"{value} is a {obj.type}")
+                                      f"{value} is of type {obj.type}")
             return
         if isinstance(value, bool):
             actual = "bool"
@@ -300,7 +300,7 @@ class _Checker:
             if not self.d.is_subtype(actual, expected):
                 name = term.name if isinstance(term, ObjRef) else "myself"
                 raise HatpError(where, f"type mismatch: {what} is {_describe(expected)}, "
-                                       f"{name} is a {actual}")
+                                       f"{name} is of type {actual}")
         elif not (self.d.is_subtype(actual, expected) or self.d.is_subtype(expected, actual)):
             raise HatpError(where, f"type mismatch: {what} is {_describe(expected)}, got "
                                    f"{_describe(actual)}")
