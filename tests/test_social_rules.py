@@ -194,3 +194,65 @@ def test_penalty_of_each_hand_worked_plan_per_the_validator_replay(name, steps, 
     from translator.validate import objective_explanation
     explain = objective_explanation(load(name), _plan(steps), ON)
     assert {n: v for n, _prio, v, _text in explain} == {rule: value}
+
+
+# ------------------------------------------------------------------ variants of the files
+
+def _variant(tmp_path, name: str, rules: str):
+    """The scenario with its socialrules block replaced by `rules`, loaded from a file."""
+    import re
+    from translator.frontend import load_scenario
+    text = (SCENARIOS / name).read_text()
+    text, n = re.subn(r"socialrules \{.*?\n\}\n", "socialrules {\n" + rules + "\n}\n", text,
+                      flags=re.S)
+    assert n == 1
+    path = tmp_path / name
+    path.write_text(text)
+    domain, _warnings = load_scenario((str(path),))
+    return domain
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_undesirable_state_also_prefers_the_handover(planner_name, tmp_path):
+    # handover.hatp with an undesirableState instead: the mug left on the table. The
+    # place-and-pick plan has it in one state (after Place; Pick(HERAKLES) clears isOn):
+    # 3 + 4 = 7 against 4 for the handover, which never has it.
+    domain = _variant(tmp_path, "handover.hatp",
+                      "  undesirableState mugOnTable { MUG.isOn == TABLE; } penalty 4;")
+    result = planner(planner_name)(domain, ON)
+    assert result.steps() == HANDOVER
+    assert objective(result) == [(1, 4)] and penalties_json(result) == {"mugOnTable": 0}
+    assert_valid(domain, result, ON)
+    options = off("mugOnTable")
+    result = planner(planner_name)(domain, options)
+    assert result.steps() == PLACE_PICK
+    assert objective(result) == [(1, 3)] and penalties_json(result) == {}
+    assert_valid(domain, result, options)
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_a_weak_rule_at_priority_1_loses_to_the_cost(planner_name, tmp_path):
+    # effort_balancing.hatp with weight 0.1 (exact decimals, S23):
+    #   JIDO, JIDO 6 + 0.6 = 6.6; JIDO, HERAKLES 8 + 0.4; HERAKLES, JIDO 7 + 0.1; HH 9 + 0.9
+    from fractions import Fraction
+    domain = _variant(tmp_path, "effort_balancing.hatp",
+                      "  effortBalancing { agents JIDO, HERAKLES; weight 0.1; }")
+    result = planner(planner_name)(domain, ON)
+    assert result.steps() == ALONE
+    assert objective(result) == [(1, Fraction(33, 5))] and result.cost == 6
+    assert result.penalties == {"effortBalancing": Fraction(3, 5)}
+    assert penalties_json(result) == {"effortBalancing": 0.6}
+    assert_valid(domain, result, ON)
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_the_same_rule_at_priority_2_comes_first(planner_name, tmp_path):
+    # priority 2: the differences 0.6 / 0.4 / 0.1 / 0.9 are minimised before the cost
+    from fractions import Fraction
+    domain = _variant(tmp_path, "effort_balancing.hatp",
+                      "  effortBalancing { agents JIDO, HERAKLES; weight 0.1; priority 2; }")
+    result = planner(planner_name)(domain, ON)
+    assert result.steps() == SHARED
+    assert objective(result) == [(2, Fraction(1, 10)), (1, 7)] and result.cost == 7
+    assert to_json(result)["objective"] == [[2, 0.1], [1, 7]]
+    assert_valid(domain, result, ON)
