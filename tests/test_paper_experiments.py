@@ -216,3 +216,36 @@ def test_7_json_marks_the_communication_types(planner_name):
         ("GiveInformationAbout", (JR, HH, "BLACK_TAPE", "NULL")): "information",
         ("ForceInformation", (JR, HH, "GREY_TAPE", "isBehind")): "contradiction",
     }
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_6_1_cli_json(planner_name):
+    import json
+    from click.testing import CliRunner
+    from cli import main
+    outcome = CliRunner().invoke(main, ["solve", str(SCENARIOS / "clean_table_6_1.hatp"),
+                                        "--planner", planner_name, "--format", "json"])
+    assert outcome.exit_code == 0, outcome.output
+    data = json.loads(outcome.stdout)
+    assert data["report"] == "OK" and data["planner"] == planner_name
+    assert data["objective"] == [[1, 7]] and data["cost"] == 7
+    first = next(t for t in data["tasks"] if t["primitive"] and t["step"] == 1)
+    assert first["name"] == "GiveInformationAbout"
+    assert first["communication"] == "information"
+    assert first["parameters"] == [JR, HH, "BLACK_TAPE", "isIn"]
+    assert data["streams"] == {JR: [1, 4, 5], HH: [1, 2, 3]}
+    assert data["makespan"] == 4
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_6_2_cli_run_ends_with_the_complete_plan(planner_name):
+    import json
+    from click.testing import CliRunner
+    from cli import main
+    outcome = CliRunner().invoke(main, ["run", str(SCENARIOS / "clean_table_6_2.hatp"),
+                                        "--planner", planner_name, "--format", "json"])
+    assert outcome.exit_code == 0, outcome.output
+    data = json.loads(outcome.stdout)
+    assert data["report"] == "OK" and data["objective"] == [[1, 6]]
+    assert [r["report"] for r in data["rounds"]] == ["QUESTION", "OK"]
+    assert all(t["communication"] is None for t in data["tasks"] if t["primitive"])
