@@ -250,3 +250,23 @@ def test_copresence_the_bystander_hears_the_information(planner_name):
                for l in result.links)
     assert [(p.begin, p.end) for p in result.primitives] == [
         (0, 1), (1, 2), (1, 2), (1, 2), (2, 3)]
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_recursion_depth_bound_counts_the_goal_skipped_call(planner_name):
+    # S17: the depth check comes before the goal. The last MoveAll (its goal holds) is at
+    # depth 4, so max_depth = 3 leaves no plan, max_depth = 4 is enough.
+    domain, result = run("recursion.hatp", planner_name, PlanOptions(max_depth=3))
+    assert result.report == "NO_PLAN"
+    domain, result = run("recursion.hatp", planner_name, PlanOptions(max_depth=4))
+    assert result.report == "OK" and result.cost == 6
+    assert_valid(domain, result, PlanOptions(max_depth=4))
+
+
+def test_validator_rejects_the_recursion_plan_beyond_the_depth_bound():
+    # The hand-worked plan, replayed under max_depth = 3: its 4th MoveAll is beyond the bound
+    # (S17), so the validator must object. Uses the procedural planner to build the tree.
+    from translator.validate import validate
+    domain, result = run("recursion.hatp", "procedural", PlanOptions(max_depth=4))
+    assert result.steps() == CASES["recursion.hatp"]["steps"]
+    assert validate(domain, result, PlanOptions(max_depth=3)) != []
