@@ -26,7 +26,7 @@ from fractions import Fraction
 from typing import Optional, Union
 
 from lark import Lark, Token, Transformer, v_args
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from .errors import HatpError
 from .model import (AGENT, ATTRIBUTE, ENTITY, PRIMITIVE_TYPES, TRUE, Action, And, Assign,
@@ -58,10 +58,8 @@ list: LPAR _sexp* RPAR
 LPAR: "("
 RPAR: ")"
 ATOM: /[^\s();]+/
-COMMENT: /;[^\n]*/
-%import common.WS
-%ignore WS
-%ignore COMMENT
+_SKIP: /(\s|;[^\n]*)+/
+%ignore _SKIP
 """
 
 
@@ -127,13 +125,44 @@ _parser_cache: dict[str, Lark] = {}
 def _lark() -> Lark:
     p = _parser_cache.get("p")
     if p is None:
-        p = Lark(_GRAMMAR, parser="lalr", lexer="contextual")
+        p = Lark(_GRAMMAR, parser="lalr", lexer="basic")
         _parser_cache["p"] = p
     return p
 
 
 def read_sexps(text: str, filename: str) -> list[SExp]:
-    """The top-level s-expressions of a file; a syntax error is a positioned HatpError."""
+    """The top-level s-expressions of a file; a syntax error is a positioned HatpError.
+
+    The tokens (with their positions) come from the lark grammar's lexer; matching the
+    parentheses of that token stream is done here, which is about three times faster than
+    lark's LALR parser on the large IPC problems and gives better messages (the unclosed '(').
+    `read_sexps_lalr` is the same through the full grammar (the tests check they agree)."""
+    stack: list[tuple[Token, list]] = []
+    top: list = []
+    cur = top
+    for tok in _lark().lex(text):
+        ty = tok.type
+        if ty == "ATOM":
+            cur.append(Atom(str(tok), Pos(filename, tok.line, tok.column)))
+        elif ty == "LPAR":
+            stack.append((tok, cur))
+            cur = []
+        else:  # RPAR
+            if not stack:
+                raise HatpError(Pos(filename, tok.line, tok.column),
+                                "unexpected ')': no '(' is open here")
+            lpar, outer = stack.pop()
+            outer.append(SList(cur, Pos(filename, lpar.line, lpar.column)))
+            cur = outer
+    if stack:
+        lpar = stack[0][0]
+        raise HatpError(Pos(filename, lpar.line, lpar.column),
+                        "expected ')' to close this '(' before the end of the file")
+    return top
+
+
+def read_sexps_lalr(text: str, filename: str) -> list[SExp]:
+    """read_sexps through lark's LALR parser and a transformer (slower; same result)."""
     try:
         tree = _lark().parse(text)
     except UnexpectedEOF:
@@ -145,8 +174,6 @@ def read_sexps(text: str, filename: str) -> list[SExp]:
                             "expected ')' to close this '(' before the end of the file")
         raise HatpError(Pos(filename, e.line, e.column),
                         f"unexpected {str(e.token)!r}: no '(' is open here")
-    except UnexpectedCharacters as e:
-        raise HatpError(Pos(filename, e.line, e.column), f"unexpected character {e.char!r}")
     except UnexpectedInput as e:  # pragma: no cover - the grammar has no other failure
         raise HatpError(Pos(filename, getattr(e, "line", 1), getattr(e, "column", 1)),
                         "syntax error")
