@@ -249,3 +249,45 @@ def test_6_2_cli_run_ends_with_the_complete_plan(planner_name):
     assert data["report"] == "OK" and data["objective"] == [[1, 6]]
     assert [r["report"] for r in data["rounds"]] == ["QUESTION", "OK"]
     assert all(t["communication"] is None for t in data["tasks"] if t["primitive"])
+
+
+# ------------------------------------------------------------------ Table 1, the other rows
+
+def _variant(tmp_path, name: str, old: str, new: str):
+    from translator.frontend import load_scenario
+    text = (SCENARIOS / name).read_text()
+    assert text.count(old) == 1
+    path = tmp_path / name
+    path.write_text(text.replace(old, new))
+    domain, _warnings = load_scenario((str(path),))
+    return domain
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_6_1_with_a_wrong_belief_gives_a_contradiction(planner_name, tmp_path):
+    # The human believes the black tape is in the pink bin (myself: the blue one): Table 1
+    # row v / v' -> ForceInformation (cost 2, duration 2) instead of the information.
+    # Cost 2 + 2 + 1 + 2 + 1 = 8; schedule 1 [0,2], 2 [2,4], 3 [4,5], 4 [2,4], 5 [4,5].
+    domain = _variant(tmp_path, "clean_table_6_1.hatp",
+                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = unknown;",
+                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = PINK_TRASHBIN;")
+    result = planner(planner_name)(domain, PlanOptions())
+    assert result.report == "OK"
+    assert result.steps()[0] == ("ForceInformation", (JR, HH, "BLACK_TAPE", AttrName("isIn")))
+    assert result.primitives[0].communication == "contradiction"
+    assert len(comms(result)) == 1
+    assert objective_of(result) == [(1, 8)] and result.cost == 8
+    assert result.makespan == 5
+    assert_valid(domain, result)
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_6_2_when_nobody_knows_there_is_no_plan(planner_name, tmp_path):
+    # S10: the variable is unknown to myself and nobody has `known`: every branch must pick
+    # the black tape, so no branch has a plan (and there is no question to ask).
+    domain = _variant(tmp_path, "clean_table_6_2.hatp",
+                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = known;",
+                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = unknown;")
+    result = planner(planner_name)(domain, PlanOptions())
+    assert result.report == "NO_PLAN"
+    assert result.primitives == [] and result.question is None
