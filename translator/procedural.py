@@ -1194,8 +1194,7 @@ def build_plan(planner: Planner, best: _Best, optimal: bool, stats: dict) -> Pla
         key=lambda c: c.id)
     primitives = [_primitive(s, i + 1, i, prefix.times[i]) for i, s in enumerate(steps)]
     streams = {a: [i + 1 for i, s in enumerate(steps) if a in s.participants]
-               for a in w.agents}
-    streams = {a: ids for a, ids in streams.items() if ids}
+               for a in w.agents}                     # every agent, in declaration order
     links = [Link(source=i + 1, target=j + 1, kind="causal",
                   variables=[w.var_name(v) for v in sorted(vs, key=w.var_key)])
              for i, j, vs in sorted(prefix.links, key=lambda l: (l[0], l[1]))]
@@ -1220,7 +1219,7 @@ def build_question(planner: Planner, q: _BestQuestion, optimal: bool, stats: dic
                      step=1, begin=0, end=num(hi))
     return PlanResult(report="QUESTION", planner="procedural", optimal=optimal,
                       objective=[(1, num(q.cost))], cost=num(q.cost), penalties={},
-                      primitives=[prim], compounds=[], streams={a: [1] for a in agents},
+                      primitives=[prim], compounds=[], streams={a: [1] if a in agents else [] for a in w.agents},
                       links=[], root=[1], makespan=num(hi),
                       question=Question(agent=q.asked.agent, entity=q.asked.entity,
                                         attribute=q.asked.attr),
