@@ -269,8 +269,8 @@ def test_6_1_with_a_wrong_belief_gives_a_contradiction(planner_name, tmp_path):
     # row v / v' -> ForceInformation (cost 2, duration 2) instead of the information.
     # Cost 2 + 2 + 1 + 2 + 1 = 8; schedule 1 [0,2], 2 [2,4], 3 [4,5], 4 [2,4], 5 [4,5].
     domain = _variant(tmp_path, "clean_table_6_1.hatp",
-                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = unknown;",
-                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = PINK_TRASHBIN;")
+                      "\n  BLACK_TAPE(HERAKLES_HUMAN).isIn = unknown;\n",
+                      "\n  BLACK_TAPE(HERAKLES_HUMAN).isIn = PINK_TRASHBIN;\n")
     result = planner(planner_name)(domain, PlanOptions())
     assert result.report == "OK"
     assert result.steps()[0] == ("ForceInformation", (JR, HH, "BLACK_TAPE", AttrName("isIn")))
@@ -286,8 +286,8 @@ def test_6_2_when_nobody_knows_there_is_no_plan(planner_name, tmp_path):
     # S10: the variable is unknown to myself and nobody has `known`: every branch must pick
     # the black tape, so no branch has a plan (and there is no question to ask).
     domain = _variant(tmp_path, "clean_table_6_2.hatp",
-                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = known;",
-                      "BLACK_TAPE(HERAKLES_HUMAN).isIn = unknown;")
+                      "\n  BLACK_TAPE(HERAKLES_HUMAN).isIn = known;\n",
+                      "\n  BLACK_TAPE(HERAKLES_HUMAN).isIn = unknown;\n")
     result = planner(planner_name)(domain, PlanOptions())
     assert result.report == "NO_PLAN"
     assert result.primitives == [] and result.question is None
