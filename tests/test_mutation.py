@@ -29,24 +29,50 @@ def valid_sources() -> list[tuple[str, str]]:
 SOURCES = valid_sources()
 
 
-def token_spans(text: str) -> list[tuple[int, int]]:
-    """(start, end) offsets of the tokens of `text`, comments and spaces left out."""
-    return [(t.start_pos, t.end_pos) for t in _LARK.lex(text)]
+KINDS = ["delete", "duplicate", "swap", "insert", "replace", "rename", "truncate"]
 
 
-def apply_mutation(text: str, spans: list[tuple[int, int]], kind: str, i: int, j: int) -> str:
-    """One mutation; i, j pick tokens (modulo the number of tokens) or a cut point."""
-    if not spans or kind == "truncate":
+def token_spans(text: str) -> list[tuple[int, int, str]]:
+    """(start, end, terminal name) of the tokens of `text`, comments and spaces left out."""
+    return [(t.start_pos, t.end_pos, t.type) for t in _LARK.lex(text)]
+
+
+def token_spans_safe(text: str) -> list[tuple[int, int, str]]:
+    """Token spans of a possibly broken text: the prefix the lexer can read."""
+    spans = []
+    try:
+        for tok in _LARK.lex(text):
+            spans.append((tok.start_pos, tok.end_pos, tok.type))
+    except Exception:  # a mutation may leave an unterminated string or comment
+        pass
+    return spans
+
+
+def apply_mutation(text: str, spans: list[tuple[int, int, str]], kind: str, i: int, j: int) -> str:
+    """One mutation; i, j pick tokens (modulo the number of tokens) or a cut point.
+
+    delete / duplicate / swap / insert (token j before token i) / replace (token i by token j)
+    / rename (token i by a token of the same kind: keeps the syntax, exercises the checks) /
+    truncate (cut after the first token: files start with long comments)."""
+    if not spans:
         return text[: i % (len(text) + 1)]
+    if kind == "truncate":
+        first = spans[0][0]
+        return text[: first + i % (len(text) - first + 1)]
     a = spans[i % len(spans)]
     b = spans[j % len(spans)]
+    if kind == "rename":
+        same = [s for s in spans if s[2] == a[2]]
+        b = same[j % len(same)]
     tok_a, tok_b = text[a[0]:a[1]], text[b[0]:b[1]]
     if kind == "delete":
         return text[:a[0]] + text[a[1]:]
     if kind == "duplicate":
         return text[:a[1]] + " " + tok_a + text[a[1]:]
-    if kind == "insert":   # token b inserted before token a
+    if kind == "insert":
         return text[:a[0]] + tok_b + " " + text[a[0]:]
+    if kind in ("replace", "rename"):
+        return text[:a[0]] + tok_b + text[a[1]:]
     first, second = sorted((a, b))
     if first == second:
         return text
@@ -59,22 +85,11 @@ def mutated_sources(draw) -> tuple[str, str]:
     """(file name, text) of a valid source after 1 to 3 mutations."""
     name, text = draw(st.sampled_from(SOURCES))
     for _ in range(draw(st.integers(1, 3))):
-        kind = draw(st.sampled_from(["delete", "duplicate", "swap", "insert", "truncate"]))
+        kind = draw(st.sampled_from(KINDS + ["rename"] * 3))  # renames reach the checks
         i = draw(st.integers(0, 10 ** 6))
         j = draw(st.integers(0, 10 ** 6))
         text = apply_mutation(text, token_spans_safe(text), kind, i, j)
     return name, text
-
-
-def token_spans_safe(text: str) -> list[tuple[int, int]]:
-    """Token spans of a possibly broken text: the prefix the lexer can read."""
-    spans = []
-    try:
-        for tok in _LARK.lex(text):
-            spans.append((tok.start_pos, tok.end_pos))
-    except Exception:  # a mutation may leave an unterminated string or comment
-        pass
-    return spans
 
 
 def load(name: str, text: str):
@@ -92,8 +107,8 @@ def test_mutations_change_the_text():
     name, text = SOURCES[0]
     spans = token_spans(text)
     assert len(spans) > 50
-    for kind in ("delete", "duplicate", "swap", "insert", "truncate"):
-        assert apply_mutation(text, spans, kind, 7, 31) != text
+    for kind in KINDS:
+        assert apply_mutation(text, spans, kind, 7, 31) != text, kind
 
 
 @given(mutated_sources())
