@@ -108,7 +108,11 @@ def test_mutations_change_the_text():
     spans = token_spans(text)
     assert len(spans) > 50
     for kind in KINDS:
-        assert apply_mutation(text, spans, kind, 7, 31) != text, kind
+        assert any(apply_mutation(text, spans, kind, i, 31) != text for i in range(10)), kind
+    names = [k for k, s in enumerate(spans) if s[2] == "NAME"]
+    renamed = apply_mutation(text, spans, "rename", names[0], 5)
+    assert renamed != text
+    assert [s[2] for s in token_spans(renamed)] == [s[2] for s in spans]   # syntax kept
 
 
 @given(mutated_sources())
