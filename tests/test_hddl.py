@@ -559,3 +559,12 @@ def test_hddl_output_lines_have_no_parentheses():
     assert lines[0] == "==>" and lines[-1] == "<=="
     for line in lines[1:-1]:
         assert re.fullmatch(r"(root( \d+)*|\d+ [^()\s]+( [^()\s]+)*( -> [^()\s]+( \d+)*)?)", line), line
+
+
+def test_unread_free_variable_does_not_branch():
+    dom = """(define (domain n) (:types x)
+      (:task t :parameters ())
+      (:method m :parameters (?unused - x ?y - x) :task (t) :ordered-subtasks (u ?y))
+      (:action u :parameters (?p - x)))"""
+    d = parse(dom, "(define (problem q) (:domain n) (:objects a b - x) (:htn :subtasks (t)))")
+    assert [(b.var, b.mode) for b in alt(d, "t").bindings] == [("?y", "select"), ("?unused", "selectonce")]

@@ -1014,7 +1014,12 @@ class HddlReader:
             else:
                 last = max(fv, key=order.index)
                 filters[last].append(c)
-        bindings = tuple(Binding(n, "select", btype[n], _flatten(And(tuple(filters[n]))),
+        # a variable nothing reads only needs some object of its type: no branching on it
+        used = {v for _, fv in conj for v in fv}
+        for st in subtasks:
+            used |= {a.name for a in st.args if isinstance(a, Var)}
+        bindings = tuple(Binding(n, "select" if n in used else "selectonce", btype[n],
+                                 _flatten(And(tuple(filters[n]))),
                                  pos=next(a.pos for m, _, a in free if m == n)) for n in order)
         dec = Decomposition(_flatten(And(tuple(pre_items))), bindings, tuple(subtasks), mname.text, sec.pos)
         return task.name, dec
