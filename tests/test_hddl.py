@@ -567,4 +567,4 @@ def test_unread_free_variable_does_not_branch():
       (:method m :parameters (?unused - x ?y - x) :task (t) :ordered-subtasks (u ?y))
       (:action u :parameters (?p - x)))"""
     d = parse(dom, "(define (problem q) (:domain n) (:objects a b - x) (:htn :subtasks (t)))")
-    assert [(b.var, b.mode) for b in alt(d, "t").bindings] == [("?y", "select"), ("?unused", "selectonce")]
+    assert [(b.var, b.mode) for b in alt(d, "t").bindings] == [("?unused", "selectonce"), ("?y", "select")]
