@@ -420,6 +420,21 @@ def test_missing_file_is_an_error_at_line_1_column_1(tmp_path):
     assert info.value.pos == Pos(path, 1, 1) and info.value.message == "file not found"
 
 
+def test_missing_costs_module_is_an_error(tmp_path):
+    (tmp_path / "a.hatp").write_text("factdatabase { } HTN { }")
+    costs = str(tmp_path / "nocosts.py")
+    with pytest.raises(HatpError) as info:
+        load_scenario((str(tmp_path / "a.hatp"),), costs=costs)
+    assert info.value.pos == Pos(costs, 1, 1)
+    assert info.value.message == "costs module not found: expected a Python file"
+
+
+def test_a_byte_order_mark_is_not_an_error(tmp_path):
+    (tmp_path / "bom.hatp").write_bytes("\ufefffactdatabase { } HTN { }".encode("utf-8"))
+    domain, warnings = load_scenario((str(tmp_path / "bom.hatp"),))
+    assert domain.methods == () and warnings == []
+
+
 def test_hatp_takes_exactly_one_file(tmp_path):
     (tmp_path / "a.hatp").write_text("factdatabase { } HTN { }")
     with pytest.raises(HatpError) as info:

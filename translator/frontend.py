@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import re
 from typing import Optional
 
@@ -35,6 +36,8 @@ def load_scenario(paths: tuple[str, ...], costs: Optional[str] = None,
                                                  f"{len(paths)} files")
         domain = parse_hatp(texts[0], paths[0])
     if costs is not None:
+        if not os.path.isfile(costs):
+            raise HatpError(Pos(costs, 1, 1), "costs module not found: expected a Python file")
         domain = dataclasses.replace(domain, costs_module=costs)
     if task is not None:
         domain = with_task(domain, task)
@@ -44,7 +47,7 @@ def load_scenario(paths: tuple[str, ...], costs: Optional[str] = None,
 def read_source(path: str) -> str:
     """The text of a file; a missing or unreadable file is an error at FILE:1:1."""
     try:
-        with open(path, encoding="utf-8") as f:
+        with open(path, encoding="utf-8-sig") as f:   # a byte-order mark is not text
             return f.read()
     except FileNotFoundError:
         raise HatpError(Pos(path, 1, 1), "file not found") from None
