@@ -3,29 +3,29 @@
 % (parameter order) and each variable V its preconditions read (canonical order S9):
 % P's value unknown -> information, known -> consistent, a different value -> contradiction
 % (Table 1 of the paper). The first inconsistency gives one communication action.
-incons(K,P,V,information) :- checkc(K,G), pre(G,R), participant(G,P,_), not myself(P), bm,
-                             reads(R,V,K), believes(P,V,unknown,K).
-incons(K,P,V,contradiction) :- checkc(K,G), pre(G,R), participant(G,P,_), not myself(P), bm,
-                             reads(R,V,K), believes(P,V,X,K), holds(V,Y,K), X != Y, not special(X).
+#program step(k).
+cread(k,P,V) :- checkc(k,G), pre(G,R), participant(G,P,_), not myself(P), bm, reads(R,V,k).
+incons(k,P,V,information)   :- cread(k,P,V), believes(P,V,unknown,k).
+incons(k,P,V,contradiction) :- cread(k,P,V), believes(P,V,X,k), holds(V,Y,k), X != Y, not special(X).
 % two defined sets differ in a member
-incons(K,P,V,contradiction) :- checkc(K,G), pre(G,R), participant(G,P,_), not myself(P), bm,
-                             reads(R,V,K), V = var(E,A), hasattr(E,A,set), believes(P,V,elems,K),
-                             holds(V,elems,K), bmember(P,V,X,K), not hmember(V,X,K).
-incons(K,P,V,contradiction) :- checkc(K,G), pre(G,R), participant(G,P,_), not myself(P), bm,
-                             reads(R,V,K), V = var(E,A), hasattr(E,A,set), believes(P,V,elems,K),
-                             holds(V,elems,K), hmember(V,X,K), not bmember(P,V,X,K).
+incons(k,P,V,contradiction) :- cread(k,P,V), V = var(E,A), hasattr(E,A,set), believes(P,V,elems,k),
+                               holds(V,elems,k), bmember(P,V,X,k), not hmember(V,X,k).
+incons(k,P,V,contradiction) :- cread(k,P,V), V = var(E,A), hasattr(E,A,set), believes(P,V,elems,k),
+                               holds(V,elems,k), hmember(V,X,k), not bmember(P,V,X,k).
 % the first one: participants first, then variables
-irank(K,P,V,I*nvars+O) :- incons(K,P,V,_), checkc(K,G), participant(G,P,I), varord(V,O).
-firstrank(K,N) :- checkc(K,_), N = #min{ Rk : irank(K,_,_,Rk) }, N < #sup.
-firstinc(K,P,V,T) :- firstrank(K,N), irank(K,P,V,N), incons(K,P,V,T).
+irank(k,P,V,I*nvars+O) :- incons(k,P,V,_), checkc(k,G), participant(G,P,I), varord(V,O).
+anyinc(k) :- irank(k,_,_,_).
+firstrank(k,N) :- anyinc(k), N = #min{ Rk : irank(k,_,_,Rk) }.
+firstinc(k,P,V,T) :- firstrank(k,N), irank(k,P,V,N), incons(k,P,V,T).
 % information about an entity every attribute of which is unknown to P: T = NULL
-notallunk(K,P,E) :- firstinc(K,P,var(E,_),information), hasattr(E,A,_), not believes(P,var(E,A),unknown,K).
-commneed(K,information,P,E,null)      :- firstinc(K,P,var(E,_),information), not notallunk(K,P,E).
-commneed(K,information,P,E,attr(A))   :- firstinc(K,P,var(E,A),information), notallunk(K,P,E).
-commneed(K,contradiction,P,E,attr(A)) :- firstinc(K,P,var(E,A),contradiction).
-commtick(K) :- commneed(K,_,_,_,_).
-% the communication action (myself, P, E, T) of the mapped type, inserted at this tick, before
-% the action; its preconditions must hold (decomposition.lp); its implicit effect
+notallunk(k,P,E) :- firstinc(k,P,var(E,_),information), hasattr(E,A,_), not believes(P,var(E,A),unknown,k).
+commneed(k,information,P,E,null)      :- firstinc(k,P,var(E,_),information), not notallunk(k,P,E).
+commneed(k,information,P,E,attr(A))   :- firstinc(k,P,var(E,A),information), notallunk(k,P,E).
+commneed(k,contradiction,P,E,attr(A)) :- firstinc(k,P,var(E,A),contradiction).
+commtick(k) :- anyinc(k).
+% the communication action (myself, P, E, T) of the mapped type, at this tick, before the
+% action; its preconditions must hold (decomposition.lp); its implicit effect
 % E(P).T = E(myself).T and its own effects are its leaf effects (state.lp)
-occurs(K,C) :- commneed(K,T,P,E,A), commact(T,P,E,A,C).
-:- commneed(K,T,P,E,A), not commact(T,P,E,A,_).
+occurs(k,C) :- commneed(k,T,P,E,A), commact(T,P,E,A,C).
+commok(k) :- commneed(k,T,P,E,A), commact(T,P,E,A,_).
+:- commtick(k), not commok(k).

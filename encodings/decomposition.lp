@@ -1,93 +1,115 @@
 % ============================================================================ decomposition
 % The depth-first progression of the task list (S13-S18), one tick per event: a compound
 % expansion, a goal skip, a communication action, an action, or the question that ends the
-% branch. ltask(K,P,G): before tick K the task list holds ground task G at position P
-% (1 = front); ldep(K,P,D) its depth. The tick of an event is also the id of its tree node.
+% branch. ltask(k,P,G): before tick k the task list holds ground task G at position P
+% (1 = front); ldep(k,P,D) its depth. The tick of an event is also its tree node's name.
+% solve.py grounds step(1), step(2), ... until no task list is possible any more (or the
+% translator's bound), then check(h).
 
+#program base.
 % ---------------------------------------------------------------------------- root (S13)
-% one linearization of the problem's tasks consistent with their orderings
-{ rootlin(L) : rootlen(L,_) } = 1.
-ltask(1,I,G) :- rootlin(L), rootl(L,I,G).
-ldep(1,I,1)  :- rootlin(L), rootl(L,I,_).
+% one linearization of the problem's tasks consistent with their orderings:
+% rlin(J,I): root task J is at position I; identical tasks keep their order (symmetry)
+1 { rlin(J,I) : I = 1..M } 1 :- rootlen(M), rtask(J,_).
+1 { rlin(J,I) : rtask(J,_) } 1 :- rootlen(M), I = 1..M.
+:- rlin(J,I), rlin(J2,I2), rafter(J,J2), I < I2.
+:- rlin(J,I), rlin(J2,I2), rtask(J,G), rtask(J2,G), J < J2, I > I2.
+ltask(1,I,G) :- rlin(J,I), rtask(J,G).
+ldep(1,I,1)  :- rlin(J,I).
+nsteps(1,0).
+nonempty(1) :- ltask(1,_,_).
+final(1) :- not nonempty(1).
+hasgoal(G) :- goal(G,_).
 
-front(K,G)  :- tick(K), ltask(K,1,G).
-frontc(K,G) :- front(K,G), comp(G).
-frontp(K,G) :- front(K,G), prim(G).
-nonempty(K) :- ltask(K,_,_).
+#program step(k).
+front(k,G)  :- ltask(k,1,G).
+frontc(k,G) :- front(k,G), comp(G).
+frontp(k,G) :- front(k,G), prim(G).
 
 % ---------------------------------------------------------------------------- bounds (S17)
-% a compound task decomposed deeper than maxdepth fails; at most maxsteps actions; the list
-% and the ticks never exceed the translator's bounds (horizon, maxlist)
-:- frontc(K,_), ldep(K,1,D), D > maxdepth.
-:- #count{ K : occurs(K,_) } > maxsteps.
-:- ltask(_,P,_), P > maxlist.
-:- nonempty(horizon+1).
+% a compound task decomposed deeper than maxdepth fails; at most maxsteps actions
+:- frontc(k,_), ldep(k,1,D), D > maxdepth.
+act(k) :- occurs(k,_).
+nsteps(k+1,N+1) :- nsteps(k,N), act(k).
+nsteps(k+1,N)   :- nsteps(k,N), not act(k).
+:- nsteps(k,N), act(k), N >= maxsteps.
 
 % ---------------------------------------------------------------------------- compound task (S14)
 % 1. the goal: holds -> done with no children; unknown read -> question (or no plan)
-hasgoal(G) :- goal(G,_).
-qctx(R,K) :- frontc(K,G), goal(G,R).
-skip(K)   :- frontc(K,G), goal(G,R), passed(R,K).
-expand(K) :- frontc(K,G), not hasgoal(G).
-expand(K) :- frontc(K,G), goal(G,R), failed(R,K).
-askopt(K,R) :- frontc(K,G), goal(G,R), question(R,K).
-branching(K) :- expand(K).
-branching(K) :- askopt(K,_).
-:- frontc(K,_), not skip(K), not branching(K).
+qctx(R,k) :- frontc(k,G), goal(G,R).
+skip(k)   :- frontc(k,G), goal(G,R), passed(R,k).
+expand(k) :- frontc(k,G), not hasgoal(G).
+expand(k) :- frontc(k,G), goal(G,R), failed(R,k).
+askopt(k,R) :- frontc(k,G), goal(G,R), question(R,k).
+branching(k) :- expand(k).
+branching(k) :- askopt(k,_).
+:- frontc(k,_), not skip(k), not branching(k).
 
 % 2. each alternative in order is a branch: its preconditions, then its bindings.
-%    reach(K,P): partial decomposition P is evaluated at K; pass(K,P): it holds so far.
-reach(K,P) :- expand(K), front(K,G), alt(G,P,_,_).
-qctx(R,K)  :- reach(K,P), alt(_,P,_,R).
-pass(K,P)  :- reach(K,P), alt(_,P,_,R), passed(R,K).
-askopt(K,R) :- reach(K,P), alt(_,P,_,R), question(R,K).
+%    reach(k,P): partial decomposition P is evaluated at k; pass(k,P): it holds so far.
+reach(k,P) :- expand(k), front(k,G), alt(G,P,_,_).
+qctx(R,k)  :- reach(k,P), alt(_,P,_,R).
+pass(k,P)  :- reach(k,P), alt(_,P,_,R), passed(R,k).
+askopt(k,R) :- reach(k,P), alt(_,P,_,R), question(R,k).
 % SELECT: every candidate whose filter holds is a branch; a question ends only its branch
-reach(K,Q) :- pass(K,P), bsel(P,Q,_).
-qctx(R,K)  :- reach(K,Q), bsel(_,Q,R).
-pass(K,Q)  :- reach(K,Q), bsel(_,Q,R), passed(R,K).
-askopt(K,R) :- reach(K,Q), bsel(_,Q,R), question(R,K).
+reach(k,Q) :- pass(k,P), bsel(P,Q,_).
+qctx(R,k)  :- reach(k,Q), bsel(_,Q,R).
+pass(k,Q)  :- reach(k,Q), bsel(_,Q,R), passed(R,k).
+askopt(k,R) :- reach(k,Q), bsel(_,Q,R), question(R,k).
 % SELECTONCE / SELECTORDERED: candidates in rank order until the first whose filter holds;
 % a question (or a variable nobody knows) on the way ends the alternative's branch
-reach(K,Q) :- pass(K,P), bonce(P,Q,1,_).
-reach(K,Q) :- reach(K,Q0), bonce(P,Q0,N,R0), failed(R0,K), bonce(P,Q,N+1,_).
-qctx(R,K)  :- reach(K,Q), bonce(_,Q,_,R).
-pass(K,Q)  :- reach(K,Q), bonce(_,Q,_,R), passed(R,K).
-askopt(K,R) :- reach(K,Q), bonce(_,Q,_,R), question(R,K).
+reach(k,Q) :- pass(k,P), bonce(P,Q,1,_).
+reach(k,Q) :- reach(k,Q0), bonce(P,Q0,N,R0), failed(R0,k), bonce(P,Q,N+1,_).
+qctx(R,k)  :- reach(k,Q), bonce(_,Q,_,R).
+pass(k,Q)  :- reach(k,Q), bonce(_,Q,_,R), passed(R,k).
+askopt(k,R) :- reach(k,Q), bonce(_,Q,_,R), question(R,k).
 
-% 3. one branch: a full decomposition with one linearization of its subtasks, or a question
-1 { choose(K,L) : pass(K,P), full(P), dl(P,L) ; askc(K,R) : askopt(K,R) } 1 :- branching(K).
+% 3. one branch: a full decomposition, or a question
+1 { choose(k,P) : pass(k,P), full(P) ; askc(k,R) : askopt(k,R) } 1 :- branching(k).
+% ... and one linearization of its subtasks consistent with their orderings (S14.3):
+% lin(k,J,I) subtask J at position I; identical subtasks keep their order (symmetry)
+chlen(k,M) :- choose(k,P), dlen(P,M).
+1 { lin(k,J,I) : I = 1..M } 1 :- choose(k,P), dlen(P,M), dsub(P,J,_).
+1 { lin(k,J,I) : dsub(P,J,_) } 1 :- choose(k,P), dlen(P,M), I = 1..M.
+:- choose(k,P), dafter(P,J,J2), lin(k,J,I), lin(k,J2,I2), I < I2.
+:- choose(k,P), dsub(P,J,G), dsub(P,J2,G), J < J2, lin(k,J,I), lin(k,J2,I2), I > I2.
 
 % ---------------------------------------------------------------------------- list progression
-% the subtasks replace the front task, contiguously (S14.3); an executed action or a skipped
-% goal pops the front; a communication action keeps it (S15.2: step 1 starts again)
-chlen(K,M) :- choose(K,L), dllen(L,M).
-ltask(K+1,I,G)   :- choose(K,L), dlsub(L,I,G).
-ldep(K+1,I,D+1)  :- chlen(K,M), I = 1..M, ldep(K,1,D).
-shift(K,M-1) :- chlen(K,M).
-shift(K,-1)  :- skip(K).
-shift(K,-1)  :- frontp(K,G), occurs(K,G).
-shift(K,0)   :- commtick(K).
-ltask(K+1,P+S,G) :- ltask(K,P,G), P > 1, shift(K,S).
-ldep(K+1,P+S,D)  :- ldep(K,P,D), P > 1, shift(K,S).
-ltask(K+1,1,G)   :- commtick(K), ltask(K,1,G).
-ldep(K+1,1,D)    :- commtick(K), ldep(K,1,D).
+% the subtasks replace the front task, contiguously; an executed action or a skipped goal
+% pops the front; a communication action keeps it (S15.2: step 1 starts again)
+ltask(k+1,I,G)  :- choose(k,P), lin(k,J,I), dsub(P,J,G).
+ldep(k+1,I,D+1) :- chlen(k,M), I = 1..M, ldep(k,1,D).
+shift(k,M-1) :- chlen(k,M).
+shift(k,-1)  :- skip(k).
+shift(k,-1)  :- frontp(k,G), occurs(k,G).
+shift(k,0)   :- commtick(k).
+ltask(k+1,P+S,G) :- ltask(k,P,G), P > 1, shift(k,S).
+ldep(k+1,P+S,D)  :- ldep(k,P,D), P > 1, shift(k,S).
+ltask(k+1,1,G)   :- commtick(k), ltask(k,1,G).
+ldep(k+1,1,D)    :- commtick(k), ldep(k,1,D).
+nonempty(k+1) :- ltask(k+1,_,_).
 
 % ---------------------------------------------------------------------------- primitive task (S15)
 % a non-communication action: 1. question check; 2. consistency (beliefs.lp); 3. execution
-nca(K,G)   :- frontp(K,G), not comm(G,_).
-qctx(R,K)  :- nca(K,G), pre(G,R).
-askp(K,R)  :- nca(K,G), pre(G,R), question(R,K).
-:- nca(K,G), pre(G,R), blocked(R,K).
-checkc(K,G) :- nca(K,G), pre(G,R), not hasunk(R,K).
-occurs(K,G) :- checkc(K,G), not commtick(K), pre(G,R), ctrue(R,K).
-:- checkc(K,G), not commtick(K), pre(G,R), not ctrue(R,K).
+nca(k,G)   :- frontp(k,G), not comm(G,_).
+qctx(R,k)  :- nca(k,G), pre(G,R).
+askp(k,R)  :- nca(k,G), pre(G,R), question(R,k).
+:- nca(k,G), pre(G,R), blocked(R,k).
+checkc(k,G) :- nca(k,G), pre(G,R), not hasunk(R,k).
+occurs(k,G) :- checkc(k,G), not commtick(k), pre(G,R), ctrue(R,k).
+:- checkc(k,G), not commtick(k), pre(G,R), not ctrue(R,k).
 % a communication action given as a task: its preconditions must hold (never a question)
-occurs(K,G) :- frontp(K,G), comm(G,_).
-ctx(R,K) :- occurs(K,G), pre(G,R).
-:- occurs(K,G), comm(G,_), pre(G,R), not ctrue(R,K).
+occurs(k,G) :- frontp(k,G), comm(G,_).
+ctx(R,k) :- occurs(k,G), pre(G,R).
+:- occurs(k,G), comm(G,_), pre(G,R), not ctrue(R,k).
 
 % ---------------------------------------------------------------------------- end (S18)
-final(1) :- not nonempty(1).
-final(K+1) :- tick(K), nonempty(K), not nonempty(K+1).
-ctx(R,K) :- final(K), pgoal(R).
-:- final(K), pgoal(R), not ctrue(R,K), not asked.
+% the first tick with an empty list; the problem goal must hold there
+askev(k) :- ask(k,_).
+final(k+1) :- nonempty(k), not nonempty(k+1), not askev(k).
+ctx(R,k) :- final(k), pgoal(R).
+:- final(k), pgoal(R), not ctrue(R,k).
+
+#program check(h).
+% nothing may be left to do after the last tick ground
+:- nonempty(h).

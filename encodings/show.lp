@@ -1,18 +1,23 @@
 % ============================================================================ interface
 % What solve.py reads back: the events of each tick, the question, and the reads and writes
 % of each action (for causal links, precedence and the schedule, S19-S21).
-stepread(K,V)     :- occurs(K,G), pre(G,R), reads(R,V,K).
-stepread(K,V)     :- occurs(K,G), eguard(G,_,R,_), reads(R,V,K).
-stepread(K,V)     :- occurs(K,G), eff(G,_,_,N,_,_,_), reads(N,V,K).
-stepread(K,V)     :- occurs(K,G), eff(G,_,_,_,_,_,N), reads(N,V,K).
-stepbread(K,Ag,V) :- occurs(K,G), pre(G,R), breads(R,Ag,V,K).
-stepbread(K,Ag,V) :- occurs(K,G), eguard(G,_,R,_), breads(R,Ag,V,K).
-stepbread(K,Ag,V) :- occurs(K,G), eff(G,_,_,_,_,_,N), breads(N,Ag,V,K).
-stepbread(K,P,V)  :- occurs(K,G), not comm(G,_), pre(G,R), reads(R,V,K), participant(G,P,_), not myself(P), bm.
+#program step(k).
+stepread(k,V)     :- occurs(k,G), pre(G,R), reads(R,V,k).
+stepread(k,V)     :- occurs(k,G), eguard(G,_,R,_), reads(R,V,k).
+stepread(k,V)     :- occurs(k,G), eff(G,_,_,N,_,_,_), reads(N,V,k).
+stepread(k,V)     :- occurs(k,G), eff(G,_,_,_,_,_,N), reads(N,V,k).
+stepbread(k,Ag,V) :- occurs(k,G), pre(G,R), breads(R,Ag,V,k).
+stepbread(k,Ag,V) :- occurs(k,G), eguard(G,_,R,_), breads(R,Ag,V,k).
+stepbread(k,Ag,V) :- occurs(k,G), eff(G,_,_,_,_,_,N), breads(N,Ag,V,k).
+stepbread(k,P,V)  :- occurs(k,G), not comm(G,_), pre(G,R), reads(R,V,k), participant(G,P,_), not myself(P), bm.
+% the grounding loop of solve.py stops when no task list is possible after tick k
+alive(k+1) :- nonempty(k+1).
+#program base.
 #show occurs/2.
 #show choose/2.
+#show lin/3.
+#show rlin/2.
 #show skip/1.
-#show rootlin/1.
 #show ask/2.
 #show qaction/2.
 #show qagent/2.

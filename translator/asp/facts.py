@@ -23,8 +23,9 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
   goal(G,R).                           method goal (condition root R)
   alt(G,P,I,R).                        alternative I of G: partial decomposition P, preconditions R
   bsel(P,Q,R). bonce(P,Q,Rank,R).      SELECT / SELECTONCE-SELECTORDERED candidate Q of P, filter R
-  full(P,D). dl(D,L). dlsub(L,I,G). dllen(L,M).   a decomposition, its linearizations
-  rootl(L,I,G). rootlen(L,M).          linearizations of the problem's tasks (S13)
+  full(P). dlen(P,M). dsub(P,J,G). dafter(P,J,J2).  a full decomposition P: subtask J is G,
+                                       J comes after J2 (the encoding chooses a linearization)
+  rtask(J,G). rafter(J,J2). rootlen(M). the problem's tasks (S13)
   pre(G,R). participant(G,P,I). actor(G,P). cost(G,C). comm(G,Type).
   commact(Type,P,E,T,G).               communication action G of Type to P about E.T (T null: all)
   qact(Q,V,G).                         the question action asking Q about V
@@ -53,7 +54,6 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
 from ..options import PlanOptions
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
-MAX_LINEARIZATIONS = 5040
 
 
 def q(s: str) -> str:
@@ -87,9 +87,10 @@ class Facts:
     unit_time: int                     # scale of durations
     horizon: int                       # ticks
     tasks: dict[str, GroundTask] = field(default_factory=dict)      # sym -> task
-    dls: dict[int, tuple[int, int, tuple[str, ...]]] = field(default_factory=dict)  # L -> (alt, D, children syms)
+    dls: dict[int, tuple[int, int, tuple[str, ...]]] = field(default_factory=dict)  # P -> (alt, P, subtask syms)
     dec_task: dict[int, str] = field(default_factory=dict)
-    roots: dict[int, tuple[str, ...]] = field(default_factory=dict)
+    roots: tuple = ()
+    check_rules: str = ""
     costs: dict[str, Any] = field(default_factory=dict)
     durations: dict[str, tuple] = field(default_factory=dict)
     answerable: dict[tuple[str, str], str] = field(default_factory=dict)   # (E,a) -> var symbol
@@ -114,11 +115,11 @@ class Reifier:
         self.tasks: dict[str, GroundTask] = {}
         self.pending: list[str] = []
         self.partial_id = 0
-        self.dl_id = 0
         self.dls = {}
         self.dec_task = {}
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
         self.prim_comm_bound: dict[str, int] = {}
+        self.eff_idx = 0      # global: effect ids are unique, increasing in written order
 
     # ------------------------------------------------------------------ values
     def _number_scale(self) -> int:
@@ -390,33 +391,19 @@ class Reifier:
             self.pending.append(sym)
         return sym
 
-    def linearizations(self, subs: tuple[Subtask, ...]) -> list[tuple[int, ...]]:
-        ids = [s.id for s in subs]
-        after = {s.id: set(x for x in s.after if x in ids) for s in subs}
-        out: list[tuple[int, ...]] = []
-
-        def rec(prefix, left):
-            if len(out) >= MAX_LINEARIZATIONS:
-                return
-            if not left:
-                out.append(tuple(prefix))
-                return
-            for i in ids:
-                if i in left and not (after[i] & left):
-                    rec(prefix + [i], left - {i})
-        rec([], set(ids))
-        return out
-
     def roots(self) -> None:
         p = self.d.problem
         tasks = p.tasks if p else ()
-        self.root_lins = {}
-        syms = {s.id: self.use_task(s.task, self.ground_args(s, {}), s.pos) for s in tasks}
-        for li, lin in enumerate(self.linearizations(tasks)):
-            self.root_lins[li] = tuple(syms[i] for i in lin)
-            self.emit(f"rootlen({li},{len(lin)}).")
-            for k, i in enumerate(lin, 1):
-                self.emit(f"rootl({li},{k},{syms[i]}).")
+        self.root_syms = []
+        ids = [s.id for s in tasks]
+        for j, s in enumerate(tasks, 1):
+            sym = self.use_task(s.task, self.ground_args(s, {}), s.pos)
+            self.root_syms.append(sym)
+            self.emit(f"rtask({j},{sym}).")
+            for a in s.after:
+                if a in ids:
+                    self.emit(f"rafter({j},{ids.index(a) + 1}).")
+        self.emit(f"rootlen({len(tasks)}).")
         if p and p.goal is not None:
             self.emit(f"pgoal({self.cond(p.goal, {})}).")
 
@@ -450,17 +437,17 @@ class Reifier:
     def bindings(self, gt, ai, dec, bi, p, env, kids_all) -> None:
         if bi == len(dec.bindings):
             self.emit(f"full({p}).")
-            subs = {s.id: self.use_task(s.task, self.ground_args(s, env), s.pos) for s in dec.subtasks}
+            subs = [self.use_task(s.task, self.ground_args(s, env), s.pos) for s in dec.subtasks]
+            ids = [s.id for s in dec.subtasks]
             self.dec_task[p] = gt.sym
-            for lin in self.linearizations(dec.subtasks):
-                self.dl_id += 1
-                L = self.dl_id
-                ch = tuple(subs[i] for i in lin)
-                self.dls[L] = (ai, p, ch)
-                self.emit(f"dl({p},{L}). dllen({L},{len(ch)}).")
-                for k, s in enumerate(ch, 1):
-                    self.emit(f"dlsub({L},{k},{s}).")
-                kids_all.append(list(ch))
+            self.dls[p] = (ai, p, tuple(subs))
+            self.emit(f"dlen({p},{len(subs)}).")
+            for j, (st, sym) in enumerate(zip(dec.subtasks, subs), 1):
+                self.emit(f"dsub({p},{j},{sym}).")
+                for a in st.after:
+                    if a in ids:
+                        self.emit(f"dafter({p},{j},{ids.index(a) + 1}).")
+            kids_all.append(list(subs))
             return
         b: Binding = dec.bindings[bi]
         cands = list(self.d.objects_of(b.type))
@@ -512,7 +499,6 @@ class Reifier:
             pa, pb, pe, pt = a.params
             effs = [Assign(AttrRef(Var(pe.name), Var(pt.name), Var(pb.name)),
                            AttrRef(Var(pe.name), Var(pt.name), Var(pa.name)))] + effs
-        self.eff_idx = 0
         self.effects(sym, effs, env, ())
         others = [p for p in parts if p != self.me]
         self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions)
@@ -631,6 +617,7 @@ class Reifier:
 
     # ------------------------------------------------------------------ social rules
     def social(self) -> None:
+        self.check_rules = []
         self.kept_rules = []
         for r in self.d.social_rules:
             if r.name in self.o.disabled_rules:
@@ -680,7 +667,7 @@ class Reifier:
             body.append(f"occurs(K{i},t({','.join([q(st.action)] + args)}))")
             if i > 0:
                 body.append(f"seqnext({rid},K{i-1},K{i})")
-        self.emit(f"seqmatch({rid},K0) :- {', '.join(body)}.")
+        self.check_rules.append(f"seqmatch({rid},K0) :- {', '.join(body)}.")
 
     # weights in the objective's unit
     def w(self, x) -> int:
@@ -721,7 +708,7 @@ class Reifier:
         old = sys.getrecursionlimit()
         sys.setrecursionlimit(max(old, 20000))
         try:
-            total = max((sum(B(s, 1) for s in lin) for lin in self.root_lins.values()), default=0)
+            total = sum(B(s, 1) for s in self.root_syms)
         finally:
             sys.setrecursionlimit(old)
         return max(1, min(total, cap))
@@ -729,7 +716,7 @@ class Reifier:
     def list_bound(self) -> int:
         # the task list is at most the roots plus, per level of depth, the widest decomposition
         widest = max((len(ch) for v in self.task_children.values() for ch in v), default=1)
-        roots = max((len(l) for l in self.root_lins.values()), default=1)
+        roots = max(len(self.root_syms), 1)
         return roots + max(widest - 1, 0) * min(self.o.depth_bound, self.h)
 
     # ------------------------------------------------------------------ all
@@ -738,7 +725,6 @@ class Reifier:
         self.durs = {}
         self.state()
         # objective units (S23)
-        dc = max([0] + [decimals(self.ev.cost(a, ())) if False else 0 for a in ()])
         self.roots()
         self.expand_all()
         self.communication()
@@ -768,7 +754,8 @@ class Reifier:
         f.tasks = self.tasks
         f.dls = self.dls
         f.dec_task = self.dec_task
-        f.roots = self.root_lins
+        f.roots = tuple(self.root_syms)
+        f.check_rules = "\n".join(self.check_rules) + "\n"
         f.costs = self.costs
         f.durations = self.durs
         f.answerable = self.answerable

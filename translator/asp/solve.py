@@ -44,8 +44,13 @@ def encodings_text() -> str:
 
 
 def program_text(domain: Domain, options: PlanOptions) -> str:
+    """Facts and encodings, as one clingo program. solve.py grounds `base`, then `step(k)`
+    for k = 1, 2, ... while a task list is still possible after tick k (at most the
+    translator's horizon), then `step(h)` and `check(h)` for h = last tick + 1."""
     facts = reify(domain, options)
-    return "% ---- facts (translator/asp/facts.py)\n" + facts.text + "\n" + encodings_text()
+    return ("% ---- facts (translator/asp/facts.py)\n#program base.\n" + facts.text
+            + "#program check(h).\n" + facts.check_rules + "\n" + encodings_text()
+            + f"\n% horizon bound of the translator: {facts.horizon} ticks\n")
 
 
 # --------------------------------------------------------------------------- values back
@@ -106,8 +111,18 @@ class AspSession:
         self.ctl = clingo.Control(args)
         t0 = time.perf_counter()
         self.ctl.add("base", [], self.facts.text)
+        self.ctl.add("check", ["h"], self.facts.check_rules)
         self.ctl.add("base", [], encodings_text())
         self.ctl.ground([("base", [])])
+        # one tick per ground call, while some task list is still possible after it
+        k = 1
+        while True:
+            self.ctl.ground([("step", [clingo.Number(k)])])
+            if k >= self.facts.horizon or self.ctl.symbolic_atoms[clingo.Function("alive", [clingo.Number(k + 1)])] is None:
+                break
+            k += 1
+        self.ticks = k
+        self.ctl.ground([("step", [clingo.Number(k + 1)]), ("check", [clingo.Number(k + 1)])])
         self.ground_s = time.perf_counter() - t0
         self.answers: list[clingo.Symbol] = []
         self.rounds = 0
@@ -163,7 +178,7 @@ class AspSession:
             "atoms": int(st["problem"]["lp"]["atoms"]),
             "rules": int(st["problem"]["lp"]["rules"]),
             "models": models,
-            "horizon": self.facts.horizon,
+            "ticks": self.ticks,
         }
         if self.rounds > 1:
             stats["resolve_s"] = round(solve_s, 4)
@@ -197,7 +212,8 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
     occurs: dict[int, str] = {}
     choose: dict[int, int] = {}
     skip: set[int] = set()
-    rootlin = 0
+    rlin: dict[int, int] = {}
+    lin: dict[int, dict[int, int]] = {}
     ask = None
     qaction = None
     qagent = None
@@ -215,8 +231,10 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
             choose[a[0].number] = a[1].number
         elif n == "skip":
             skip.add(a[0].number)
-        elif n == "rootlin":
-            rootlin = a[0].number
+        elif n == "rlin":
+            rlin[a[1].number] = a[0].number
+        elif n == "lin":
+            lin.setdefault(a[0].number, {})[a[2].number] = a[1].number
         elif n == "ask":
             ask = a[0].number
         elif n == "qaction":
@@ -264,7 +282,7 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
     # replay the task list: entries (task sym, parent node or None)
     nodes: list[dict] = []
     roots: list[dict] = []
-    lst = [(s, None) for s in facts.roots.get(rootlin, ())]
+    lst = [(facts.roots[rlin[i] - 1], None) for i in sorted(rlin)]
     prims: list[tuple[int, dict]] = []
     k = 1
     while lst:
@@ -276,8 +294,9 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
             siblings.append(node)
             lst.pop(0)
         elif k in choose:
-            L = choose[k]
-            alt, dec, ch = facts.dls[L]
+            alt, dec, subs = facts.dls[choose[k]]
+            order = lin.get(k, {})
+            ch = [subs[order[i] - 1] for i in sorted(order)]
             node = {"kind": "c", "sym": sym, "method": alt, "children": []}
             siblings.append(node)
             lst = [(c, node) for c in ch] + lst[1:]
@@ -291,7 +310,7 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
         else:
             raise RuntimeError(f"the model has no event at tick {k} for {sym}")
         k += 1
-        if k > facts.horizon + 1:
+        if k > facts.horizon + 2:
             raise RuntimeError("the model runs past the horizon")
     primitives = []
     tick_of = {}
