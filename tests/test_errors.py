@@ -449,6 +449,24 @@ def test_hddl_needs_a_domain_and_a_problem(tmp_path):
     assert "HDDL needs two files (domain and problem), got 1" in info.value.message
 
 
+def test_hddl_is_told_by_content_and_goes_to_the_hddl_front_end(tmp_path, monkeypatch):
+    import translator.hddl as hddl
+    seen = []
+    sample = parse_hatp(htn(""), "stand-in")
+
+    def fake_parse_hddl(domain_text, domain_file, problem_text, problem_file):
+        seen.append((domain_text, domain_file, problem_text, problem_file))
+        return sample
+
+    monkeypatch.setattr(hddl, "parse_hddl", fake_parse_hddl)
+    dom, prob = tmp_path / "d.pddl", tmp_path / "p.txt"       # extensions do not matter
+    dom.write_text("; HDDL domain\n(define (domain d))")
+    prob.write_text("(define (problem p) (:domain d))")
+    domain, _ = load_scenario((str(dom), str(prob)))
+    assert seen == [(dom.read_text(), str(dom), prob.read_text(), str(prob))]
+    assert domain == sample
+
+
 def test_task_option_errors_point_into_the_task_text(tmp_path):
     text = htn("")
     path = tmp_path / "t.hatp"
