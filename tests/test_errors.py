@@ -89,6 +89,10 @@ def test_missing_semicolon_file_names_the_expected_token():
     ("factdatabase { } §/* never closed", "unterminated comment: expected '*/'"),
     ('factdatabase { X = new Agent; X.type = §"robot\n; }', "unterminated string"),
     ("factdatabase { define §entityTypo T; } HTN { }", "expected one of 'entityAttributes', 'entityType'"),
+    ("factdatabase { } HTN { } socialrules { undesirableState s { } penalty §-1; }",
+     "unexpected '-', expected a number"),
+    ("factdatabase { } HTN { } socialrules { intricateLinks { weight §-1; } }",
+     "unexpected '-', expected a number"),
 ])
 def test_syntax_errors(tmp_path, marked, fragment):
     err = assert_error(tmp_path, marked, fragment)
