@@ -141,6 +141,18 @@ def test_undeclared_types(tmp_path, marked, fragment):
 
 
 @pytest.mark.parametrize("marked, fragment", [
+    (htn("action X(§Attribute T) { }"), "type Attribute (parameter T) is only for the 4th "
+                                         "parameter of a commAction"),
+    (FACTS.replace("L1 = new Location;", "§L2 = new Entity;") + "HTN { }",
+     "Entity (the type of L2) is every type at once"),
+    (FACTS.replace("L1 = new Location;", "§L2 = new int;") + "HTN { }",
+     "int (the type of L2) is a value type: expected an entity type"),
+])
+def test_predefined_types_in_the_wrong_place(tmp_path, marked, fragment):
+    assert_error(tmp_path, marked, fragment)
+
+
+@pytest.mark.parametrize("marked, fragment", [
     (htn("action X(Agent A) { preconditions { §A.colour == 1; }; }"),
      "undeclared attribute colour of Agent"),
     (htn("action X(Agent A) { preconditions { §A.holding.colour == 1; }; }"),

@@ -141,10 +141,19 @@ class _Checker:
         ok = name in self.entity_types or (name == ENTITY and not concrete)
         ok = ok or (not entity_only and name in PRIMITIVE_TYPES)
         ok = ok or (attribute_ok and name == ATTRIBUTE)
-        if not ok:
-            where = f" ({what})" if what else ""
-            raise self.fail(node, f"undeclared type {name}{where}: expected a type declared "
-                                  f"with 'define entityType {name};'")
+        if ok:
+            return
+        where = f" ({what})" if what else ""
+        if name == ATTRIBUTE:
+            raise self.fail(node, f"type Attribute{where} is only for the 4th parameter of a "
+                                  f"commAction")
+        if name == ENTITY:
+            raise self.fail(node, f"Entity{where} is every type at once: expected a declared "
+                                  f"entity type or Agent")
+        if name in PRIMITIVE_TYPES:
+            raise self.fail(node, f"{name}{where} is a value type: expected an entity type")
+        raise self.fail(node, f"undeclared type {name}{where}: expected a type declared "
+                              f"with 'define entityType {name};'")
 
     def check_tasks_declared(self) -> None:
         tasks = sorted(list(self.d.methods) + list(self.d.actions),
