@@ -143,3 +143,22 @@ def test_sources_cut_inside_their_last_block_fail_at_a_position(source, cut):
         assert err.pos.line >= 1 and err.pos.col >= 1
     else:
         raise AssertionError("a truncated file loaded")
+
+
+FETCH_DOMAIN = parse_hatp(SAMPLES["fetch.hatp"], "fetch.hatp")
+
+
+@given(st.lists(st.tuples(st.sampled_from(KINDS), st.integers(0, 100), st.integers(0, 100)),
+                min_size=1, max_size=3),
+       st.sampled_from(["Fetch(ROBOT, CUP)", "GotoLocation(myself, KITCHEN);", "CheckScan(ROBOT,TABLE,CUP)"]))
+def test_mutated_task_options_load_or_fail_inside_the_task_text(mutations, task):
+    """`--task` text: success, or an error at `<--task>:1:COL` within the text (or a check
+    error about the task, which points at the task too)."""
+    from translator.frontend import TASK_FILE, with_task
+    for kind, i, j in mutations:
+        task = apply_mutation(task, token_spans_safe(task), kind, i, j)
+    try:
+        check_domain(with_task(FETCH_DOMAIN, task))
+    except HatpError as err:
+        assert err.pos.file == TASK_FILE, str(err)
+        assert err.pos.line == 1 and 1 <= err.pos.col <= len(task) + 1, str(err)
