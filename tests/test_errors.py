@@ -529,3 +529,19 @@ def test_cli_check_prints_the_summary(tmp_path):
     assert "beliefManagement: information -> GiveInformationAbout, contradiction -> (none)" \
         in result.stdout
     assert "warning: cost function(s) effort used" in result.stderr
+
+
+def test_summary_without_myself_and_with_set_differences(tmp_path):
+    from translator.summary import summary
+    text = NO_MYSELF.rstrip().rstrip("}") + "CUP.by <<= H;\n}\nHTN {" + ACTIONS + "}\n"
+    (domain, _), _ = load_text(tmp_path, text)
+    out = summary(domain)
+    assert "belief management: off (no agent is declared myself)" in out
+    assert "believes" not in out
+    me_text = FACTS.rstrip().rstrip("}") + "CUP.by <<= H; CUP(H).by <<= ME;\n}\nHTN {" + ACTIONS + "}\n"
+    (domain, _), _ = load_text(tmp_path, htn("", facts=me_text.split("HTN {")[0]).replace(
+        "HTN {", "HTN {" + "commAction T(Agent A, Agent B, Entity E, Attribute X) { }"
+        " beliefManagement { contradiction { T; }; }", 1))
+    lines = summary(domain).splitlines()
+    assert "  H believes CUP.by = {H, ME} (myself: {H})" in lines
+    assert "objects:" in lines and "  Agent: ME, H" in lines and "  Object: CUP" in lines
