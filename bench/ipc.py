@@ -10,8 +10,12 @@ table; `--csv FILE` writes one row per run.
 Horizon (`--max-steps`): with `--max-steps auto` (the default) the bound starts at a lower
 bound computed from the problem (the fewest actions each root task can decompose into, from
 the methods, ignoring preconditions) and doubles until a plan is found, the instance's time is
-used up, or `--max-horizon` is passed. With unit costs, the optimal plan at the first horizon
-that has a plan is optimal overall (a shorter plan would fit in that horizon too).
+used up, or `--max-horizon` is passed. With `--mode both`, the optimal run of an instance is
+one run with the bound set to the length of the plan the first-plan run found (with unit costs
+the optimum is no longer) and the depth bound of that run (`--max-depth`, S17), so it is the
+optimum among plans within that depth; it is skipped when the first-plan
+run found none (it cannot do better in the same time). With `--mode optimal` alone the bound
+deepens as above: the optimal plan at the first bound that has a plan is optimal overall.
 
   python bench/ipc.py --instances 5 --limit 30 --mode both --csv /tmp/ipc.csv
 """
@@ -135,7 +139,8 @@ def run_cli(args: list[str], timeout: float, memory_mb: int) -> tuple[int, str, 
 # --------------------------------------------------------------------------- one instance
 
 def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, limit: float,
-                 max_steps: str, max_horizon: int, memory_mb: int, validate: bool) -> Run:
+                 max_steps: str, max_horizon: int, memory_mb: int, validate: bool,
+                 max_depth: Optional[int] = None) -> Run:
     dfile = os.path.join(data, domain, "domain.hddl")
     r = Run(domain, os.path.basename(problem), planner, mode)
     if max_steps == "auto":
@@ -159,6 +164,8 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
                 "--max-steps", str(h), "--time-limit", f"{max(remaining - 1.0, 0.5):.1f}"]
         if mode == "first":
             args.append("--first")
+        if max_depth is not None:
+            args += ["--max-depth", str(max_depth)]
         code, out, err, wall, peak, killed = run_cli(args, remaining + 3.0, memory_mb)
         r.wall_s += wall
         r.peak_mb = max(r.peak_mb, peak)
@@ -183,7 +190,7 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
             r.steps = sum(1 for t in obj.get("tasks", []) if t.get("primitive"))
             r.cost = obj.get("cost")
             if validate:
-                problems_found = validate_plan(dfile, problem, obj, h)
+                problems_found = validate_plan(dfile, problem, obj, h, max_depth)
                 if problems_found:
                     r.status = "invalid"
                     r.message = problems_found[0][:200]
@@ -199,13 +206,14 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
     return r
 
 
-def validate_plan(dfile: str, pfile: str, obj: dict, h: int) -> list[str]:
+def validate_plan(dfile: str, pfile: str, obj: dict, h: int, depth: Optional[int]) -> list[str]:
     from translator.frontend import load_scenario
     from translator.options import PlanOptions
     from translator.validate import result_from_json, validate
     d, _ = load_scenario((dfile, pfile))
     result = result_from_json(d, obj)
-    return validate(d, result, PlanOptions(max_steps=h, first=obj.get("optimal") is False))
+    return validate(d, result, PlanOptions(max_steps=h, max_depth=depth,
+                                           first=obj.get("optimal") is False))
 
 
 # --------------------------------------------------------------------------- report
@@ -264,6 +272,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     planners = ["asp", "procedural"] if a.planner == "both" else [a.planner]
     modes = ["first", "optimal"] if a.mode == "both" else [a.mode]
     runs: list[Run] = []
+    first_runs: dict[tuple[str, str], Run] = {}
     for dom in [d.strip() for d in a.domains.split(",") if d.strip()]:
         probs = problems(dom, a.data)[: a.instances]
         if not probs:
@@ -272,8 +281,23 @@ def main(argv: Optional[list[str]] = None) -> int:
         for planner in planners:
             for mode in modes:
                 for p in probs:
-                    r = run_instance(dom, p, a.data, planner, mode, a.limit, a.max_steps,
-                                     a.max_horizon, a.memory_mb, not a.no_validate)
+                    steps = a.max_steps
+                    depth = None
+                    prev = first_runs.get((planner, p))
+                    if mode == "optimal" and prev is not None and a.max_steps == "auto":
+                        if prev.status != "solved":
+                            r = Run(dom, os.path.basename(p), planner, mode, status="skipped",
+                                    message="first mode found no plan")
+                            runs.append(r)
+                            print(f"{dom:18s} {r.problem:18s} {planner:10s} {mode:7s} skipped",
+                                  file=sys.stderr, flush=True)
+                            continue
+                        steps = str(prev.steps if prev.steps else 1)
+                        depth = prev.horizon
+                    r = run_instance(dom, p, a.data, planner, mode, a.limit, steps,
+                                     a.max_horizon, a.memory_mb, not a.no_validate, depth)
+                    if mode == "first":
+                        first_runs[(planner, p)] = r
                     runs.append(r)
                     print(f"{dom:18s} {r.problem:18s} {planner:10s} {mode:7s} {r.status:8s} "
                           f"opt={int(r.optimal)} {r.wall_s:6.1f}s {r.peak_mb:7.0f}MB steps={r.steps} "
