@@ -568,3 +568,16 @@ def test_unread_free_variable_does_not_branch():
       (:action u :parameters (?p - x)))"""
     d = parse(dom, "(define (problem q) (:domain n) (:objects a b - x) (:htn :subtasks (t)))")
     assert [(b.var, b.mode) for b in alt(d, "t").bindings] == [("?unused", "selectonce"), ("?y", "select")]
+
+
+def test_cli_reports_hddl_errors_with_position(tmp_path):
+    from click.testing import CliRunner
+
+    from cli import main
+    dom = tmp_path / "d.hddl"
+    prob = tmp_path / "p.hddl"
+    dom.write_text(SMALL.replace(":precondition (p ?a)", ":precondition (q ?a)"))
+    prob.write_text("(define (problem q) (:domain s) (:objects o - x) (:htn :subtasks (and (t o))))")
+    res = CliRunner().invoke(main, ["check", str(dom), str(prob)])
+    assert res.exit_code == 2
+    assert f"{dom}:5:52: error: unknown predicate 'q'" in res.output
