@@ -39,6 +39,7 @@ ROOT_TYPE = "object"
 WORLD = "__world"            # the synthetic type and object of 0-ary predicates and functions
 HOLDS = "__holds"            # the dynamic bool of a tuple object
 TOTAL_COST = "total-cost"
+MAX_TUPLES = 200_000         # synthetic tuple objects of one dynamic k-ary predicate, at most
 
 
 def tuple_type(pred: str) -> str:
@@ -1229,6 +1230,12 @@ class HddlReader:
                         combos.append((names, pos))
             else:
                 domains = [[o.name for o in self.objects_of(t)] for t in p.types]
+                size = 1
+                for dom in domains:
+                    size *= len(dom)
+                if size > MAX_TUPLES:
+                    raise _err(p, f"predicate {p.name} has {size} possible tuples (more than "
+                                  f"{MAX_TUPLES}): too many synthetic tuple objects")
                 combos = [(c, p.pos) for c in itertools.product(*domains)]
                 have = {c for c, _ in combos}
                 combos += [(n, pos) for n, pos in trues if n not in have]
