@@ -263,6 +263,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     ap.add_argument("--mode", choices=["first", "optimal", "both"], default="both")
     ap.add_argument("--planner", choices=["asp", "procedural", "both"], default="asp")
     ap.add_argument("--max-steps", default="auto", help="a fixed bound, or auto (deepening)")
+    ap.add_argument("--max-depth", type=int, default=None,
+                    help="decomposition depth bound (S17; default: the planners' default, --max-steps)")
     ap.add_argument("--max-horizon", type=int, default=512, help="largest bound tried by auto")
     ap.add_argument("--memory-mb", type=int, default=4096, help="address-space limit of a run (0: none)")
     ap.add_argument("--no-validate", action="store_true")
@@ -282,7 +284,7 @@ def main(argv: Optional[list[str]] = None) -> int:
             for mode in modes:
                 for p in probs:
                     steps = a.max_steps
-                    depth = None
+                    depth = a.max_depth
                     prev = first_runs.get((planner, p))
                     if mode == "optimal" and prev is not None and a.max_steps == "auto":
                         if prev.status != "solved":
@@ -293,7 +295,7 @@ def main(argv: Optional[list[str]] = None) -> int:
                                   file=sys.stderr, flush=True)
                             continue
                         steps = str(prev.steps if prev.steps else 1)
-                        depth = prev.horizon
+                        depth = a.max_depth if a.max_depth is not None else prev.horizon
                     r = run_instance(dom, p, a.data, planner, mode, a.limit, steps,
                                      a.max_horizon, a.memory_mb, not a.no_validate, depth)
                     if mode == "first":
