@@ -47,3 +47,29 @@ def test_whatever_parses_round_trips(source):
     except HatpError:
         return
     assert parse_hatp(print_hatp(domain), name) == domain
+
+
+# Random well-formed domains built directly as models (tests/strategies.py, written for the
+# planners' property tests): the printer must express them and the checks must accept them.
+strategies = pytest.importorskip("strategies")
+
+
+def _hatp_expressible(domain):
+    """HATP has no problem goal and names no costs module in the file."""
+    import dataclasses
+    problem = domain.problem
+    if problem is not None:
+        problem = dataclasses.replace(problem, goal=None)
+    return dataclasses.replace(domain, costs_module=None, problem=problem)
+
+
+@given(strategies.domains_with_rules())
+def test_generated_domains_print_and_parse_back_equal(domain):
+    domain = _hatp_expressible(domain)
+    assert parse_hatp(print_hatp(domain), domain.source) == domain
+
+
+@given(strategies.domains_with_rules())
+def test_generated_well_formed_domains_pass_the_checks(domain):
+    from translator.checks import check_domain
+    check_domain(domain)   # raises HatpError on anything the checks think is wrong
