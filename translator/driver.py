@@ -27,11 +27,11 @@ def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: 
                max_rounds: int = 10, echo: Echo = print,
                ask_user: Optional[AskUser] = None) -> PlanResult:
     """Plan until a complete plan, no plan, or `max_rounds`; the last result gets `rounds`."""
-    session = _session(domain, planner, options)
+    started = time.perf_counter()
+    session = _session(domain, planner, options)   # grounding counts in the first round
     rounds: list[dict] = []
     result: Optional[PlanResult] = None
     for number in range(1, max_rounds + 1):
-        started = time.perf_counter()
         result = session.solve()
         elapsed = time.perf_counter() - started
         entry = {"round": number, "report": result.report,
@@ -48,6 +48,7 @@ def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: 
         rounds.append(entry)
         echo(f"  answer: {q.entity}.{q.attribute} = {value_to_json(value)} (from "
              f"{'the user' if interactive else 'the world block'})")
+        started = time.perf_counter()
         session.answer(q.entity, q.attribute, value, q.agent)
     assert result is not None
     if result.report == "QUESTION":
