@@ -4,7 +4,7 @@ every mutated source that still parses (so the printer covers whatever the parse
 from __future__ import annotations
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 
 from test_mutation import SOURCES, mutated_sources
 from translator.errors import HatpError
@@ -63,13 +63,10 @@ def _hatp_expressible(domain):
     return dataclasses.replace(domain, costs_module=None, problem=problem)
 
 
+@settings(max_examples=max(10, settings.default.max_examples // 2))   # generation is slow
 @given(strategies.domains_with_rules())
-def test_generated_domains_print_and_parse_back_equal(domain):
-    domain = _hatp_expressible(domain)
-    assert parse_hatp(print_hatp(domain), domain.source) == domain
-
-
-@given(strategies.domains_with_rules())
-def test_generated_well_formed_domains_pass_the_checks(domain):
+def test_generated_domains_pass_the_checks_and_round_trip(domain):
     from translator.checks import check_domain
     check_domain(domain)   # raises HatpError on anything the checks think is wrong
+    domain = _hatp_expressible(domain)
+    assert parse_hatp(print_hatp(domain), domain.source) == domain
