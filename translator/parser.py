@@ -32,8 +32,10 @@ from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, A
                     Subtask, Term, UndesirableSequence, UndesirableState, Var, WastedTime)
 
 _GRAMMAR = Path(__file__).with_name("grammar.lark")
+# cache=True: lark keeps the compiled parser in the temp directory, keyed by the grammar's hash
+# (saves about 0.6 s per command-line run).
 _LARK = Lark(_GRAMMAR.read_text(), parser="lalr", lexer="contextual", propagate_positions=True,
-             start=["start", "task_call"], maybe_placeholders=False)
+             start=["start", "task_call"], maybe_placeholders=False, cache=True)
 
 # Human words for the grammar's named terminals (anonymous string terminals print as 'text').
 _TERMINAL_WORDS = {
