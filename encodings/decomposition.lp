@@ -3,8 +3,7 @@
 % expansion, a goal skip, a communication action, an action, or the question that ends the
 % branch. ltask(k,P,G): before tick k the task list holds ground task G at position P
 % (1 = front); ldep(k,P,D) its depth. The tick of an event is also its tree node's name.
-% solve.py grounds step(1), step(2), ... until no task list is possible any more (or the
-% translator's bound), then check(h).
+% solve.py grounds step(1), step(2), ... as the horizon deepens (see the end of this file).
 
 #program base.
 % ---------------------------------------------------------------------------- root (S13)
@@ -15,7 +14,7 @@
 :- rlin(J,I), rlin(J2,I2), rafter(J,J2), I < I2.
 :- rlin(J,I), rlin(J2,I2), rtask(J,G), rtask(J2,G), J < J2, I > I2.
 ltask(1,I,G) :- rlin(J,I), rtask(J,G).
-ldep(1,I,1)  :- rlin(J,I).
+ldep(1,I,1)  :- rlin(J,I), usedepth.
 nsteps(1,0).
 nonempty(1) :- ltask(1,_,_).
 final(1) :- not nonempty(1).
@@ -29,6 +28,7 @@ frontp(k,G) :- front(k,G), prim(G).
 % ---------------------------------------------------------------------------- bounds (S17)
 % a compound task decomposed deeper than maxdepth fails; at most maxsteps actions
 :- frontc(k,_), ldep(k,1,D), D > maxdepth.
+% (the translator emits usedepth only when the depth bound can bite before the horizon)
 act(k) :- occurs(k,_).
 nsteps(k+1,N+1) :- nsteps(k,N), act(k).
 nsteps(k+1,N)   :- nsteps(k,N), not act(k).
@@ -78,7 +78,7 @@ chlen(k,M) :- choose(k,P), dlen(P,M).
 % the subtasks replace the front task, contiguously; an executed action or a skipped goal
 % pops the front; a communication action keeps it (S15.2: step 1 starts again)
 ltask(k+1,I,G)  :- choose(k,P), lin(k,J,I), dsub(P,J,G).
-ldep(k+1,I,D+1) :- chlen(k,M), I = 1..M, ldep(k,1,D).
+ldep(k+1,I,D+1) :- chlen(k,M), I = 1..M, ldep(k,1,D), usedepth.
 shift(k,M-1) :- chlen(k,M).
 shift(k,-1)  :- skip(k).
 shift(k,-1)  :- frontp(k,G), occurs(k,G).
@@ -110,6 +110,11 @@ final(k+1) :- nonempty(k), not nonempty(k+1), not askev(k).
 ctx(R,k) :- final(k), pgoal(R).
 :- final(k), pgoal(R), not ctrue(R,k).
 
-#program check(h).
-% nothing may be left to do after the last tick ground
-:- nonempty(h).
+% ---------------------------------------------------------------------------- horizon
+% solve.py deepens the horizon h: stop(h+1) demands a finished branch within h ticks (a
+% complete plan or a question); trunc(h+1) demands a branch still running after h ticks,
+% whose cost so far bounds every plan it leads to from below (the optimality proof).
+#external stop(k+1).
+#external trunc(k+1).
+:- stop(k+1), nonempty(k+1).
+:- trunc(k+1), not nonempty(k+1).

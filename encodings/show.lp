@@ -23,7 +23,7 @@ alive(k+1) :- nonempty(k+1).
 #show qagent/2.
 #show qv/2.
 #show uhit/2.
-#show seqmatch/2.
+#show seqmatch/3.
 #show stepread/2.
 #show stepbread/3.
 #show written/3.

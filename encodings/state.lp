@@ -28,43 +28,44 @@ eoff(k,I) :- occurs(k,G), eguard(G,I,R,neg), ctrue(R,k).
 eon(k,G,I) :- occurs(k,G), eff(G,I,_,_,_,_,_), not eoff(k,I).
 
 % who is written: a plain target E.a writes myself and every participant other than myself;
-% a belief target E(X).a writes X only (an undefined base writes nothing)
-etgt(k,I,M,var(E,A)) :- eon(k,G,I), eff(G,I,_,TB,plain,A,_), tval(TB,E,k), hasattr(E,A,_), myself(M).
-etgt(k,I,P,var(E,A)) :- eon(k,G,I), eff(G,I,_,TB,plain,A,_), tval(TB,E,k), hasattr(E,A,_),
-                        participant(G,P,_), not myself(P), bm.
-etgt(k,I,X,var(E,A)) :- eon(k,G,I), eff(G,I,_,TB,X,A,_), X != plain, tval(TB,E,k), hasattr(E,A,_), bm.
-written(k,Ag,V) :- etgt(k,_,Ag,V).
+% a belief target E(X).a writes X only (an undefined base writes nothing). Effect ids I are
+% unique over the domain and increase in written order within an action.
+etgt(k,G,I,M,var(E,A)) :- eon(k,G,I), eff(G,I,_,TB,plain,A,_), tval(TB,E,k), hasattr(E,A,_), myself(M).
+etgt(k,G,I,P,var(E,A)) :- eon(k,G,I), eff(G,I,_,TB,plain,A,_), tval(TB,E,k), hasattr(E,A,_),
+                          participant(G,P,_), not myself(P), bm.
+etgt(k,G,I,X,var(E,A)) :- eon(k,G,I), eff(G,I,_,TB,X,A,_), X != plain, tval(TB,E,k), hasattr(E,A,_), bm.
+written(k,Ag,V) :- etgt(k,_,_,Ag,V).
 
 % atom variables: the last write in written order wins; an undefined right-hand side is NULL
-later(k,Ag,V,I) :- etgt(k,I,Ag,V), etgt(k,J,Ag,V), J > I.
-lastw(k,Ag,var(E,A),I) :- etgt(k,I,Ag,var(E,A)), hasattr(E,A,atom), not later(k,Ag,var(E,A),I).
-believes(Ag,V,X,k+1)    :- lastw(k,Ag,V,I), occurs(k,G), eff(G,I,set,_,_,_,VN), tval(VN,X,k).
-believes(Ag,V,null,k+1) :- lastw(k,Ag,V,I), occurs(k,G), eff(G,I,set,_,_,_,VN), not tdef(VN,k).
+later(k,G,Ag,V,I) :- etgt(k,G,I,Ag,V), etgt(k,G,J,Ag,V), J > I.
+lastw(k,G,Ag,var(E,A),I) :- etgt(k,G,I,Ag,var(E,A)), hasattr(E,A,atom), not later(k,G,Ag,var(E,A),I).
+believes(Ag,V,X,k+1)    :- lastw(k,G,Ag,V,I), eff(G,I,set,_,_,_,VN), tval(VN,X,k).
+believes(Ag,V,null,k+1) :- lastw(k,G,Ag,V,I), eff(G,I,set,_,_,_,VN), not tdef(VN,k).
 
 % set variables: start from the last whole-set assignment (a copy), else from myself's old set
 % (plain target) or the agent's own old set (belief target; unknown counts as empty); then the
 % additions and removals after it, the last one per element wins
-setw(k,Ag,var(E,A)) :- etgt(k,_,Ag,var(E,A)), hasattr(E,A,set).
-plainw(k,Ag,V) :- setw(k,Ag,V), etgt(k,I,Ag,V), occurs(k,G), eff(G,I,_,_,plain,_,_).
-copyat(k,Ag,V,I,VN) :- setw(k,Ag,V), etgt(k,I,Ag,V), occurs(k,G), eff(G,I,set,_,_,_,VN).
-copylater(k,Ag,V,I) :- copyat(k,Ag,V,I,_), copyat(k,Ag,V,J,_), J > I.
-lastcopy(k,Ag,V,I,VN) :- copyat(k,Ag,V,I,VN), not copylater(k,Ag,V,I).
-hascopy(k,Ag,V) :- copyat(k,Ag,V,_,_).
-copyafter(k,Ag,V,I) :- setw(k,Ag,V), etgt(k,I,Ag,V), copyat(k,Ag,V,J,_), J > I.
-xop(k,Ag,V,X,I,in)  :- setw(k,Ag,V), etgt(k,I,Ag,V), occurs(k,G), eff(G,I,add,_,_,_,VN), tval(VN,X,k), not copyafter(k,Ag,V,I).
-xop(k,Ag,V,X,I,out) :- setw(k,Ag,V), etgt(k,I,Ag,V), occurs(k,G), eff(G,I,rem,_,_,_,VN), tval(VN,X,k), not copyafter(k,Ag,V,I).
-xlater(k,Ag,V,X,I) :- xop(k,Ag,V,X,I,_), xop(k,Ag,V,X,J,_), J > I.
-xtouched(k,Ag,V,X) :- xop(k,Ag,V,X,_,_).
-setstart(k,Ag,V,X) :- lastcopy(k,Ag,V,_,VN), tmem(VN,X,k).
-setstart(k,Ag,V,X) :- setw(k,Ag,V), not hascopy(k,Ag,V), plainw(k,Ag,V), hmember(V,X,k).
-setstart(k,Ag,V,X) :- setw(k,Ag,V), not hascopy(k,Ag,V), not plainw(k,Ag,V), bmember(Ag,V,X,k).
-bmember(Ag,V,X,k+1) :- setstart(k,Ag,V,X), not xtouched(k,Ag,V,X).
-bmember(Ag,V,X,k+1) :- xop(k,Ag,V,X,I,in), not xlater(k,Ag,V,X,I).
+setw(k,G,Ag,var(E,A)) :- etgt(k,G,_,Ag,var(E,A)), hasattr(E,A,set).
+plainw(k,G,Ag,V) :- setw(k,G,Ag,V), etgt(k,G,I,Ag,V), eff(G,I,_,_,plain,_,_).
+copyat(k,G,Ag,V,I,VN) :- setw(k,G,Ag,V), etgt(k,G,I,Ag,V), eff(G,I,set,_,_,_,VN).
+copylater(k,G,Ag,V,I) :- copyat(k,G,Ag,V,I,_), copyat(k,G,Ag,V,J,_), J > I.
+lastcopy(k,G,Ag,V,I,VN) :- copyat(k,G,Ag,V,I,VN), not copylater(k,G,Ag,V,I).
+hascopy(k,G,Ag,V) :- copyat(k,G,Ag,V,_,_).
+copyafter(k,G,Ag,V,I) :- setw(k,G,Ag,V), etgt(k,G,I,Ag,V), copyat(k,G,Ag,V,J,_), J > I.
+xop(k,G,Ag,V,X,I,in)  :- setw(k,G,Ag,V), etgt(k,G,I,Ag,V), eff(G,I,add,_,_,_,VN), tval(VN,X,k), not copyafter(k,G,Ag,V,I).
+xop(k,G,Ag,V,X,I,out) :- setw(k,G,Ag,V), etgt(k,G,I,Ag,V), eff(G,I,rem,_,_,_,VN), tval(VN,X,k), not copyafter(k,G,Ag,V,I).
+xlater(k,G,Ag,V,X,I) :- xop(k,G,Ag,V,X,I,_), xop(k,G,Ag,V,X,J,_), J > I.
+xtouched(k,G,Ag,V,X) :- xop(k,G,Ag,V,X,_,_).
+setstart(k,G,Ag,V,X) :- lastcopy(k,G,Ag,V,_,VN), tmem(VN,X,k).
+setstart(k,G,Ag,V,X) :- setw(k,G,Ag,V), not hascopy(k,G,Ag,V), plainw(k,G,Ag,V), hmember(V,X,k).
+setstart(k,G,Ag,V,X) :- setw(k,G,Ag,V), not hascopy(k,G,Ag,V), not plainw(k,G,Ag,V), bmember(Ag,V,X,k).
+bmember(Ag,V,X,k+1) :- setstart(k,G,Ag,V,X), not xtouched(k,G,Ag,V,X).
+bmember(Ag,V,X,k+1) :- xop(k,G,Ag,V,X,I,in), not xlater(k,G,Ag,V,X,I).
 % status: unknown/known when the last operation copies such a value, elems otherwise
-opafter(k,Ag,V,I) :- lastcopy(k,Ag,V,I,_), etgt(k,J,Ag,V), J > I.
-specialcopy(k,Ag,V,St) :- lastcopy(k,Ag,V,I,VN), not opafter(k,Ag,V,I), tval(VN,St,k), special(St).
-believes(Ag,V,St,k+1) :- specialcopy(k,Ag,V,St).
-believes(Ag,V,elems,k+1) :- setw(k,Ag,V), not specialcopy(k,Ag,V,_).
+opafter(k,G,Ag,V,I) :- lastcopy(k,G,Ag,V,I,_), etgt(k,G,J,Ag,V), J > I.
+specialcopy(k,G,Ag,V,St) :- lastcopy(k,G,Ag,V,I,VN), not opafter(k,G,Ag,V,I), tval(VN,St,k), special(St).
+believes(Ag,V,St,k+1) :- specialcopy(k,G,Ag,V,St).
+believes(Ag,V,elems,k+1) :- setw(k,G,Ag,V), not specialcopy(k,G,Ag,V,_).
 
 % ---------------------------------------------------------------------------- inertia
 % every agent not written keeps its value (S16), at every tick (compound ticks write nothing)

@@ -90,7 +90,8 @@ class Facts:
     dls: dict[int, tuple[int, int, tuple[str, ...]]] = field(default_factory=dict)  # P -> (alt, P, subtask syms)
     dec_task: dict[int, str] = field(default_factory=dict)
     roots: tuple = ()
-    check_rules: str = ""
+    step_rules: str = ""
+    min_ticks: int = 1
     costs: dict[str, Any] = field(default_factory=dict)
     durations: dict[str, tuple] = field(default_factory=dict)
     answerable: dict[tuple[str, str], str] = field(default_factory=dict)   # (E,a) -> var symbol
@@ -617,7 +618,7 @@ class Reifier:
 
     # ------------------------------------------------------------------ social rules
     def social(self) -> None:
-        self.check_rules = []
+        self.step_rules = []
         self.kept_rules = []
         for r in self.d.social_rules:
             if r.name in self.o.disabled_rules:
@@ -650,6 +651,8 @@ class Reifier:
         self.emit(f"useq({rid},{self.w(r.penalty)},{r.priority},{'all' if with_comm else 'plain'}).")
         body = []
         vars_ = {}
+        m = len(r.pattern)
+        ticks = [f"K{i}" for i in range(m - 1)] + ["k"]
         for i, st in enumerate(r.pattern):
             args = []
             for t in st.args:
@@ -664,10 +667,11 @@ class Reifier:
                     args.append(self.val(t.value))
                 else:
                     args.append("_")
-            body.append(f"occurs(K{i},t({','.join([q(st.action)] + args)}))")
             if i > 0:
-                body.append(f"seqnext({rid},K{i-1},K{i})")
-        self.check_rules.append(f"seqmatch({rid},K0) :- {', '.join(body)}.")
+                body.append(f"seqnext({rid},{ticks[i-1]},{ticks[i]})")
+            body.append(f"occurs({ticks[i]},t({','.join([q(st.action)] + args)}))")
+        # the pattern's last action is at tick k: the rule belongs to part step(k)
+        self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(body)}.")
 
     # weights in the objective's unit
     def w(self, x) -> int:
@@ -713,6 +717,26 @@ class Reifier:
             sys.setrecursionlimit(old)
         return max(1, min(total, cap))
 
+    def min_ticks(self) -> int:
+        """The fewest ticks any complete branch takes (the first horizon tried)."""
+        memo: dict[str, int] = {}
+
+        def M(sym):
+            if sym in memo:
+                return memo[sym]
+            memo[sym] = 10 ** 6          # a cycle gives nothing shorter
+            gt = self.tasks[sym]
+            if gt.primitive:
+                r = 1
+            else:
+                m = self.d.method(gt.name)
+                opts = [1] if m.goal is not None else []
+                opts += [1 + sum(M(c) for c in ch) for ch in self.task_children.get(sym, [])]
+                r = min(opts, default=10 ** 6)
+            memo[sym] = r
+            return r
+        return max(1, min(self.h, sum(M(s) for s in self.root_syms)))
+
     def list_bound(self) -> int:
         # the task list is at most the roots plus, per level of depth, the widest decomposition
         widest = max((len(ch) for v in self.task_children.values() for ch in v), default=1)
@@ -747,6 +771,8 @@ class Reifier:
         self.emit(f"#const maxlist={self.list_bound()}.")
         self.emit(f"#const maxsteps={self.o.max_steps}.")
         self.emit(f"#const maxdepth={self.o.depth_bound}.")
+        if self.o.depth_bound < self.h:
+            self.emit("usedepth.")
         self.emit(f"#const nvars={self.nvars}.")
         self.emit(f"#const ns={self.ns}.")
         f = Facts(text="\n".join(self.out) + "\n", ns=self.ns, unit=self.unit, unit_cost=self.unit_cost,
@@ -755,7 +781,8 @@ class Reifier:
         f.dls = self.dls
         f.dec_task = self.dec_task
         f.roots = tuple(self.root_syms)
-        f.check_rules = "\n".join(self.check_rules) + "\n"
+        f.step_rules = "\n".join(self.step_rules) + "\n"
+        f.min_ticks = self.min_ticks()
         f.costs = self.costs
         f.durations = self.durs
         f.answerable = self.answerable

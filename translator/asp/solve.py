@@ -45,11 +45,11 @@ def encodings_text() -> str:
 
 def program_text(domain: Domain, options: PlanOptions) -> str:
     """Facts and encodings, as one clingo program. solve.py grounds `base`, then `step(k)`
-    for k = 1, 2, ... while a task list is still possible after tick k (at most the
-    translator's horizon), then `step(h)` and `check(h)` for h = last tick + 1."""
+    for k = 1, 2, ... up to the horizon h + 1 and `horizon(h)`, solving with the externals
+    stop(h+1) (a finished branch) and trunc(h+1) (the optimality proof), deepening h."""
     facts = reify(domain, options)
     return ("% ---- facts (translator/asp/facts.py)\n#program base.\n" + facts.text
-            + "#program check(h).\n" + facts.check_rules + "\n" + encodings_text()
+            + "#program step(k).\n" + facts.step_rules + "\n" + encodings_text()
             + f"\n% horizon bound of the translator: {facts.horizon} ticks\n")
 
 
@@ -111,21 +111,36 @@ class AspSession:
         self.ctl = clingo.Control(args)
         t0 = time.perf_counter()
         self.ctl.add("base", [], self.facts.text)
-        self.ctl.add("check", ["h"], self.facts.check_rules)
+        self.ctl.add("step", ["k"], self.facts.step_rules)
         self.ctl.add("base", [], encodings_text())
         self.ctl.ground([("base", [])])
-        # one tick per ground call, while some task list is still possible after it
-        k = 1
-        while True:
-            self.ctl.ground([("step", [clingo.Number(k)])])
-            if k >= self.facts.horizon or self.ctl.symbolic_atoms[clingo.Function("alive", [clingo.Number(k + 1)])] is None:
-                break
-            k += 1
-        self.ticks = k
-        self.ctl.ground([("step", [clingo.Number(k + 1)]), ("check", [clingo.Number(k + 1)])])
+        self.grounded = 0          # steps ground
+        self.horizons: set[int] = set()
+        self.dead_after: Optional[int] = None   # no task list is possible after this tick
         self.ground_s = time.perf_counter() - t0
         self.answers: list[clingo.Symbol] = []
         self.rounds = 0
+
+    def _ground_to(self, h: int) -> None:
+        """Ground step(1..h+1) and horizon(h)."""
+        t0 = time.perf_counter()
+        while self.grounded < h + 1:
+            self.grounded += 1
+            self.ctl.ground([("step", [clingo.Number(self.grounded)])])
+            if self.dead_after is None and self.ctl.symbolic_atoms[
+                    clingo.Function("alive", [clingo.Number(self.grounded + 1)])] is None:
+                self.dead_after = self.grounded
+        if h not in self.horizons:
+            self.horizons.add(h)
+            self.ctl.ground([("horizon", [clingo.Number(h)])])
+        self.ground_s += time.perf_counter() - t0
+
+    def _set_mode(self, h: int, mode: str) -> None:
+        for k in range(2, self.grounded + 2):
+            self.ctl.assign_external(clingo.Function("stop", [clingo.Number(k)]), mode == "complete" and k == h + 1)
+            self.ctl.assign_external(clingo.Function("trunc", [clingo.Number(k)]), mode == "trunc" and k == h + 1)
+        for g in self.horizons:
+            self.ctl.assign_external(clingo.Function("cur", [clingo.Number(g)]), mode == "complete" and g == h)
 
     # -- answering (S12)
     def answer(self, entity: str, attr: Optional[str], value: Any, agent: str) -> None:
@@ -143,57 +158,118 @@ class AspSession:
         self.answers.append(ext)
 
     # -- solving
-    def solve(self) -> PlanResult:
-        opts = self.options
-        self.rounds += 1
-        best: dict[str, Any] = {}
-        models = 0
-        start = time.perf_counter()
+    def _solve_once(self, deadline, verbose, start) -> dict:
+        """One optimization run in the current mode: the best model's symbols and cost."""
+        best: dict[str, Any] = {"models": 0, "finished": True}
 
         def on_model(m: clingo.Model) -> None:
-            nonlocal models
-            models += 1
+            best["models"] += 1
             best["symbols"] = m.symbols(shown=True)
-            best["cost"] = list(m.cost)
+            best["cost"] = dict(zip(m.priority, m.cost))
             best["proven"] = m.optimality_proven
-            if opts.time_limit is not None:
-                print(f"asp: model {models} cost {list(m.cost)} at {time.perf_counter() - start:.3f} s",
-                      file=sys.stderr)
+            if verbose:
+                print(f"asp: model {best['models']} cost {list(m.cost)} at "
+                      f"{time.perf_counter() - start:.3f} s", file=sys.stderr)
 
-        finished = True
-        if opts.time_limit is not None:
+        if deadline is not None:
+            left = max(0.0, deadline - time.perf_counter())
             with self.ctl.solve(on_model=on_model, async_=True) as handle:
-                finished = handle.wait(opts.time_limit)
-                if not finished:
+                if not handle.wait(left):
                     handle.cancel()
+                    best["finished"] = False
                 res = handle.get()
         else:
             res = self.ctl.solve(on_model=on_model)
-        solve_s = time.perf_counter() - start
+        best["exhausted"] = bool(res.exhausted)
+        best["sat"] = bool(res.satisfiable)
+        return best
+
+    def solve(self) -> PlanResult:
+        opts = self.options
+        self.rounds += 1
+        start = time.perf_counter()
+        deadline = None if opts.time_limit is None else start + opts.time_limit
+        ground0 = self.ground_s
+        H = self.facts.horizon
+        h = min(self.facts.min_ticks, H)
+        models = 0
+        best = None
+        optimal = False
+        solve_s = 0.0
+        horizons = []
+        while True:
+            self._ground_to(h)
+            if self.dead_after is not None and h > self.dead_after:
+                h = self.dead_after
+                self._ground_to(h)
+            horizons.append(h)
+            self._set_mode(h, "complete")
+            t0 = time.perf_counter()
+            run = self._solve_once(deadline, opts.time_limit is not None, start)
+            solve_s += time.perf_counter() - t0
+            models += run["models"]
+            if "symbols" in run:
+                best = run
+            if not run["finished"]:
+                optimal = False
+                break
+            is_question = best is not None and _asked(best)
+            if best is not None and opts.first and not is_question:
+                optimal = bool(best.get("proven")) and (h >= H or (self.dead_after is not None and h >= self.dead_after))
+                break
+            if h >= H or (self.dead_after is not None and h >= self.dead_after):
+                # no branch runs past h: the search is complete
+                optimal = best is not None and run["exhausted"] and not opts.first
+                if h >= H and (self.dead_after is None or self.dead_after > H):
+                    self.cut_at_bound = True
+                break
+            # the optimality proof: every branch still running after h costs at least ...
+            self._set_mode(h, "trunc")
+            t0 = time.perf_counter()
+            tr = self._solve_once(deadline, False, start)
+            solve_s += time.perf_counter() - t0
+            models += tr["models"]
+            if not tr["finished"]:
+                optimal = False
+                break
+            if not tr["sat"]:
+                optimal = best is not None and run["exhausted"] and not opts.first
+                break
+            if best is not None and not is_question and not opts.first and _geq(tr["cost"], best["cost"]):
+                optimal = run["exhausted"] and not opts.first
+                break
+            h = min(H, h + max(2, h // 2))
         st = self.ctl.statistics
         stats = {
-            "ground_s": round(self.ground_s, 4) if self.rounds == 1 else 0.0,
+            "ground_s": round(self.ground_s - ground0, 4),
             "solve_s": round(solve_s, 4),
-            "translate_s": round(self.translate_s, 4),
+            "translate_s": round(self.translate_s, 4) if self.rounds == 1 else 0.0,
             "atoms": int(st["problem"]["lp"]["atoms"]),
             "rules": int(st["problem"]["lp"]["rules"]),
             "models": models,
-            "ticks": self.ticks,
+            "horizons": horizons,
         }
         if self.rounds > 1:
-            stats["resolve_s"] = round(solve_s, 4)
-        if "symbols" not in best:
-            r = PlanResult(report="NO_PLAN", planner="asp", optimal=bool(res.exhausted), stats=stats)
-            return r
-        optimal = bool(best.get("proven")) or (bool(res.exhausted) and not opts.first)
-        if opts.first and not best.get("proven"):
-            optimal = False
-        if not finished:
-            optimal = False
+            stats["resolve_s"] = round(time.perf_counter() - start, 4)
+        if best is None:
+            return PlanResult(report="NO_PLAN", planner="asp", optimal=optimal, stats=stats)
         result = decode(self.domain, self.facts, best["symbols"])
         result.optimal = optimal
         result.stats = stats
         return result
+
+
+def _asked(run) -> bool:
+    return any(s.name == "ask" for s in run["symbols"])
+
+
+def _geq(a: dict, b: dict) -> bool:
+    """Lexicographic a >= b over the priorities of either (higher priority first)."""
+    for p in sorted(set(a) | set(b), reverse=True):
+        x, y = a.get(p, 0), b.get(p, 0)
+        if x != y:
+            return x > y
+    return True
 
 
 class _ValProxy:
