@@ -10,7 +10,8 @@ table; `--csv FILE` writes one row per run.
 Horizon (`--max-steps`): with `--max-steps auto` (the default) the bound starts at a lower
 bound computed from the problem (the fewest actions each root task can decompose into, from
 the methods, ignoring preconditions) and doubles until a plan is found, the instance's time is
-used up, or `--max-horizon` is passed. With `--mode both`, the optimal run of an instance is
+used up, or `--max-horizon` is passed; an attempt below `--max-horizon` gets half the time left
+(if it runs out, the next bound is tried). With `--mode both`, the optimal run of an instance is
 one run with the bound set to the length of the plan the first-plan run found (with unit costs
 the optimum is no longer) and the depth bound of that run (`--max-depth`, S17), so it is the
 optimum among plans within that depth; it is skipped when the first-plan
@@ -160,18 +161,25 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
             r.status = "timeout"
             break
         r.horizons.append(h)
+        last = fixed or h >= max_horizon
+        # an attempt below the largest bound gets half of the time left, so that failing to
+        # exhaust a too-small bound does not use up the instance's time
+        budget = remaining if last else max(remaining / 2, min(remaining, 5.0))
         args = ["solve", dfile, problem, "--format", "json", "--planner", planner,
-                "--max-steps", str(h), "--time-limit", f"{max(remaining - 1.0, 0.5):.1f}"]
+                "--max-steps", str(h), "--time-limit", f"{max(budget - 1.0, 0.5):.1f}"]
         if mode == "first":
             args.append("--first")
         if max_depth is not None:
             args += ["--max-depth", str(max_depth)]
-        code, out, err, wall, peak, killed = run_cli(args, remaining + 3.0, memory_mb)
+        code, out, err, wall, peak, killed = run_cli(args, budget + 3.0, memory_mb)
         r.wall_s += wall
         r.peak_mb = max(r.peak_mb, peak)
         if killed:
             r.status = "timeout"
-            break
+            if last or budget >= remaining:
+                break
+            h = min(2 * h, max_horizon)
+            continue
         try:
             obj = json.loads(out) if out.strip() else None
         except json.JSONDecodeError:
@@ -198,7 +206,10 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
         # NO_PLAN: a proof that the horizon has no plan (optimal true) or a time-out
         if not obj.get("optimal", True):
             r.status = "timeout"
-            break
+            if last or budget >= remaining:
+                break
+            h = min(2 * h, max_horizon)
+            continue
         if fixed or h >= max_horizon:
             r.status = "no_plan"
             break
