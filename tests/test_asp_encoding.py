@@ -370,3 +370,39 @@ def test_program_text_is_a_complete_program():
     d = dom(BASE, TWO, "1: Put(T1, B1);")
     text = program_text(d, OPTS)
     assert "#program step(k)." in text and 'rtask(1,t("Put","T1","B1")).' in text
+
+
+SCHED = BASE.replace("R = myself;", "R = new Agent;")   # no myself: one shared state (S3)
+JOB = """
+  action Slow(Agent A) { preconditions { }; effects { B1.count = 1; }; cost { 1 }; duration { 5 }; }
+  action Note(Agent A) { preconditions { B1.count == 1; }; effects { }; cost { 1 }; duration { 1 }; }
+  action Quick(Agent A) { preconditions { }; effects { }; cost { 2 }; duration { 1 }; }
+  method Job() {
+    { preconditions { }; subtasks { 1: Quick(H); 2: Slow(R) > 1; 3: Note(H) > 2; }; }
+    { preconditions { }; subtasks { 1: Quick(H); 2: Quick(H) > 1; 3: Quick(H) > 2; }; }
+  }"""
+
+
+def test_schedule_without_rules():
+    r = solve(dom(SCHED, JOB, "1: Job();"), OPTS)
+    assert r.cost == 4 and [c.method for c in r.compounds] == [0]
+    assert [(p.begin, p.end) for p in r.primitives] == [(0, 1), (0, 5), (5, 6)]
+    assert r.makespan == 6 and [(l.source, l.target) for l in r.links] == [(2, 3)]
+    assert r.streams == {"R": [2], "H": [1, 3]}
+
+
+def test_wasted_time():
+    r = solve(dom(SCHED, JOB, "1: Job();", social="wastedTime { agents H; weight 1; }"), OPTS)
+    assert [c.method for c in r.compounds] == [1] and r.objective == [(1, 6)]
+    assert r.penalties == {"wastedTime": 0}
+    r2 = solve(dom(SCHED, JOB, "1: Job();", social="wastedTime { agents H; weight 0.25; }"), OPTS)
+    assert [c.method for c in r2.compounds] == [0] and r2.objective == [(1, 5)]
+    assert r2.penalties == {"wastedTime": 1}
+
+
+def test_intricate_links():
+    r = solve(dom(SCHED, JOB, "1: Job();", social="intricateLinks { weight 3; }"), OPTS)
+    assert [c.method for c in r.compounds] == [1] and r.objective == [(1, 6)]
+    r2 = solve(dom(SCHED, JOB, "1: Job();", social="intricateLinks { weight 1; }"), OPTS)
+    assert [c.method for c in r2.compounds] == [0] and r2.objective == [(1, 5)]
+    assert r2.penalties == {"intricateLinks": 1}

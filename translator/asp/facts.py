@@ -624,6 +624,8 @@ class Reifier:
             if r.name in self.o.disabled_rules:
                 continue
             self.kept_rules.append(r)
+        if any(isinstance(r, (WastedTime, IntricateLinks)) for r in self.kept_rules):
+            self.emit("sched.")
         prios = sorted({r.priority for r in self.kept_rules} | {1})
         self.emit(f"top({max(prios) + 1}).")
         for r in self.kept_rules:

@@ -141,6 +141,7 @@ class AspSession:
             self.ctl.assign_external(clingo.Function("trunc", [clingo.Number(k)]), mode == "trunc" and k == h + 1)
         for g in self.horizons:
             self.ctl.assign_external(clingo.Function("cur", [clingo.Number(g)]), mode == "complete" and g == h)
+            self.ctl.assign_external(clingo.Function("hz", [clingo.Number(g)]), g == h)
 
     # -- answering (S12)
     def answer(self, entity: str, attr: Optional[str], value: Any, agent: str) -> None:

@@ -1,0 +1,47 @@
+% ============================================================================ schedule (S19-S21)
+% Ground only when a wastedTime or intricateLinks rule needs the schedule (fact sched);
+% otherwise solve.py derives links, precedence and times from the reads and writes shown.
+% Keys: s(V) myself's state variable V, b(Ag,V) agent Ag's belief of V.
+#program step(k).
+rd(k,s(V))    :- sched, stepread(k,V).
+rd(k,b(Ag,V)) :- sched, stepbread(k,Ag,V).
+wr(k,s(V))    :- sched, written(k,M,V), myself(M).
+wr(k,b(Ag,V)) :- sched, written(k,Ag,V), not myself(Ag).
+part(k,P)     :- sched, occurs(k,G), participant(G,P,_).
+% lw(X,I,k): the last writer of X before tick k is the action at tick I
+lw(X,k,k+1) :- wr(k,X).
+lw(X,I,k+1) :- lw(X,I,k), not wr(k,X).
+% a causal link I -> k: k reads a variable whose last writer is I (one per pair)
+link(I,k) :- rd(k,X), lw(X,I,k).
+% precedence (S20): a causal link, a shared participant, or k writes what I read or wrote
+prec(I,k) :- link(I,k).
+prec(I,k) :- part(k,P), part(I,P), I < k.
+prec(I,k) :- wr(k,X), rd(I,X), I < k.
+prec(I,k) :- wr(k,X), wr(I,X), I < k.
+% times (S21): begin at the latest end of a predecessor, end after the hi duration
+begt(k,T) :- sched, act(k), T = #max{ E,I : prec(I,k), endt(I,E) ; 0 }.
+endt(k,T+D) :- begt(k,T), occurs(k,G), dur(G,D).
+actorof(k,A) :- sched, occurs(k,G), actor(G,A).
+actorof(k,none) :- sched, occurs(k,G), not hasactor(G).
+% first action of an agent's stream; seen(A,k): A took part in an action before tick k
+firstp(A,k) :- part(k,A), not seen(A,k).
+seen(A,k+1) :- part(k,A).
+seen(A,k+1) :- seen(A,k).
+
+% intricateLinks (S22): each causal link between actions of different actors
+:~ intricate(N,W,Pri), link(I,k), actorof(I,A1), actorof(k,A2), A1 != A2. [W@Pri, N, I, k]
+% wastedTime (S22): end of the last - begin of the first - the durations of the stream,
+% as a sum of terms; the end of the last is known once the horizon is
+:~ wasted(N,A,W,Pri), firstp(A,k), begt(k,T). [-W*T@Pri, N, A, first]
+:~ wasted(N,A,W,Pri), part(k,A), occurs(k,G), dur(G,D). [-W*D@Pri, N, A, k]
+
+#program base.
+hasactor(G) :- actor(G,_).
+
+#program horizon(h).
+% the stream's last action within the horizon (monotone: a later action only adds idle time,
+% so this is a lower bound in the truncated solve as well: hz(h) is on in both modes)
+#external hz(h).
+partafter(A,K) :- hz(h), part(K,A), part(K2,A), K2 > K.
+lastp(A,K,h) :- hz(h), part(K,A), not partafter(A,K).
+:~ wasted(N,A,W,Pri), lastp(A,K,h), endt(K,T). [W*T@Pri, N, A, last]
