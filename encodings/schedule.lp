@@ -42,6 +42,6 @@ hasactor(G) :- actor(G,_).
 % the stream's last action within the horizon (monotone: a later action only adds idle time,
 % so this is a lower bound in the truncated solve as well: hz(h) is on in both modes)
 #external hz(h).
-partafter(A,K) :- hz(h), part(K,A), part(K2,A), K2 > K.
-lastp(A,K,h) :- hz(h), part(K,A), not partafter(A,K).
+partafter(A,K,h) :- hz(h), part(K,A), part(K2,A), K2 > K.
+lastp(A,K,h) :- hz(h), part(K,A), not partafter(A,K,h).
 :~ wasted(N,A,W,Pri), lastp(A,K,h), endt(K,T). [W*T@Pri, N, A, last]
