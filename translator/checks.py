@@ -67,10 +67,9 @@ def _describe(type_name: Optional[str]) -> str:
 class _Env:
     """Variables in scope -> type (None: unknown type, e.g. a pattern variable)."""
     names: dict
-    params: frozenset = frozenset()
 
     def bind(self, name: str, type_name: Optional[str]) -> "_Env":
-        return _Env({**self.names, name: type_name}, self.params)
+        return _Env({**self.names, name: type_name})
 
 
 class _Checker:
@@ -240,7 +239,7 @@ class _Checker:
                 raise self.fail(p, f"parameter {p.name} is declared twice")
             self.check_type(p.type, p, attribute_ok=comm, what="parameter " + p.name)
             names[p.name] = p.type
-        return _Env(names, frozenset(names))
+        return _Env(names)
 
     def check_method(self, m: Method) -> None:
         env = self.param_env(m.params)

@@ -4,8 +4,8 @@ belief of another agent that differs from myself's (what communication will be a
 from __future__ import annotations
 
 from .checks import COMM_KINDS, initial_beliefs
-from .model import (AGENT, KNOWN, UNKNOWN, Domain, EffortBalancing, IntricateLinks,
-                    UndesirableSequence, UndesirableState, WastedTime)
+from .model import (AGENT, Domain, EffortBalancing, IntricateLinks, UndesirableSequence,
+                    UndesirableState)
 from .printer import number, subtask, value
 
 
