@@ -872,6 +872,8 @@ class _Replay:
             self.fatal(f"{where}: no method {c.name} in the domain")
         if len(c.parameters) != len(meth.params):
             self.fatal(f"{where}: {len(c.parameters)} parameters, method {c.name} has {len(meth.params)}")
+        if depth > self.o.depth_bound:      # S17: before the goal too (S14 step 1 is decomposing)
+            self.fatal(f"{where}: decomposed at depth {depth} > max_depth {self.o.depth_bound} (S17)")
         env = {p.name: v for p, v in zip(meth.params, c.parameters)}
         if meth.goal is not None:
             g = self.ask(meth.goal, env, f"{where}: the goal")
@@ -885,8 +887,6 @@ class _Replay:
         idx = c.method
         if not isinstance(idx, int) or not (0 <= idx < len(meth.alternatives)):
             self.fatal(f"{where}: method index {idx} out of range ({len(meth.alternatives)} alternatives)")
-        if depth > self.o.depth_bound:
-            self.fatal(f"{where}: decomposed at depth {depth} > max_depth {self.o.depth_bound} (S17)")
         alt = meth.alternatives[idx]
         if alt.name is not None and c.method_name is not None and alt.name != c.method_name:
             self.err(f"{where}: method_name {c.method_name} but alternative {idx} is {alt.name}")
