@@ -234,7 +234,7 @@ class _Gen:
             if a.value_type in ("int", "number"):
                 op = self.pick(["==", "!=", "<", "<=", ">", ">="])
             else:
-                op = self.pick(["==", "!="])
+                op = "==" if self.bool(0.4) else "!="
             return Compare(op, ref, self.value_term(env, a.value_type))
         if kind in ("member", "size"):
             b = self.base(env, focus, lambda t: bool(self.attrs_of(t, is_set=True)))
@@ -247,7 +247,7 @@ class _Gen:
                 return Compare(self.pick(["==", "!=", "<", "<=", ">", ">="]), Size(ref),
                                Lit(self.int(0, 2)))
             return Member(self.value_term(env, a.value_type, null=False, reads=False), ref,
-                          negated=self.bool(0.3))
+                          negated=self.bool(0.5))
         if kind == "belief":
             b = self.base(env, focus, lambda t: bool(self.attrs_of(t)))
             if b is None or isinstance(b[0], AttrRef):
@@ -273,7 +273,8 @@ class _Gen:
         return Quant(self.pick(["forall", "exist"]), t, v, filt, body)
 
     def conds(self, env, lo: int, hi: int, focus=None, beliefs=True) -> And:
-        items = [self.cond(env, 0, focus, beliefs) for _ in range(self.int(lo, hi))]
+        n = lo if self.bool(0.4) else self.int(lo, hi)     # few conditions: more plans exist
+        items = [self.cond(env, 0, focus, beliefs) for _ in range(n)]
         return And(tuple(c for c in items if c != TRUE_))
 
     # effects --------------------------------------------------------------------------
@@ -363,8 +364,9 @@ class _Gen:
         for k in range(self.int(0, 2)):
             params.append(Param(f"X{k}", self.pick(self.type_names)))
         env = {p.name: p.type for p in params}
-        pre = self.conds(env, 0, 2)
-        eff = self.effects(env, 1, 3)
+        focus = self.pick([p.name for p in params])
+        pre = self.conds(env, 0, 2, focus=focus)
+        eff = self.effects(env, 1, 3, focus=focus if self.bool(0.5) else None)
         return Action(f"act{i}", tuple(params), pre, eff, self.cost_term(params),
                       self.duration(params))
 
@@ -395,6 +397,8 @@ class _Gen:
                 args.append(Var(self.pick(vars_)))
             elif p.type == AGENT and self.myself is not None and self.bool(0.15):
                 args.append(Myself())
+            elif p.type == AGENT and self.humans and self.bool(0.5):
+                args.append(ObjRef(self.pick(self.humans)))
             else:
                 args.append(ObjRef(self.pick(self.objs_of(p.type))))
         return tuple(args)
@@ -416,12 +420,12 @@ class _Gen:
         name, params = methods_sig[i]
         env = {p.name: p.type for p in params}
         recursive = self.bool(0.3)
-        goal = self.conds(env, 1, 1) if (self.bool(0.3) or (recursive and self.bool(0.7))) else None
+        goal = self.conds(env, 1, 1) if (self.bool(0.3) or (recursive and self.bool(0.8))) else None
         if goal is not None and not goal.items:
             goal = None
         alts = []
         lower = [(a.name, a.params) for a in actions] + methods_sig[i + 1:]
-        n_alts = self.int(1, 3)
+        n_alts = (self.int(1, 2) if self.bool(0.7) else 3) if self.budget > 4 else 1
         rec_alt = self.int(0, n_alts - 1) if recursive else -1
         for k in range(n_alts):
             pre = self.conds(env, 0, 1)
@@ -438,11 +442,17 @@ class _Gen:
                 bindings.append(Binding(v, mode, t, filt, order,
                                         self.pick(["<", ">"]) if order else "<"))
                 benv = benv2
-            n_sub = self.int(1, 3)
+            n_sub = self.int(1, 2) if k == rec_alt else self.int(1, 3)
+            # a budget of subtasks over the whole domain keeps the search small
+            n_sub = max(1, min(n_sub, self.budget))
+            self.budget -= n_sub
             subs = []
             order = self.orderings(n_sub + (1 if k == rec_alt else 0))
+            chain = methods_sig[i + 1] if i + 1 < len(methods_sig) and self.bool(0.6) else None
+            slot = self.int(0, n_sub - 1)
             for s in range(n_sub):
-                tname, tparams = self.pick(lower)
+                # the next method in the chain sometimes, so that deep hierarchies are reached
+                tname, tparams = chain if (chain is not None and s == slot) else self.pick(lower)
                 subs.append(Subtask(s + 1, tname, self.task_args(benv, tparams), order[s]))
             if k == rec_alt:
                 # the recursive call comes after the other subtasks (or unordered, sometimes)
@@ -469,15 +479,18 @@ class _Gen:
                 else:
                     state[(o.name, a.name)] = None
         world: list[InitialValue] = []
+        self.state = state
         if self.myself is None:
             return init, world
         dynamic = [(o, a) for o in self.objects for a in self.attrs_of(o.type, dynamic=True)]
-        read = self.read_attr_names
-        preferred = [(o, a) for o, a in dynamic if a.name in read] or dynamic
-        for _ in range(self.int(0, 3) if dynamic else 0):
+        # aim at the variables action preconditions read: (type or object, attribute) pairs
+        read = self.read_refs
+        preferred = [(o, a) for o, a in dynamic
+                     if (o.name, a.name) in read or (o.type, a.name) in read] or dynamic
+        for _ in range((self.int(1, 4) if self.humans else self.int(0, 1)) if dynamic else 0):
             o, a = self.pick(preferred if self.bool(0.8) else dynamic)
-            kind = self.pick(["different", "unknown", "known", "entity", "nobody"]
-                             if self.humans else ["nobody"])
+            kind = self.pick(["different", "different", "unknown", "unknown", "known", "entity",
+                              "nobody"] if self.humans else ["nobody"])
             h = self.pick(self.humans) if self.humans else None
             if kind == "different":
                 v = state[(o.name, a.name)]
@@ -505,36 +518,144 @@ class _Gen:
                     world.append(InitialValue(o.name, a.name, None, "=", self.random_value(a.value_type)))
         return init, world
 
+    def belief_template(self, init: list, world: list):
+        """A task some agent must do, whose action reads a variable a human believes
+        differently (Table 1: unknown / another value / the whole entity unknown) or that
+        myself does not know and a human knows. Appends the divergence to init (and world).
+        Returns (action, method, (root task name, args)) or None."""
+        cands = [(o, a) for o in self.objects if o.type != AGENT
+                 for a in self.attrs_of(o.type, dynamic=True, is_set=False)]
+        if not cands:
+            return None
+        o, a = self.pick(cands)
+        c = self.state.get((o.name, a.name))
+        h = self.pick(self.humans)
+        kind = self.pick(["different", "unknown", "entity", "known"])
+        if kind == "different":
+            init.append(InitialValue(o.name, a.name, h, "=", self.other_value(a.value_type, c)))
+        elif kind == "unknown":
+            init.append(InitialValue(o.name, a.name, h, "=", UNKNOWN))
+        elif kind == "entity":
+            init.append(InitialValue(o.name, None, h, "=", UNKNOWN))
+        else:
+            init.append(InitialValue(o.name, a.name, self.myself, "=", UNKNOWN))
+            init.append(InitialValue(o.name, a.name, h, "=", KNOWN))
+            world.append(InitialValue(o.name, a.name, None, "=", c if c is not None
+                                      else self.random_value(a.value_type)))
+        term = Lit(c) if not isinstance(c, str) else ObjRef(c)
+        params = (Param("A", AGENT), Param("X0", o.type))
+        env = {"A": AGENT, "X0": o.type}
+        pre = (Compare("==", AttrRef(Var("X0"), a.name), term),)
+        use = Action(self.fresh("use"), params, And(pre), self.effects(env, 1, 2, focus="X0"),
+                     Call("cost_fn", (Var("A"),)), self.duration(list(params)))
+        v = self.fresh("W")
+        m = Method(self.fresh("delegate"), (Param("P0", o.type),), None,
+                   (Decomposition(And(()), (Binding(v, self.pick(["select", "select", "selectonce"]),
+                                                    AGENT, And((Compare("!=", Var(v), Myself()),))),),
+                                  (Subtask(1, use.name, (Var(v), Var("P0"))),)),))
+        return use, m, (m.name, (ObjRef(o.name),))
+
     # the whole domain -----------------------------------------------------------------
+    def sweep(self, actions: list[Action]):
+        """A state-bounded recursion (the clean-the-table shape): a goal over every object of
+        a type, an alternative that selects one object not done yet, an action that does it,
+        and the recursive call after it. Returns (fix action, method) or None."""
+        cands = [(t, a) for t in self.type_names for a in self.attrs_of(t, dynamic=True)
+                 if a.value_type not in ("number",)]
+        if not cands:
+            return None
+        t, a = self.pick(cands)
+        c = self.random_value(a.value_type)
+        v = self.fresh("V")
+        if a.is_set:
+            done = lambda x: Member(Lit(c) if not isinstance(c, str) else ObjRef(c), AttrRef(x, a.name))
+            fix_eff = SetAdd(AttrRef(Var("X0"), a.name), Lit(c) if not isinstance(c, str) else ObjRef(c))
+            not_done = lambda x: Member(Lit(c) if not isinstance(c, str) else ObjRef(c), AttrRef(x, a.name), negated=True)
+        else:
+            term = Lit(c) if not isinstance(c, str) else ObjRef(c)
+            done = lambda x: Compare("==", AttrRef(x, a.name), term)
+            not_done = lambda x: Compare("!=", AttrRef(x, a.name), term)
+            fix_eff = Assign(AttrRef(Var("X0"), a.name), term)
+        params = [Param("A", AGENT), Param("X0", t)]
+        env = {"A": AGENT, "X0": t}
+        pre = list(self.conds(env, 0, 1, focus="X0").items)
+        if self.bool(0.5):
+            pre.append(not_done(Var("X0")))
+        fix = Action(f"fix{len(actions)}", tuple(params), And(tuple(pre)),
+                     (fix_eff,) + self.effects(env, 0, 1), self.cost_term(params),
+                     self.duration(params))
+        name = self.fresh("sweep")
+        filt = self.conds({v: t}, 0, 1, focus=v, beliefs=False) if self.bool(0.3) else And(())
+        goal = And((Quant("forall", t, v, filt, _and(done(Var(v)))),))
+        w = self.fresh("V")
+        who = self.fresh("W")
+        mode = self.pick(["select", "selectonce", "selectordered"])
+        bindings = (Binding(w, mode, t, And((not_done(Var(w)),)),
+                            Call("order_fn", (Var(w),)) if mode == "selectordered" else None),
+                    Binding(who, self.pick(["select", "select", "selectonce"]), AGENT,
+                            self.conds({who: AGENT}, 0, 1, focus=who)))
+        subs = (Subtask(1, fix.name, (Var(who), Var(w))), Subtask(2, name, (), (1,)))
+        alts = [Decomposition(And(()), bindings, subs)]
+        if self.bool(0.3):
+            alts.append(Decomposition(self.conds({}, 0, 1), (), (Subtask(1, name, ()),)))
+        return fix, Method(name, (), goal, tuple(alts))
+
     def domain(self) -> Domain:
+        self.budget = 12
         self.factdatabase()
         n_actions = self.int(2, 4)
         actions = [self.action(i) for i in range(n_actions)]
-        self.read_attr_names = {n for a in actions for n in _attr_names(a.preconditions)}
+        sweep = self.sweep(actions) if self.bool(0.4) else None
+        if sweep is not None:
+            actions.append(sweep[0])
+        self.read_refs = set()
+        for a in actions:
+            ptypes = {p.name: p.type for p in a.params}
+            for ref in _attr_refs(a.preconditions):
+                if isinstance(ref.base, Var) and ref.base.name in ptypes:
+                    self.read_refs.add((ptypes[ref.base.name], ref.attr))
+                elif isinstance(ref.base, ObjRef):
+                    self.read_refs.add((ref.base.name, ref.attr))
         n_methods = self.int(2, 6)
         sigs = []
         for i in range(n_methods):
             params = tuple(Param(f"P{k}", self.pick(self.type_names + [AGENT]))
                            for k in range(self.int(1, 2)))
             sigs.append((f"task{i}", params))
-        methods = [self.method(i, n_methods, actions, sigs) for i in range(n_methods)]
+        at = self.int(0, n_methods) if sweep is not None else None
+        if sweep is not None:
+            sigs.insert(at, (sweep[1].name, ()))
+        methods = [sweep[1] if (sweep is not None and i == at) else self.method(i, len(sigs), actions, sigs)
+                   for i in range(len(sigs))]
         comm: list[Action] = []
         bm: tuple = ()
         if self.myself is not None:
             comm = self.comm_actions()
             kinds = [("information", "Inform"), ("contradiction", "Contradict"), ("question", "Ask")]
-            bm = tuple(k for k in kinds if self.bool(0.93))
+            bm = tuple(kinds)   # checks.py requires every needed type to be mapped
         init, world = self.initial()
+        extra_roots = []
+        if self.myself is not None and self.humans and self.bool(0.6):
+            use = self.belief_template(init, world)
+            if use is not None:
+                actions.append(use[0])
+                methods.append(use[1])
+                extra_roots.append(use[2])
         roots = []
-        n_roots = self.int(1, 3)
+        n_roots = self.int(0, 1) if extra_roots else self.int(1, 3)
         order = self.orderings(n_roots)
         for r in range(n_roots):
-            if self.bool(0.85):
+            if sweep is not None and r == n_roots - 1 and self.bool(0.5):
+                tname, tparams = sweep[1].name, ()
+            elif self.bool(0.85):
                 tname, tparams = sigs[0] if r == 0 else self.pick(sigs)
             else:
                 a = self.pick(actions)
                 tname, tparams = a.name, a.params
             roots.append(Subtask(r + 1, tname, self.task_args({}, tparams), order[r]))
+        for tname, args in extra_roots:
+            after = (len(roots),) if roots and self.bool(0.5) else ()
+            roots.append(Subtask(len(roots) + 1, tname, args, after))
         goal = None
         if self.bool(0.2):
             goal = self.conds({}, 1, 1, beliefs=False)
@@ -591,6 +712,30 @@ TRUE_ = And(())
 def _and(*conds) -> And:
     """A block of conditions without empty members (the parser gives the same value)."""
     return And(tuple(c for c in conds if c != TRUE_))
+
+
+def _attr_refs(node) -> list[AttrRef]:
+    """The attribute references of a condition (every level of chains)."""
+    out: list[AttrRef] = []
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, AttrRef):
+            out.append(n)
+            stack.append(n.base)
+        elif isinstance(n, Compare):
+            stack += [n.left, n.right]
+        elif isinstance(n, Member):
+            stack += [n.elem, n.set_ref]
+        elif isinstance(n, Size):
+            stack.append(n.ref)
+        elif isinstance(n, (And, Or)):
+            stack += list(n.items)
+        elif isinstance(n, Not):
+            stack.append(n.item)
+        elif isinstance(n, Quant):
+            stack += [n.filter, n.body]
+    return out
 
 
 def _attr_names(node) -> set[str]:
