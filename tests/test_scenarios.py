@@ -103,6 +103,9 @@ CASES = {
                   ("GiveInformationAbout", (JR, HH, "BLACK_TAPE", None)),
                   ("PickObject", (HH, "BLACK_TAPE")),
                   ("ThrowObject", (HH, "BLACK_TAPE", PINK))]),
+    "question_in_select.hatp": dict(
+        report="QUESTION", objective=[(1, 1)], cost=1, makespan=1,
+        steps=[("AskForInformation", (J, "BOB", "KEY", AttrName("isIn")))]),
     "copresence.hatp": dict(
         report="OK", objective=[(1, 5)], cost=5, makespan=3,
         steps=[("GiveInformationAbout", (J, "ANNA", "TAPE", AttrName("isIn"))),
@@ -270,3 +273,20 @@ def test_validator_rejects_the_recursion_plan_beyond_the_depth_bound():
     domain, result = run("recursion.hatp", "procedural", PlanOptions(max_depth=4))
     assert result.steps() == CASES["recursion.hatp"]["steps"]
     assert validate(domain, result, PlanOptions(max_depth=3)) != []
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_question_in_select_asks_the_first_agent_who_knows_then_plans(planner_name):
+    from translator.driver import run_rounds
+    domain = load("question_in_select.hatp")
+    single = planner(planner_name)(domain, PlanOptions())
+    assert (single.question.agent, single.question.entity, single.question.attribute) == (
+        "BOB", "KEY", "isIn")
+    result = run_rounds(domain, planner_name, PlanOptions(), interactive=False, max_rounds=5,
+                        echo=lambda s: None)
+    assert [r["report"] for r in result.rounds] == ["QUESTION", "OK"]
+    assert result.rounds[0]["question"] == {"agent": "BOB", "entity": "KEY", "attribute": "isIn"}
+    assert result.report == "OK"
+    assert result.steps() == [("OpenDrawer", (J, "DRAWER2")), ("Take", (J, "KEY"))]
+    assert objective(result) == [(1, 3)] and result.cost == 3 and result.makespan == 2
+    assert all(p.communication is None for p in result.primitives)
