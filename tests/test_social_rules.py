@@ -256,3 +256,26 @@ def test_the_same_rule_at_priority_2_comes_first(planner_name, tmp_path):
     assert objective(result) == [(2, Fraction(1, 10)), (1, 7)] and result.cost == 7
     assert to_json(result)["objective"] == [[2, 0.1], [1, 7]]
     assert_valid(domain, result, ON)
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_intricate_links_weight_decides_between_place_and_handover(planner_name, tmp_path):
+    # handover.hatp with intricateLinks instead. Place-and-pick has one causal link between
+    # different actors (Place(JIDO) writes MUG.reachableBy, Pick(HERAKLES) reads it); the
+    # handover plan has only JIDO -> JIDO links (Pick(JIDO) -> Handover(JIDO, ..)).
+    #   weight 2:   3 + 2 = 5 against 4 + 0: the handover
+    #   weight 0.5: 3 + 0.5 = 3.5 against 4: place and pick
+    from fractions import Fraction
+    domain = _variant(tmp_path, "handover.hatp", "  intricateLinks { weight 2; }")
+    result = planner(planner_name)(domain, ON)
+    assert result.steps() == HANDOVER
+    assert objective(result) == [(1, 4)] and penalties_json(result) == {"intricateLinks": 0}
+    assert_valid(domain, result, ON)
+    domain = _variant(tmp_path, "handover.hatp", "  intricateLinks { weight 0.5; }")
+    result = planner(planner_name)(domain, ON)
+    assert result.steps() == PLACE_PICK
+    assert objective(result) == [(1, Fraction(7, 2))] and result.cost == 3
+    assert penalties_json(result) == {"intricateLinks": 0.5}
+    cross = [l for l in result.links if l.source == 2 and l.target == 3]
+    assert len(cross) == 1 and "MUG.reachableBy" in cross[0].variables
+    assert_valid(domain, result, ON)
