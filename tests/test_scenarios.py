@@ -290,3 +290,29 @@ def test_question_in_select_asks_the_first_agent_who_knows_then_plans(planner_na
     assert result.steps() == [("OpenDrawer", (J, "DRAWER2")), ("Take", (J, "KEY"))]
     assert objective(result) == [(1, 3)] and result.cost == 3 and result.makespan == 2
     assert all(p.communication is None for p in result.primitives)
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_fetch_deliver_with_the_task_on_the_command_line(planner_name):
+    import json
+    from click.testing import CliRunner
+    from cli import main
+    outcome = CliRunner().invoke(main, [
+        "solve", str(SCENARIOS / "fetch_deliver.hatp"),
+        "--costs", str(SCENARIOS / "fetch_deliver_costs.py"),
+        "--task", "Bring(LOTR_TAPE, HERAKLES)", "--planner", planner_name, "--format", "json"])
+    assert outcome.exit_code == 0, outcome.output
+    data = json.loads(outcome.stdout)
+    assert data["report"] == "OK" and data["objective"] == [[1, 19]] and data["makespan"] == 16
+    assert [t["name"] for t in data["tasks"] if t["primitive"]] == [
+        name for name, _ in CASES["fetch_deliver.hatp"]["steps"]]
+
+
+def test_fetch_deliver_without_the_costs_module_is_a_clear_error():
+    from click.testing import CliRunner
+    from cli import main
+    outcome = CliRunner().invoke(main, ["solve", str(SCENARIOS / "fetch_deliver.hatp"),
+                                        "--planner", "procedural"])
+    assert outcome.exit_code == 2
+    assert "costFn" in outcome.output or "durationFn" in outcome.output
+    assert "Traceback" not in outcome.output
