@@ -17,7 +17,7 @@ from translator.errors import HatpError
 from translator.hddl import (HOLDS, WORLD, parse_hddl, read_sexps, read_sexps_lalr, tuple_attr,
                              tuple_type)
 from translator.model import (And, Assign, Binding, Compare, ForallEff, IfEff, Lit, Member, Not,
-                              ObjRef, Or, Quant, SetAdd, SetRemove, Var)
+                              ObjRef, Quant, SetAdd, SetRemove, Var)
 from translator.options import PlanOptions
 
 DATA = "/work/shared/data"
