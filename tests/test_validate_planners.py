@@ -114,3 +114,17 @@ def test_compare_real_planners_on_a_small_scenario():
     text, agree = compare_planners(load(path), PlanOptions())
     assert agree, text
     assert "== asp ==" in text and "== procedural ==" in text
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=os.path.basename)
+def test_removing_or_repeating_a_communication_is_rejected(path):
+    from test_validate_property import duplicate, renumber_without
+    domain, result = solved(path, "procedural")
+    comms = [p.id for p in result.primitives if p.communication and result.report == "OK"]
+    if not comms:
+        pytest.skip("no communication action in this plan")
+    for k in comms:
+        msgs = validate(domain, renumber_without(result, k))
+        assert any("missing communication" in m for m in msgs), msgs
+        msgs = validate(domain, duplicate(result, k))
+        assert any("extra communication" in m for m in msgs), msgs
