@@ -24,6 +24,7 @@ import os
 import statistics
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
@@ -56,17 +57,13 @@ def run_planner(path: Path, planner: str, timeout: float, extra: list[str]) -> R
            "--planner", planner, *extra]
     started = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
-    try:
-        out, err = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate()
-        _reap(proc)
-        return Run(planner, error=f"timeout {timeout:g} s")
+    out, err, status, peak = _wait(proc, timeout)
     wall = time.perf_counter() - started
-    peak = _reap(proc)
+    if status is None:
+        return Run(planner, error=f"timeout {timeout:g} s", peak_mib=peak)
     run = Run(planner, wall_s=wall, peak_mib=peak)
-    if proc.returncode not in (0, 1):
+    code = os.waitstatus_to_exitcode(status)
+    if code not in (0, 1):
         run.error = (err.decode(errors="replace").strip().splitlines() or ["crashed"])[-1][:80]
         return run
     data = json.loads(out)
@@ -77,13 +74,30 @@ def run_planner(path: Path, planner: str, timeout: float, extra: list[str]) -> R
     return run
 
 
-def _reap(proc: subprocess.Popen) -> Optional[float]:
-    """Peak resident memory of the finished child, in MiB (Linux reports KiB)."""
-    try:
-        _, _, usage = os.wait4(proc.pid, 0)
-    except ChildProcessError:
-        return None
-    return usage.ru_maxrss / 1024
+def _wait(proc: subprocess.Popen, timeout: float):
+    """Drain the pipes in threads and reap the child with wait4, which gives its own peak
+    resident memory (ru_maxrss, KiB on Linux); kill it at the timeout (status None)."""
+    chunks: dict[str, bytes] = {}
+    readers = [threading.Thread(target=lambda n=n, f=f: chunks.__setitem__(n, f.read()))
+               for n, f in (("out", proc.stdout), ("err", proc.stderr))]
+    for r in readers:
+        r.start()
+    deadline = time.monotonic() + timeout
+    status = None
+    while True:
+        pid, st, usage = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            status = st
+            break
+        if time.monotonic() > deadline:
+            proc.kill()
+            _, _, usage = os.wait4(proc.pid, 0)
+            break
+        time.sleep(0.01)
+    proc.returncode = 0  # reaped here: keep subprocess from waiting on it again
+    for r in readers:
+        r.join()
+    return chunks.get("out", b""), chunks.get("err", b""), status, usage.ru_maxrss / 1024
 
 
 def generate(family: str, size: int, agents: int, seed: int) -> Path:
