@@ -977,6 +977,10 @@ class Planner:
                 event = ("C", t.uid, t.parent, t.name, t.args, None, None)
                 self.search(rest, state, self.scorer.compound(prefix, event))
                 return
+        # Two branches giving the same ground subtasks in the same order are the same branch
+        # but for the alternative's index: the first found is kept (a later one could only tie),
+        # e.g. with a SELECT whose variable the subtasks do not use.
+        seen: set = set()
         for i, alt in enumerate(m.alternatives):
             r = self.ask(alt.preconditions, env, state)
             if isinstance(r, Asked):
@@ -988,6 +992,10 @@ class Planner:
             after = self.scorer.compound(prefix, event)
             for env2 in self.bind(alt.bindings, env, state):
                 for order in self.linearize(alt.subtasks, env2, state):
+                    key = tuple((s.task, args) for s, args in order)
+                    if key in seen:
+                        continue
+                    seen.add(key)
                     children = tuple(Pending(self.new_uid(), t.uid, s.task, args, t.depth + 1,
                                              s.pos)
                                      for s, args in order)
