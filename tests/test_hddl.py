@@ -581,3 +581,15 @@ def test_cli_reports_hddl_errors_with_position(tmp_path):
     res = CliRunner().invoke(main, ["check", str(dom), str(prob)])
     assert res.exit_code == 2
     assert f"{dom}:5:52: error: unknown predicate 'q'" in res.output
+
+
+@needs_data
+def test_bench_lower_bound_on_the_plan_length():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("bench_ipc", os.path.join(
+        os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "bench", "ipc.py"))
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    # two deliveries, each at least drive-or-noop, pick up, drive-or-noop, drop
+    assert bench.lower_bound(f"{IPC}/Transport/domain.hddl", f"{IPC}/Transport/pfile01.hddl") == 8
+    assert bench.problems("Transport", IPC)[0].endswith("pfile01.hddl")
