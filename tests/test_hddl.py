@@ -589,6 +589,8 @@ def test_bench_lower_bound_on_the_plan_length():
     spec = importlib.util.spec_from_file_location("bench_ipc", os.path.join(
         os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "bench", "ipc.py"))
     bench = importlib.util.module_from_spec(spec)
+    import sys
+    sys.modules["bench_ipc"] = bench
     spec.loader.exec_module(bench)
     # two deliveries, each at least drive-or-noop, pick up, drive-or-noop, drop
     assert bench.lower_bound(f"{IPC}/Transport/domain.hddl", f"{IPC}/Transport/pfile01.hddl") == 8
