@@ -8,7 +8,7 @@ import pytest
 
 from test_validate_fixtures import (clone, make_domain, ok_result, prim, question_domain,
                                     question_result)
-from translator.model import KNOWN, UNKNOWN, AttrName, InitialValue, ObjRef, Subtask
+from translator.model import KNOWN, UNKNOWN, AttrName, InitialValue, ObjRef, Subtask, Var
 from translator.options import PlanOptions
 from translator.plan import Compound, Link, PlanResult, to_json
 from translator.validate import result_from_json, validate
@@ -120,7 +120,6 @@ def test_goal_that_holds_must_skip():
 
 
 def test_no_plan_result_holds_no_tasks():
-    assert validate(make_domain(), PlanResult(report="NO_PLAN", planner="hand")) == []
     bad = ok_result()
     bad.report = "NO_PLAN"
     assert has(validate(make_domain(), bad), "NO_PLAN")
@@ -348,8 +347,11 @@ def test_question_result_checks():
     r.objective = [(1, 2)]
     msgs = validate(question_domain(), r)
     assert has(msgs, "wrong cost 2") and has(msgs, "wrong objective")
-    # JIDO knows BLACK_TAPE.isIn in the first domain: no question about it
-    assert has(validate(make_domain(), question_result()), "JIDO knows BLACK_TAPE.isIn")
+    # JIDO knows BLACK_TAPE.isIn in the first domain: there is a complete plan, no question
+    msgs = validate(make_domain(), question_result())
+    assert has(msgs, "a complete plan exists", "[information] GiveInfo(JIDO, HERAKLES, BLACK_TAPE, isIn); "
+               "Pick(HERAKLES, BLACK_TAPE)")
+    assert has(msgs, "JIDO knows BLACK_TAPE.isIn initially")     # the search stopped at the plan
     r = question_result()
     r.primitives[0].name = "GiveInfo"
     assert has(validate(question_domain(), r), "the question must be [question] Ask")
@@ -360,7 +362,52 @@ def test_question_result_checks():
 
 def test_question_unknown_to_the_asked_agent():
     d = make_domain(initial_extra=(InitialValue(BT, "isIn", J, "=", UNKNOWN),))
+    assert has(validate(d, question_result()), "no branch ends with this question")
+
+
+def test_question_checks_fall_back_to_the_initial_state_without_search(monkeypatch):
+    import translator.validate as V
+    monkeypatch.setattr(V, "SEARCH_BUDGET", 0)
+    d = make_domain(initial_extra=(InitialValue(BT, "isIn", J, "=", UNKNOWN),))
     assert has(validate(d, question_result()), "HERAKLES is not known to know BLACK_TAPE.isIn")
+    assert has(validate(make_domain(), question_result()), "JIDO knows BLACK_TAPE.isIn")
+    assert validate(question_domain(), question_result()) == []
+
+
+def test_question_must_be_the_cheapest(tmp_path):
+    from dataclasses import replace
+    from translator.model import Call
+    # two tapes unknown to JIDO, known by HERAKLES, unordered root tasks: either question ends a
+    # branch; asking about GREY_TAPE costs 1, about BLACK_TAPE 3 (a --costs function)
+    costs = tmp_path / "qcosts.py"
+    costs.write_text("def qcost(a, b, e, t):\n    return 3 if e == 'BLACK_TAPE' else 1\n")
+    d = make_domain(initial_extra=(InitialValue(BT, "isIn", J, "=", UNKNOWN), InitialValue(BT, "isIn", H, "=", KNOWN),
+                                   InitialValue(GT, "isIn", J, "=", UNKNOWN), InitialValue(GT, "isIn", H, "=", KNOWN)),
+                    problem_tasks=(Subtask(1, "Clean", (ObjRef(H), ObjRef(BT))),
+                                   Subtask(2, "Clean", (ObjRef(J), ObjRef(GT)))))
+    qcost = Call("qcost", (Var("A"), Var("B"), Var("E"), Var("T")))
+    d = replace(d, costs_module=str(costs),
+                actions=tuple(replace(x, cost=qcost) if x.name == "Ask" else x for x in d.actions))
+    r = question_result()
+    r.primitives[0].cost = 3
+    r.cost = 3
+    r.objective = [(1, 3)]
+    assert has(validate(d, r), "a cheaper question ends another branch: ask HERAKLES about GREY_TAPE.isIn (cost 1)")
+    r = question_result()
+    r.primitives[0].parameters = (J, H, GT, AttrName("isIn"))
+    r.question.entity = GT
+    assert validate(d, r) == []
+
+
+def test_no_plan_result_is_checked_by_search():
+    msgs = validate(make_domain(), PlanResult(report="NO_PLAN", planner="hand"))
+    assert has(msgs, "NO_PLAN, but a complete plan exists")
+    msgs = validate(question_domain(), PlanResult(report="NO_PLAN", planner="hand"))
+    assert has(msgs, "NO_PLAN, but a branch ends with a question (ask HERAKLES about BLACK_TAPE.isIn)")
+    nobody = make_domain(initial_extra=(InitialValue(BT, "isIn", J, "=", UNKNOWN),))
+    assert validate(nobody, PlanResult(report="NO_PLAN", planner="hand")) == []
+    # not proven optimal (time limit): nothing is claimed, nothing checked
+    assert validate(make_domain(), PlanResult(report="NO_PLAN", planner="hand", optimal=False)) == []
 
 
 def test_select_message_names_the_candidates():

@@ -57,15 +57,7 @@ def test_planner_results_validate(path, name):
     assert validate(domain, back) == []
 
 
-# Found by this test (both plans valid, so the validator cannot tell): the ASP planner reports
-# objective [[1, 12]] as optimal on wasted_time.hatp where the procedural planner finds a valid
-# plan of [[1, 9]] (the scenario's hand-worked P2).
-KNOWN_DISAGREEMENTS = {"wasted_time.hatp"}
-
-
-@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.xfail(
-    strict=True, reason="ASP returns a suboptimal plan")) if os.path.basename(p) in KNOWN_DISAGREEMENTS else p
-    for p in SCENARIOS], ids=os.path.basename)
+@pytest.mark.parametrize("path", SCENARIOS, ids=os.path.basename)
 def test_planners_agree_on_report_and_objective(path):
     _, a = solved(path, "asp")
     _, b = solved(path, "procedural")
