@@ -30,12 +30,17 @@ What is checked for an OK result:
 
 What is checked for a QUESTION result: the single task is the question action mapped in
 beliefManagement, labelled "question", with parameters (myself, Q, E, a); `question` names the
-same Q, E, a; in the *initial* state myself's value of E.a is unknown and Q's is known; cost,
-duration, penalties (none), objective ([[1, cost]]), schedule, streams of the one action.
-NOT checked for a QUESTION: that some branch prefix really reaches that question (that would
-be planning), nor the question's preconditions in the state reached.
+same Q, E, a; cost, duration, penalties (none), objective ([[1, cost]]), schedule and streams of
+the one action (S11). Then a branch search (BranchSearch: every branch of S13-S18, no objective)
+checks that some branch ends with exactly this question (S10: the first unknown variable, Q
+chosen as S10 says, the question's preconditions holding in the state reached), that no branch
+ends with a cheaper question, and that no branch is a complete plan (a plan is always preferred).
+The search is bounded (SEARCH_BUDGET nodes); when the budget runs out, what it found still
+counts, and the rest falls back to the initial state: myself's value of E.a unknown, Q's known.
 
-A NO_PLAN result is only checked to hold no tasks (proving that no plan exists is planning).
+A NO_PLAN result must hold no tasks; when it claims optimality (`optimal`, i.e. no time limit
+cut the search) the same branch search checks that no branch is a complete plan and none ends
+with a question (that would be a QUESTION result). Not checked: that an OK plan is optimal.
 """
 
 from __future__ import annotations
