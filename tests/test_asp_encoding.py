@@ -406,3 +406,13 @@ def test_intricate_links():
     r2 = solve(dom(SCHED, JOB, "1: Job();", social="intricateLinks { weight 1; }"), OPTS)
     assert [c.method for c in r2.compounds] == [0] and r2.objective == [(1, 5)]
     assert r2.penalties == {"intricateLinks": 1}
+
+
+def test_first_and_anytime_modes():
+    d = dom(BASE, TWO, "1: Put(T1, B1); 2: Put(T2, B1) > 1;")
+    r = solve(d, PlanOptions(max_steps=12, first=True))
+    assert r.report == "OK" and not r.optimal and r.cost == 6
+    r2 = solve(d, PlanOptions(max_steps=12, time_limit=30))
+    assert r2.report == "OK" and r2.optimal and r2.cost == 6
+    r3 = solve(d, PlanOptions(max_steps=12, threads=2))
+    assert r3.report == "OK" and r3.optimal and r3.cost == 6

@@ -108,7 +108,7 @@ class AspSession:
             args += ["--models=1"]
         else:
             args += ["--models=0"]
-        self.ctl = clingo.Control(args)
+        self.ctl = clingo.Control(args, logger=lambda code, msg: None)
         t0 = time.perf_counter()
         self.ctl.add("base", [], self.facts.text)
         self.ctl.add("step", ["k"], self.facts.step_rules)
@@ -159,7 +159,7 @@ class AspSession:
         self.answers.append(ext)
 
     # -- solving
-    def _solve_once(self, deadline, verbose, start) -> dict:
+    def _solve_once(self, deadline, verbose, start, complete=True) -> dict:
         """One optimization run in the current mode: the best model's symbols and cost."""
         best: dict[str, Any] = {"models": 0, "finished": True}
 
@@ -173,11 +173,13 @@ class AspSession:
                       f"{time.perf_counter() - start:.3f} s", file=sys.stderr)
 
         if deadline is not None:
-            left = max(0.0, deadline - time.perf_counter())
+            # anytime: stop at the deadline, but not before a first model (if there is one)
             with self.ctl.solve(on_model=on_model, async_=True) as handle:
-                if not handle.wait(left):
-                    handle.cancel()
-                    best["finished"] = False
+                while not handle.wait(max(0.0, min(0.05, deadline - time.perf_counter()))):
+                    if time.perf_counter() >= deadline and ((complete and best["models"] > 0) or self._have_best):
+                        handle.cancel()
+                        best["finished"] = False
+                        break
                 res = handle.get()
         else:
             res = self.ctl.solve(on_model=on_model)
@@ -198,7 +200,11 @@ class AspSession:
         optimal = False
         solve_s = 0.0
         horizons = []
+        self._have_best = False
         while True:
+            if best is not None and deadline is not None and time.perf_counter() >= deadline:
+                optimal = False
+                break
             self._ground_to(h)
             if self.dead_after is not None and h > self.dead_after:
                 h = self.dead_after
@@ -211,6 +217,7 @@ class AspSession:
             models += run["models"]
             if "symbols" in run:
                 best = run
+                self._have_best = True
             if not run["finished"]:
                 optimal = False
                 break
@@ -227,7 +234,7 @@ class AspSession:
             # the optimality proof: every branch still running after h costs at least ...
             self._set_mode(h, "trunc")
             t0 = time.perf_counter()
-            tr = self._solve_once(deadline, False, start)
+            tr = self._solve_once(deadline, False, start, complete=False)
             solve_s += time.perf_counter() - t0
             models += tr["models"]
             if not tr["finished"]:
