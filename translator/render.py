@@ -159,7 +159,7 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
         fill = COMM_COLOURS.get(p.communication or "", colours.get(actor, "#ccc"))
         rx = 12 if p.communication else 3
         tip = tooltip(domain, result, p, reasons)
-        label = p.name if not p.communication else f"{p.name}"
+        label = p.name
         max_chars = int((w - 6) / 6.2)
         if len(label) > max_chars:
             label = label[:max(max_chars - 1, 0)] + "…" if max_chars > 1 else ""
@@ -188,7 +188,7 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
     for l in result.links:
         if actor_of.get(l.source) == actor_of.get(l.target) or l.source not in pos or l.target not in pos:
             continue
-        sx, _, sy = pos[l.source][1], None, pos[l.source][2]
+        sx, sy = pos[l.source][1], pos[l.source][2]
         tx, ty = pos[l.target][0], pos[l.target][2]
         dy = BOX_H / 2 if ty > sy else -BOX_H / 2
         sy2, ty2 = sy + dy * 0.6, ty - dy
