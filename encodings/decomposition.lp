@@ -21,7 +21,9 @@ final(1) :- not nonempty(1).
 hasgoal(G) :- goal(G,_).
 
 #program step(k).
-front(k,G)  :- ltask(k,1,G).
+% window/3 (translator): the ticks at which G can be the front at all
+front(k,G)  :- ltask(k,1,G), window(G,E,L), E <= k, k <= L.
+:- ltask(k,1,G), not front(k,G).
 frontc(k,G) :- front(k,G), comp(G).
 frontp(k,G) :- front(k,G), prim(G).
 

@@ -119,6 +119,7 @@ class Reifier:
         self.dls = {}
         self.dec_task = {}
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
+        self.dec_children: dict[str, list] = {}
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
 
@@ -397,6 +398,7 @@ class Reifier:
         tasks = p.tasks if p else ()
         self.root_syms = []
         ids = [s.id for s in tasks]
+        self.root_after = {j: [ids.index(a) for a in s.after if a in ids] for j, s in enumerate(tasks)}
         for j, s in enumerate(tasks, 1):
             sym = self.use_task(s.task, self.ground_args(s, {}), s.pos)
             self.root_syms.append(sym)
@@ -449,6 +451,8 @@ class Reifier:
                     if a in ids:
                         self.emit(f"dafter({p},{j},{ids.index(a) + 1}).")
             kids_all.append(list(subs))
+            after = {j: [ids.index(a) for a in st.after if a in ids] for j, st in enumerate(dec.subtasks)}
+            self.dec_children.setdefault(gt.sym, []).append((tuple(subs), after))
             return
         b: Binding = dec.bindings[bi]
         cands = list(self.d.objects_of(b.type))
@@ -713,6 +717,7 @@ class Reifier:
         import sys
         old = sys.getrecursionlimit()
         sys.setrecursionlimit(max(old, 20000))
+        self.maxsize = lambda sym: B(sym, 1)
         try:
             total = sum(B(s, 1) for s in self.root_syms)
         finally:
@@ -738,6 +743,88 @@ class Reifier:
             memo[sym] = r
             return r
         return max(1, min(self.h, sum(M(s) for s in self.root_syms)))
+
+    def windows(self) -> None:
+        """window(G,E,L): G can be the front of the task list only at ticks E..L. E adds the
+        fewest ticks of everything that must come before G, L the most of everything that may;
+        both are sound bounds of the depth-first order, so the grounder need not consider G
+        outside its window (ordered tasks then occupy bands of ticks, not every tick)."""
+        mins: dict[str, int] = {}
+
+        def M(sym):
+            if sym in mins:
+                return mins[sym]
+            mins[sym] = 10 ** 6
+            gt = self.tasks[sym]
+            if gt.primitive:
+                r = 1
+            else:
+                m = self.d.method(gt.name)
+                opts = [1] if m.goal is not None else []
+                opts += [1 + sum(M(c) for c in ch) for ch in self.task_children.get(sym, [])]
+                r = min(opts, default=10 ** 6)
+            mins[sym] = r
+            return r
+
+        maxs = self.maxsize
+        H = self.h
+        early: dict[str, int] = {}
+        late: dict[str, int] = {}
+        work = []
+
+        def offer(sym, e, l):
+            changed = False
+            if e < early.get(sym, 10 ** 9):
+                early[sym] = e
+                changed = True
+            l = min(l, H + 1)
+            if l > late.get(sym, -1):
+                late[sym] = l
+                changed = True
+            if changed:
+                work.append(sym)
+
+        def sibling_offsets(syms, after):
+            """(fewest ticks that must precede, most ticks that may precede) per sibling."""
+            n = len(syms)
+            succ = {i: set() for i in range(n)}
+            for i, js in after.items():
+                for j in js:
+                    succ[j].add(i)          # j before i
+            def closure(i, rel):
+                seen, stack = set(), list(rel[i])
+                while stack:
+                    x = stack.pop()
+                    if x not in seen:
+                        seen.add(x)
+                        stack.extend(rel[x])
+                return seen
+            pred = {i: set(after.get(i, ())) for i in range(n)}
+            out = []
+            for i in range(n):
+                before = closure(i, pred)
+                later = closure(i, succ)
+                e = sum(M(syms[j]) for j in before)
+                l = sum(maxs(syms[j]) for j in range(n) if j != i and j not in later)
+                out.append((e, l))
+            return out
+
+        root_after = self.root_after
+        for i, (e, l) in enumerate(sibling_offsets(self.root_syms, root_after)):
+            offer(self.root_syms[i], 1 + e, 1 + l)
+        while work:
+            sym = work.pop()
+            gt = self.tasks[sym]
+            if gt.primitive:
+                continue
+            e0, l0 = early[sym], late[sym]
+            for (syms, after) in self.dec_children.get(sym, []):
+                for i, (e, l) in enumerate(sibling_offsets(syms, after)):
+                    offer(syms[i], e0 + 1 + e, l0 + 1 + l)
+        for sym, gt in self.tasks.items():
+            if sym in early:
+                l = late[sym] + (self.prim_comm_bound.get(sym, 0) if gt.primitive else 0)
+                self.emit(f"window({sym},{early[sym]},{min(l, H + 1)}).")
 
     def list_bound(self) -> int:
         # the task list is at most the roots plus, per level of depth, the widest decomposition
@@ -769,6 +856,13 @@ class Reifier:
             self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
         self.social()
         self.h = self.horizon()
+        import sys
+        old = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(old, 20000))
+        try:
+            self.windows()
+        finally:
+            sys.setrecursionlimit(old)
         self.emit(f"#const horizon={self.h}.")
         self.emit(f"#const maxlist={self.list_bound()}.")
         self.emit(f"#const maxsteps={self.o.max_steps}.")
