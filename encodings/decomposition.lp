@@ -79,13 +79,19 @@ chlen(k,M) :- choose(k,P), dlen(P,M).
 % ---------------------------------------------------------------------------- list progression
 % the subtasks replace the front task, contiguously; an executed action or a skipped goal
 % pops the front; a communication action keeps it (S15.2: step 1 starts again)
-ltask(k+1,I,G)  :- choose(k,P), lin(k,J,I), dsub(P,J,G).
+% an entry at position P after tick k reaches the front at tick k+P at the earliest; past its
+% window's end no branch gets there (the translator's bound), so it is not carried on: the
+% branch is cut instead (overdue), which keeps the grounding to the bands of the windows
+ltask(k+1,I,G)  :- choose(k,P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I <= L.
+overdue(k+1)    :- choose(k,P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I > L.
 ldep(k+1,I,D+1) :- chlen(k,M), I = 1..M, ldep(k,1,D), usedepth.
 shift(k,M-1) :- chlen(k,M).
 shift(k,-1)  :- skip(k).
 shift(k,-1)  :- frontp(k,G), occurs(k,G).
 shift(k,0)   :- commtick(k).
-ltask(k+1,P+S,G) :- ltask(k,P,G), P > 1, shift(k,S).
+ltask(k+1,P+S,G) :- ltask(k,P,G), P > 1, shift(k,S), window(G,_,L), k+P+S <= L.
+overdue(k+1)     :- ltask(k,P,G), P > 1, shift(k,S), window(G,_,L), k+P+S > L.
+:- overdue(k+1).
 ldep(k+1,P+S,D)  :- ldep(k,P,D), P > 1, shift(k,S).
 ltask(k+1,1,G)   :- commtick(k), ltask(k,1,G).
 ldep(k+1,1,D)    :- commtick(k), ldep(k,1,D).

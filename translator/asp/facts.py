@@ -826,6 +826,29 @@ class Reifier:
                 l = late[sym] + (self.prim_comm_bound.get(sym, 0) if gt.primitive else 0)
                 self.emit(f"window({sym},{early[sym]},{min(l, H + 1)}).")
 
+    def max_tree_depth(self) -> int:
+        """The deepest compound task of any tree (10**6 if the task graph has a cycle)."""
+        memo: dict[str, int] = {}
+        onstack: set[str] = set()
+
+        def D(sym):
+            if sym in memo:
+                return memo[sym]
+            if sym in onstack:
+                raise RecursionError
+            gt = self.tasks[sym]
+            if gt.primitive:
+                return 0
+            onstack.add(sym)
+            r = 1 + max((D(c) for ch in self.task_children.get(sym, []) for c in ch), default=0)
+            onstack.discard(sym)
+            memo[sym] = r
+            return r
+        try:
+            return max((D(s) for s in self.root_syms), default=0)
+        except RecursionError:
+            return 10 ** 6
+
     def list_bound(self) -> int:
         # the task list is at most the roots plus, per level of depth, the widest decomposition
         widest = max((len(ch) for v in self.task_children.values() for ch in v), default=1)
@@ -867,7 +890,7 @@ class Reifier:
         self.emit(f"#const maxlist={self.list_bound()}.")
         self.emit(f"#const maxsteps={self.o.max_steps}.")
         self.emit(f"#const maxdepth={self.o.depth_bound}.")
-        if self.o.depth_bound < self.h:
+        if self.o.depth_bound < min(self.h, self.max_tree_depth()):
             self.emit("usedepth.")
         self.emit(f"#const nvars={self.nvars}.")
         self.emit(f"#const ns={self.ns}.")
