@@ -769,6 +769,7 @@ class Planner:
         self.deadline = (time.monotonic() + options.time_limit
                          if options.time_limit is not None else None)
         self.min_actions = self._min_actions()
+        self.min_cost = self._min_costs()
         self.questions_possible = self._questions_possible()
 
     # ----------------------------------------------------------------- helpers
@@ -822,6 +823,51 @@ class Planner:
             if not changed:
                 break
         return ms
+
+    def _min_action_cost(self, action: Action) -> Number:
+        """The least cost of the action over every grounding of its parameters by objects
+        of their types (or NULL); 0 when that cannot be enumerated (a primitive-typed
+        parameter, too many groundings). A grounding whose cost cannot be evaluated is left
+        out: reaching it is an error anyway."""
+        choices = []
+        for p in action.params:
+            if p.type in ("string", "bool", "int", "number", "Attribute"):
+                return 0
+            choices.append(self.w.objects_of(p.type) + (None,))
+        size = 1
+        for c in choices:
+            size *= len(c)
+        if size > 2000:
+            return 0
+        best: Optional[Number] = None
+        for args in itertools.product(*choices):
+            try:
+                c = self.cost(action, tuple(args))
+            except HatpError:
+                continue
+            best = c if best is None or c < best else best
+        return 0 if best is None else best
+
+    def _min_costs(self) -> dict[str, Number]:
+        """A lower bound on the cost of the actions each compound task needs, computed like
+        `_min_actions` (0 with a goal; least fixpoint from below)."""
+        action_min = {a.name: self._min_action_cost(a) for a in self.w.domain.actions
+                      if not a.is_comm}
+        mc: dict[str, Number] = {m: 0 for m in self.w.methods}
+
+        def of(name: str) -> Number:
+            return mc[name] if name in self.w.methods else action_min.get(name, 0)
+        for _ in range(self.options.max_steps + 2):
+            changed = False
+            for m in self.w.methods.values():
+                if m.goal is not None or not m.alternatives:
+                    continue
+                v = min(sum((of(s.task) for s in alt.subtasks), 0) for alt in m.alternatives)
+                if v != mc[m.name]:
+                    mc[m.name], changed = v, True
+            if not changed:
+                break
+        return mc
 
     def _questions_possible(self) -> bool:
         """Can a branch end with a question at all? (Only then must branches that cannot
@@ -921,10 +967,24 @@ class Planner:
             return True
         if self.best is None:
             return False
-        pending = sum(self.cost(self.w.actions[t.name], t.args) for t in tasks
-                      if t.name in self.w.actions
-                      and len(t.args) == len(self.w.actions[t.name].params))
-        return self.scorer.bound(prefix, pending) >= self.best.objective
+        return self.scorer.bound(prefix, self.pending_cost(tasks)) >= self.best.objective
+
+    def pending_cost(self, tasks: tuple[Pending, ...]) -> Number:
+        """A lower bound on the cost of the tasks still in the list: each primitive task will
+        be an action (costs are functions of the arguments, S24; one that cannot be evaluated
+        counts 0 here, since the action may never be reached), each compound task at least
+        its `min_cost`."""
+        total: Number = 0
+        for t in tasks:
+            action = self.w.actions.get(t.name)
+            if action is not None and len(t.args) == len(action.params):
+                try:
+                    total += self.cost(action, t.args)
+                except HatpError:
+                    pass
+            elif t.name in self.min_cost:
+                total += self.min_cost[t.name]
+        return total
 
     def complete(self, prefix: Prefix) -> None:
         objective, penalties = self.scorer.final(prefix)
