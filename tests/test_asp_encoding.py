@@ -416,3 +416,12 @@ def test_first_and_anytime_modes():
     assert r2.report == "OK" and r2.optimal and r2.cost == 6
     r3 = solve(d, PlanOptions(max_steps=12, threads=2))
     assert r3.report == "OK" and r3.optimal and r3.cost == 6
+
+
+def test_session_answer_outside_the_foreseen_values_rebuilds():
+    facts = BASE + "T1(R).isIn = unknown; T1(H).isIn = known;"
+    d = dom(facts, ACTIONS + COMM, "1: Look(H, T1);")
+    s = AspSession(d, OPTS)
+    assert s.solve().report == "QUESTION"
+    s.answer("T1", "isIn", 42, "H")          # not an object of Bin: the program is rebuilt
+    assert s.solve().report == "NO_PLAN"     # Look needs T1.isIn == B1

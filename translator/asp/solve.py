@@ -120,6 +120,9 @@ class AspSession:
         self.ground_s = time.perf_counter() - t0
         self.answers: list[clingo.Symbol] = []
         self.rounds = 0
+        self.told: list = []
+        self.original = domain
+        self.rebuilt = False
 
     def _ground_to(self, h: int) -> None:
         """Ground step(1..h+1) and horizon(h)."""
@@ -145,18 +148,39 @@ class AspSession:
 
     # -- answering (S12)
     def answer(self, entity: str, attr: Optional[str], value: Any, agent: str) -> None:
+        """S12: myself's and `agent`'s initial value of (entity, attr) become `value` for the
+        next solve. A variable myself did not know initially is an external of the ground
+        program (no re-grounding); anything else (a value the translator did not foresee, a
+        set value) rebuilds the program from the domain with the answer added."""
+        self.told.append((entity, attr, value, agent))
         key = (entity, attr)
         f = self.facts
-        if key not in f.answerable:
-            raise ValueError(f"{entity}.{attr} is not a variable myself can be told")
+        vs = None
+        if key in f.answerable and not isinstance(value, frozenset):
+            from .facts import Reifier
+            vs = Reifier.val(_ValProxy(f.ns), value)
+        if vs is None or vs not in f.ansvals.get(key, {}):
+            self._rebuild()
+            return
         vsym = clingo.parse_term(f.answerable[key])
-        from .facts import Reifier
-        vs = Reifier.val(_ValProxy(f.ns), value)
-        if vs not in f.ansvals[key]:
-            raise ValueError(f"{value!r} is not a possible value of {entity}.{attr}")
         ext = clingo.Function("answer", [vsym, clingo.String(agent), clingo.parse_term(vs)])
         self.ctl.assign_external(ext, True)
         self.answers.append(ext)
+
+    def _rebuild(self) -> None:
+        import dataclasses
+        from ..model import InitialValue
+        extra = []
+        for (e, a, v, ag) in self.told:
+            me = self.original.myself
+            for who in (me, ag):
+                extra.append(InitialValue(e, a, who, "=", v))
+        domain = dataclasses.replace(self.original, initial=self.original.initial + tuple(extra))
+        told, rounds, orig = self.told, self.rounds, self.original
+        self.__init__(domain, self.options)
+        self.original = orig
+        self.told, self.rounds = told, rounds
+        self.rebuilt = True
 
     # -- solving
     def _solve_once(self, deadline, verbose, start, complete=True) -> dict:
@@ -192,7 +216,8 @@ class AspSession:
         self.rounds += 1
         start = time.perf_counter()
         deadline = None if opts.time_limit is None else start + opts.time_limit
-        ground0 = self.ground_s
+        ground0 = 0.0 if self.rebuilt else self.ground_s
+        self.rebuilt = False
         H = self.facts.horizon
         h = min(self.facts.min_ticks, H)
         models = 0
