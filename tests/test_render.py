@@ -149,3 +149,22 @@ def test_every_scenario_renders(path, tmp_path):
     check_picture(domain, result, tmp_path / "plan.svg")
     render_file(domain, result, str(tmp_path / "plan.html"))
     assert "<details" in (tmp_path / "plan.html").read_text() or not result.compounds
+
+
+def test_cli_render_writes_both_formats(tmp_path):
+    pytest.importorskip("translator.frontend")
+    pytest.importorskip("translator.procedural")
+    from click.testing import CliRunner
+    import sys
+    sys.path.insert(0, ROOT)
+    from cli import main
+    scenario = os.path.join(ROOT, "scenarios", "clean_table_6_1.hatp")
+    if not os.path.exists(scenario):
+        pytest.skip("no paper scenario")
+    for name in ("p.svg", "p.html"):
+        out = tmp_path / name
+        res = CliRunner().invoke(main, ["render", scenario, "-o", str(out), "--planner", "procedural"])
+        assert res.exit_code == 0, res.output
+        assert out.exists() and "<svg" in out.read_text()
+    root = ET.parse(str(tmp_path / "p.svg")).getroot()
+    assert len(by_class(root, "action")) == 5 and len(by_class(root, "lane")) == 2
