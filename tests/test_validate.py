@@ -429,3 +429,24 @@ def test_set_effects_accumulate_in_the_order_written():
     assert ex.after.get(None, WT, "isReachableBy") == frozenset({J})
     assert ex.after.get(H, WT, "isReachableBy") == frozenset({J})      # the participant too
     assert (WT, "isReachableBy", H) in ex.writes and (WT, "isReachableBy", None) in ex.writes
+
+
+@pytest.mark.parametrize("mutate", [
+    lambda r: setattr(r.primitives[1], "name", "Fly"),
+    lambda r: setattr(r.primitives[1], "parameters", (H,)),
+    lambda r: setattr(r.primitives[1], "parameters", (3, None)),
+    lambda r: setattr(r.compounds[0], "name", "Nothing"),
+    lambda r: setattr(r.compounds[0], "parameters", ()),
+    lambda r: setattr(r.compounds[0], "method", "0"),
+    lambda r: setattr(r.compounds[0], "children", [1, 2, 3, 42]),
+    lambda r: setattr(r.compounds[1], "children", [7]),
+    lambda r: setattr(r, "root", []),
+    lambda r: setattr(r, "report", "MAYBE"),
+    lambda r: setattr(r.primitives[0], "parameters", (J, H, "NOWHERE", AttrName("isIn"))),
+    lambda r: setattr(r.primitives[0], "parameters", (J, H, BT, AttrName("colour"))),
+], ids=lambda f: "")
+def test_malformed_results_give_messages_not_exceptions(mutate):
+    r = ok_result()
+    mutate(r)
+    msgs = validate(make_domain(), r)
+    assert msgs and all(isinstance(m, str) for m in msgs)
