@@ -1,0 +1,215 @@
+"""Differential property tests: the ASP planner and the procedural planner, which implement
+docs/semantics.md independently, agree on random scenarios, and the validator (a third
+implementation) accepts both plans.
+
+For every random scenario of tests/strategies.py and small bounds (max_steps 6..10,
+max_depth 6):
+  * both planners give the same report (OK / QUESTION / NO_PLAN);
+  * for OK and QUESTION, the same optimal objective vector (plans may differ on ties);
+  * the validator accepts both results (an OK plan is replayed step by step and its objective
+    recomputed; a QUESTION is checked against the initial beliefs);
+  * with random social rules of all five kinds (domains_with_rules), the same objective vector,
+    which the validator recomputes (cost, every penalty, schedule, links).
+
+Examples per test: the hypothesis profile's count (tests/conftest.py: "default" in CI, "long"
+with HYPOTHESIS_PROFILE=long for 2000). A failure prints the shrunk scenario as HATP text
+(runnable with `python cli.py compare FILE --max-steps N --max-depth 6`) and both results.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import pickle
+import sys
+import tempfile
+from fractions import Fraction
+from typing import Callable, Optional
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from strategies import domains, domains_with_rules, plan_options, to_hatp  # noqa: E402
+
+procedural = pytest.importorskip("translator.procedural")
+asp_solve = pytest.importorskip("translator.asp.solve")
+validate_mod = pytest.importorskip("translator.validate")
+
+_SETTINGS = settings(deadline=None, suppress_health_check=list(HealthCheck))
+
+
+def objective(result) -> list[tuple[int, Fraction]]:
+    """The objective vector, exact, as [(priority, value)] highest priority first."""
+    return [(int(p), Fraction(v)) for p, v in result.objective]
+
+
+def show(result) -> str:
+    lines = [f"  {result.planner}: {result.report}, objective "
+             f"{[[p, str(v)] for p, v in objective(result)]}, cost {result.cost}, "
+             f"penalties { {k: str(v) for k, v in result.penalties.items()} }"]
+    for p in result.primitives:
+        comm = f" [{p.communication}]" if p.communication else ""
+        args = ", ".join("NULL" if v is None else str(v) for v in p.parameters)
+        lines.append(f"    {p.step}: {p.name}({args}){comm} cost {p.cost}")
+    if result.question is not None:
+        q = result.question
+        lines.append(f"    question to {q.agent} about {q.entity}.{q.attribute}")
+    return "\n".join(lines)
+
+
+def explain(domain, options, *results, problems=()) -> str:
+    return ("\n--- scenario (HATP) ---\n" + to_hatp(domain)
+            + f"--- options: max_steps={options.max_steps} max_depth={options.max_depth}\n"
+            + "\n".join(show(r) for r in results)
+            + ("\n--- validator:\n  " + "\n  ".join(problems) if problems else ""))
+
+
+def both(domain, options):
+    proc = procedural.solve(domain, options)
+    asp = asp_solve.solve(domain, options)
+    return proc, asp
+
+
+def disagreement(domain, options) -> Optional[str]:
+    """What is wrong for this scenario (None: the planners agree and the validator accepts)."""
+    proc, asp = both(domain, options)
+    if asp.report != proc.report:
+        return f"reports differ: procedural {proc.report}, asp {asp.report}"
+    if proc.report != "NO_PLAN" and objective(asp) != objective(proc):
+        return "optimal objectives differ"
+    for r in (proc, asp):
+        if validate_mod.validate(domain, r, options):
+            return f"the validator rejects the {r.planner} result"
+    return None
+
+
+def _save(domain, options) -> str:
+    """Keep a failing scenario for `python tests/test_differential.py minimize FILE`."""
+    folder = os.environ.get("HATP_FAILURES", os.path.join(tempfile.gettempdir(), "hatp_failures"))
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, f"disagreement_{abs(hash(to_hatp(domain))) % 10**10}.pickle")
+    with open(path, "wb") as fh:
+        pickle.dump((domain, options), fh)
+    return path
+
+
+def check_agreement(domain, options) -> None:
+    try:
+        _check_agreement(domain, options)
+    except AssertionError as err:
+        raise AssertionError(f"{err}\n(saved: python tests/test_differential.py minimize "
+                             f"{_save(domain, options)})") from None
+
+
+def _check_agreement(domain, options) -> None:
+    proc, asp = both(domain, options)
+    assert asp.report == proc.report, "reports differ" + explain(domain, options, proc, asp)
+    if proc.report != "NO_PLAN":
+        assert objective(asp) == objective(proc), \
+            "optimal objectives differ" + explain(domain, options, proc, asp)
+    else:
+        assert not asp.primitives and not proc.primitives, explain(domain, options, proc, asp)
+    if proc.report == "QUESTION":
+        for r in (proc, asp):
+            assert len(r.primitives) == 1 and r.primitives[0].communication == "question", \
+                explain(domain, options, r)
+    for r in (proc, asp):
+        problems = validate_mod.validate(domain, r, options)
+        assert not problems, f"the validator rejects the {r.planner} result" + \
+            explain(domain, options, r, problems=problems)
+
+
+@_SETTINGS
+@given(domains(), plan_options())
+def test_planners_agree_on_report_and_objective(domain, options):
+    check_agreement(domain, options)
+
+
+@_SETTINGS
+@given(domains_with_rules(), plan_options())
+def test_planners_agree_with_social_rules(domain, options):
+    check_agreement(domain, options)
+
+
+# --------------------------------------------------------------------------- minimizing
+
+def _removals(node, path=()):
+    """Every (path, index) of an element of a tuple field somewhere in the model."""
+    if dataclasses.is_dataclass(node) and not isinstance(node, type):
+        for f in dataclasses.fields(node):
+            if f.name in ("pos", "source", "costs_module"):
+                continue
+            yield from _removals(getattr(node, f.name), path + (f.name,))
+    elif isinstance(node, tuple):
+        for i in range(len(node)):
+            yield path, i
+        for i, x in enumerate(node):
+            yield from _removals(x, path + (i,))
+
+
+def _without(node, path, index):
+    if not path:
+        return node[:index] + node[index + 1:]
+    head, rest = path[0], path[1:]
+    if isinstance(head, int):
+        return node[:head] + (_without(node[head], rest, index),) + node[head + 1:]
+    return dataclasses.replace(node, **{head: _without(getattr(node, head), rest, index)})
+
+
+def minimize(domain, options, fails: Callable[[object, object], bool], echo=print):
+    """Greedy one-element-removal minimization of a failing scenario (checks.py must accept
+    every candidate). Returns the smallest (domain, options) found that still fails."""
+    from translator.checks import check_domain
+    changed = True
+    while changed:
+        changed = False
+        for path, index in list(_removals(domain)):
+            try:
+                candidate = _without(domain, path, index)
+                check_domain(candidate)
+            except Exception:
+                continue
+            try:
+                still = fails(candidate, options)
+            except Exception:
+                still = False
+            if still:
+                domain, changed = candidate, True
+                echo(f"  removed {'.'.join(map(str, path))}[{index}]")
+                break
+    while options.max_steps > 1 and fails(domain, dataclasses.replace(options, max_steps=options.max_steps - 1)):
+        options = dataclasses.replace(options, max_steps=options.max_steps - 1)
+    return domain, options
+
+
+def _intern(x):
+    """Unpickled models: `unknown` and `known` back to the module's singletons."""
+    from translator import model
+    if isinstance(x, model._Special):
+        return model.UNKNOWN if x.name == "unknown" else model.KNOWN
+    if isinstance(x, tuple):
+        return tuple(_intern(y) for y in x)
+    if isinstance(x, frozenset):
+        return frozenset(_intern(y) for y in x)
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        return dataclasses.replace(x, **{f.name: _intern(getattr(x, f.name))
+                                         for f in dataclasses.fields(x) if f.init})
+    return x
+
+
+if __name__ == "__main__":
+    # python tests/test_differential.py minimize FILE.pickle
+    if len(sys.argv) != 3 or sys.argv[1] != "minimize":
+        sys.exit("usage: python tests/test_differential.py minimize FILE.pickle")
+    with open(sys.argv[2], "rb") as fh:
+        d, o = pickle.load(fh)
+    d = _intern(d)
+    first = disagreement(d, o)
+    print("failure:", first)
+    d, o = minimize(d, o, lambda x, y: disagreement(x, y) == first)
+    proc, asp = both(d, o)
+    print(explain(d, o, proc, asp, problems=[p for r in (proc, asp)
+                                            for p in validate_mod.validate(d, r, o)]))
