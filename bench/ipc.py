@@ -10,8 +10,10 @@ table; `--csv FILE` writes one row per run.
 Horizon (`--max-steps`): with `--max-steps auto` (the default) the bound starts at a lower
 bound computed from the problem (the fewest actions each root task can decompose into, from
 the methods, ignoring preconditions) and doubles until a plan is found, the instance's time is
-used up, or `--max-horizon` is passed; an attempt below `--max-horizon` gets half the time left
-(if it runs out, the next bound is tried). With `--mode both`, the optimal run of an instance is
+used up, or `--max-horizon` is passed. `--slice half` gives an attempt below `--max-horizon`
+half the time left (if it runs out, the next bound is tried): good for the procedural planner,
+for which failing to exhaust a too-small bound is the usual loss; `--slice all` gives every
+attempt all the time left: good for the ASP planner, whose grounding grows with the bound. With `--mode both`, the optimal run of an instance is
 one run with the bound set to the length of the plan the first-plan run found (with unit costs
 the optimum is no longer) and the depth bound of that run (`--max-depth`, S17), so it is the
 optimum among plans within that depth; it is skipped when the first-plan
@@ -141,7 +143,7 @@ def run_cli(args: list[str], timeout: float, memory_mb: int) -> tuple[int, str, 
 
 def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, limit: float,
                  max_steps: str, max_horizon: int, memory_mb: int, validate: bool,
-                 max_depth: Optional[int] = None) -> Run:
+                 max_depth: Optional[int] = None, slice_: str = "half") -> Run:
     dfile = os.path.join(data, domain, "domain.hddl")
     r = Run(domain, os.path.basename(problem), planner, mode)
     if max_steps == "auto":
@@ -164,7 +166,10 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
         last = fixed or h >= max_horizon
         # an attempt below the largest bound gets half of the time left, so that failing to
         # exhaust a too-small bound does not use up the instance's time
-        budget = remaining if last else max(remaining / 2, min(remaining, 5.0))
+        if last or slice_ == "all":
+            budget = remaining
+        else:
+            budget = max(remaining / 2, min(remaining, 5.0))
         args = ["solve", dfile, problem, "--format", "json", "--planner", planner,
                 "--max-steps", str(h), "--time-limit", f"{max(budget - 1.0, 0.5):.1f}"]
         if mode == "first":
@@ -277,6 +282,10 @@ def main(argv: Optional[list[str]] = None) -> int:
     ap.add_argument("--max-depth", type=int, default=None,
                     help="decomposition depth bound (S17; default: the planners' default, --max-steps)")
     ap.add_argument("--max-horizon", type=int, default=512, help="largest bound tried by auto")
+    ap.add_argument("--slice", choices=["auto", "half", "all"], default="auto",
+                    help="time of an attempt below the largest bound: half of what is left, or "
+                         "all of it (auto: all for asp, whose grounding grows with the bound; "
+                         "half for procedural)")
     ap.add_argument("--memory-mb", type=int, default=4096, help="address-space limit of a run (0: none)")
     ap.add_argument("--no-validate", action="store_true")
     ap.add_argument("--data", default=DATA)
@@ -308,7 +317,9 @@ def main(argv: Optional[list[str]] = None) -> int:
                         steps = str(prev.steps if prev.steps else 1)
                         depth = a.max_depth if a.max_depth is not None else prev.horizon
                     r = run_instance(dom, p, a.data, planner, mode, a.limit, steps,
-                                     a.max_horizon, a.memory_mb, not a.no_validate, depth)
+                                     a.max_horizon, a.memory_mb, not a.no_validate, depth,
+                                     a.slice if a.slice != "auto" else
+                                     ("all" if planner == "asp" else "half"))
                     if mode == "first":
                         first_runs[(planner, p)] = r
                     runs.append(r)
