@@ -388,18 +388,18 @@ def question_for(w: World, state: State, reads: set[tuple[str, str]],
     """S10: None when myself knows every variable read; else NO_KNOWER or the question."""
     if w.myself is None:
         return None
-    unknown = sorted((v for v in reads if state.get(w.myself, *v) is UNKNOWN),
+    unknown = sorted((v for v in reads if state.get(w.myself, *v) == UNKNOWN),
                      key=w.state_var_key)
     if not unknown:
         return None
     for e, a in unknown:
-        if not any(state.get(x, e, a) is KNOWN for x in w.others):
+        if not any(state.get(x, e, a) == KNOWN for x in w.others):
             return NO_KNOWER
     e, a = unknown[0]
     for p in participants:
-        if p != w.myself and state.get(p, e, a) is KNOWN:
+        if p != w.myself and state.get(p, e, a) == KNOWN:
             return Asked(e, a, p)
-    q = next(x for x in w.others if state.get(x, e, a) is KNOWN)
+    q = next(x for x in w.others if state.get(x, e, a) == KNOWN)
     return Asked(e, a, q)
 
 
@@ -876,7 +876,7 @@ class Planner:
         if w.myself is None or w.domain.comm_action("question") is None:
             return False
         state = initial_state(w)
-        if any(v is UNKNOWN for v in state.maps[w.myself].values()):
+        if any(v == UNKNOWN for v in state.maps[w.myself].values()):
             return True
         # an effect may copy an unknown value into myself's state
         found = False
@@ -1187,10 +1187,10 @@ class Planner:
                 continue
             for e, a in variables:
                 theirs = state.get(p, e, a)
-                if theirs is KNOWN:
+                if theirs == KNOWN:
                     continue
-                if theirs is UNKNOWN:
-                    whole = all(state.get(p, e, x) is UNKNOWN for x in w.attrs[e])
+                if theirs == UNKNOWN:
+                    whole = all(state.get(p, e, x) == UNKNOWN for x in w.attrs[e])
                     return ("information", p, e, None if whole else a)
                 if not same(theirs, state.get(w.myself, e, a)):
                     return ("contradiction", p, e, a)
