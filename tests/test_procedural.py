@@ -9,7 +9,8 @@ from fractions import Fraction
 import pytest
 
 from translator.errors import HatpError
-from translator.model import (KNOWN, UNKNOWN, AttrName, Call, EffortBalancing, IntricateLinks,
+from translator.model import (KNOWN, UNKNOWN, AttrName, Call, Compare, EffortBalancing,
+                              IntricateLinks, Size,
                               Lit, ObjRef, PatternStep, UndesirableSequence, UndesirableState,
                               Var, WastedTime)
 from translator.options import PlanOptions
@@ -506,3 +507,87 @@ def test_input_errors():
         plan(world(actions=(bad,), tasks=[sub(1, "Do", "R")]))
     with pytest.raises(HatpError):
         plan(world(tasks=[sub(1, "Nothing", "R")]))
+
+
+# --------------------------------------------------------------------------- more constructs
+
+def test_question_from_an_if_in_effects():
+    # S10: an IF inside effects asks too (after the consistency check, in the state reached);
+    # only an IF of the branch taken
+    look = action("Look", "Agent A", eff=[if_([eq(("O1", "at"), "L1")],
+                                              [assign(("?A", "holding"), "O1")])])
+    known = [init("O1", "at", UNKNOWN, agent="R"), init("O1", "at", KNOWN, agent="H")]
+    r = plan(_bm_world(known, actions_=(look,), tasks=[sub(1, "Look", "R")]))
+    assert r.report == "QUESTION" and r.question.entity == "O1"
+    nobody = [init("O1", "at", UNKNOWN, agent="R")]
+    assert plan(_bm_world(nobody, actions_=(look,), tasks=[sub(1, "Look", "R")])).report == "NO_PLAN"
+    nested = action("Look", "Agent A", eff=[
+        if_([eq(("?A", "at"), "L2")], [if_([eq(("O1", "at"), "L1")], [])])])
+    r = plan(_bm_world(known, actions_=(nested,), tasks=[sub(1, "Look", "R")]))
+    assert r.report == "OK"          # R is not at L2: the inner IF is not on the branch taken
+
+
+def test_belief_literals_and_whole_entity_unknown():
+    # S2: E(A) = unknown makes every attribute unknown to A; S5: == unknown / != known
+    check = action("Check", "Agent A",
+                   pre=[eq(("O1", "at", "H"), "unknown"), eq(("O1", "w", "H"), "unknown"),
+                        ne(("O2", "at", "H"), "known"), eq(("O2", "at", "H"), "L1"),
+                        Not_(eq(("O1", "at", "H"), "L1")), Not_(ne(("O1", "at", "H"), "L1"))])
+    r = plan(_bm_world([init("O1", None, UNKNOWN, agent="H")], actions_=(check,),
+                       tasks=[sub(1, "Check", "R")]))
+    assert r.report == "OK" and names(r) == [("Check", "R")]
+    # a belief read is not a read of myself's state: no link to a write of O1.at
+    assert r.primitives[0].communication is None
+
+
+def test_initial_set_add_on_unknown_and_agent_overrides():
+    # S2: <<= on a set unknown to the agent makes it {v}; E.a = v without agent is for all
+    check = action("Check", "Agent A",
+                   pre=[member("L2", ("L1", "next", "H")), member("L3", ("L1", "next", "H"),
+                                                                  negated=True),
+                        member("L3", ("L1", "next")), cmp("==", ("L2", "next"), ("L3", "next"))])
+    initial = [init("L1", "next", "L3", op="<<="), init("L1", "next", UNKNOWN, agent="H"),
+               init("L1", "next", "L2", agent="H", op="<<=")]
+    r = plan(_bm_world(initial, actions_=(check,), tasks=[sub(1, "Check", "R")]))
+    assert r.report == "OK"
+
+
+def test_size_exist_forall_or():
+    check = action("Check", "Agent A", pre=[
+        Compare("==", Size(T(("L1", "next"))), T(2)),
+        forall("Obj", "X", [eq(("?X", "at"), "L1")], [cmp(">", ("?X", "w"), 1)]),
+        forall("Obj", "X", [], [cmp(">", ("?X", "w"), 1)], kind="exist"),
+        Not_(forall("Obj", "X", [], [cmp(">", ("?X", "w"), 9)], kind="exist")),
+        Or_([eq("L1", "L2")], [eq(("?A", "at"), "L1")]),
+        cmp("<", ("O3", "w"), Fraction(3, 2)), Not_(cmp("<", ("?A", "at"), 3))])
+    initial = [init("L1", "next", "L2", op="<<="), init("L1", "next", "L3", op="<<=")]
+    assert plan(world(actions=(check,), tasks=[sub(1, "Check", "R")], initial=initial)).report == "OK"
+
+
+def test_cheapest_question_among_question_branches():
+    # two alternatives ask about different variables; the question action's cost depends on
+    # the entity asked about (static weight: O1 5, O2 2)
+    ask = action("Ask", "Agent A, Agent B, Entity E, Attribute T", cost=("?E", "w"), comm=True)
+    m = method("M", "Agent A", alt([sub(1, "Pick", "?A", "O1")]), alt([sub(1, "Pick", "?A", "O2")]))
+    initial = [init("O1", "at", UNKNOWN, agent="R"), init("O1", "at", KNOWN, agent="H"),
+               init("O2", "at", UNKNOWN, agent="R"), init("O2", "at", KNOWN, agent="H")]
+    d = _bm_world(initial, tasks=[sub(1, "M", "R")])
+    d = replace(d, methods=(m,), actions=tuple(ask if a.name == "Ask" else a for a in d.actions))
+    r = plan(d)
+    assert r.report == "QUESTION" and r.question.entity == "O2" and r.objective == [(1, 2)]
+
+
+def test_priorities_and_switching_a_rule_off():
+    rule = UndesirableState("away", conds(eq(("O1", "at"), "L3")), Fraction(1), priority=3)
+    # every plan moves O1 at step 1: 2 states; priority 3 first, then 1 (cost); no priority 2
+    r = plan(_two_agent_world(rules=(rule,)))
+    assert r.objective == [(3, 2), (1, 2)] and r.penalties == {"away": 2}
+    r = plan(_two_agent_world(rules=(rule,)), disabled_rules=frozenset({"away"}))
+    assert r.objective == [(1, 2)] and r.penalties == {}
+
+
+def test_selectordered_ties_keep_declaration_order(tmp_path):
+    costs = tmp_path / "order.py"
+    costs.write_text("def key(o):\n    return 1\n")
+    r = plan(_pick_world("selectordered", Call("key", (Var("O"),)), ">", str(costs)))
+    assert names(r) == [("Pick", "R", "O1")]
