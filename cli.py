@@ -14,6 +14,7 @@ from typing import Callable, Optional
 import click
 
 from translator.errors import HatpError
+from translator.model import Pos
 from translator.options import PlanOptions
 
 
@@ -132,6 +133,28 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
                         echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo)
     _print(domain, result, fmt)
     sys.exit(0 if result.report == "OK" else 1)
+
+
+@main.command()
+@_with(scenario_args + plan_args)
+@click.option("--plan", "plan_file", required=True, type=click.Path(exists=True, dir_okay=False),
+              help="A plan as written by `solve --format json`.")
+@_fail_on_input_errors
+def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, plan_file):
+    """Replay a JSON plan against the scenario; exit 0 if it is valid, 1 if not."""
+    from translator.validate import result_from_json, validate as replay
+    domain = _load(paths, costs, task)
+    try:
+        with open(plan_file, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except json.JSONDecodeError as err:
+        raise HatpError(Pos(plan_file, err.lineno, err.colno), f"not a JSON plan: {err.msg}")
+    problems = replay(domain, result_from_json(domain, data),
+                      _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+    for problem in problems:
+        click.echo(problem)
+    click.echo("valid" if not problems else f"{len(problems)} problem(s)")
+    sys.exit(0 if not problems else 1)
 
 
 @main.command()
