@@ -16,6 +16,7 @@ attr("a") an attribute name. A state variable is var("E","a").
 Fact vocabulary (see encodings/*.lp for the rules that read them):
   myself(M). bm.                       myself's name; belief management on (S3)
   agent(A,I).                          agents in declaration order
+  etype(T). subtype(T,S). attribute(T,A,atom|set,static|dynamic,VT). object(E). objtype(E,T).
   hasattr(E,A,atom|set). varord(V,O).  state variables and their canonical order (S9)
   init(Ag,V,X). initm(Ag,V,X).         initial value / set member per agent (S2)
   answerable(V). ansval(V,X).          variables myself does not know initially, candidate answers
@@ -286,8 +287,15 @@ class Reifier:
         holders = [self.me] + [a for a in agents if a != self.me]
         order = 0
         self.vars = []
+        for t in d.types:
+            self.emit(f"etype({q(t.name)}).")
+            if t.parent:
+                self.emit(f"subtype({q(t.name)},{q(t.parent)}).")
+        for a in d.attributes:
+            self.emit(f"attribute({q(a.owner)},{q(a.name)},{'set' if a.is_set else 'atom'},"
+                      f"{'static' if a.static else 'dynamic'},{q(a.value_type)}).")
         for o in d.objects:
-            self.emit(f"object({q(o.name)}).")
+            self.emit(f"object({q(o.name)}). objtype({q(o.name)},{q(o.type)}).")
             for a in d.attributes_of(o.type):
                 self.emit(f"hasattr({q(o.name)},{q(a.name)},{'set' if a.is_set else 'atom'}).")
                 self.emit(f"varord({self.var(o.name, a.name)},{order}).")
