@@ -18,9 +18,13 @@ prec(I,k) :- link(I,k).
 prec(I,k) :- part(k,P), part(I,P), I < k.
 prec(I,k) :- wr(k,X), rd(I,X), I < k.
 prec(I,k) :- wr(k,X), wr(I,X), I < k.
-% times (S21): begin at the latest end of a predecessor, end after the hi duration
-begt(k,T) :- sched, act(k), T = #max{ E,I : prec(I,k), endt(I,E) ; 0 }.
-endt(k,T+D) :- begt(k,T), occurs(k,G), dur(G,D).
+% times (S21) as thresholds, in the translator's time quantum (tdur/2): begge(k,T) "tick k's
+% action begins at T or later", endge(k,T) "ends at T or later" (T >= 1). Begin is the latest
+% end of a predecessor; end = begin + hi duration. (A #max aggregate here would be ground
+% once per possible value; thresholds are ground once per predecessor and value.)
+begge(k,T) :- prec(I,k), endge(I,T).
+endge(k,T) :- sched, occurs(k,G), tdur(G,D), T = 1..D.
+endge(k,T+D) :- begge(k,T), occurs(k,G), tdur(G,D).
 actorof(k,A) :- sched, occurs(k,G), actor(G,A).
 actorof(k,none) :- sched, occurs(k,G), not hasactor(G).
 % first action of an agent's stream; seen(A,k): A took part in an action before tick k
@@ -32,8 +36,8 @@ seen(A,k+1) :- seen(A,k).
 :~ intricate(N,W,Pri), link(I,k), actorof(I,A1), actorof(k,A2), A1 != A2. [W@Pri, N, I, k]
 % wastedTime (S22): end of the last - begin of the first - the durations of the stream,
 % as a sum of terms; the end of the last is known once the horizon is
-:~ wasted(N,A,W,Pri), firstp(A,k), begt(k,T). [-W*T@Pri, N, A, first]
-:~ wasted(N,A,W,Pri), part(k,A), occurs(k,G), dur(G,D). [-W*D@Pri, N, A, k]
+:~ wasted(N,A,W,Pri), firstp(A,k), begge(k,T). [-W@Pri, N, A, first, T]
+:~ wasted(N,A,W,Pri), part(k,A), occurs(k,G), tdur(G,D). [-W*D@Pri, N, A, k]
 
 #program base.
 hasactor(G) :- actor(G,_).
@@ -44,4 +48,4 @@ hasactor(G) :- actor(G,_).
 #external hz(h).
 partafter(A,K,h) :- hz(h), part(K,A), part(K2,A), K2 > K.
 lastp(A,K,h) :- hz(h), part(K,A), not partafter(A,K,h).
-:~ wasted(N,A,W,Pri), lastp(A,K,h), endt(K,T). [W*T@Pri, N, A, last]
+:~ wasted(N,A,W,Pri), lastp(A,K,h), endge(K,T). [W@Pri, N, A, last, T]

@@ -694,8 +694,8 @@ class Reifier:
     def wc(self, x) -> int:      # weight x cost: cost already carries unit_cost
         return int(Fraction(x) * self.unit // self.unit_cost)
 
-    def wt(self, x) -> int:      # weight x time: time carries unit_time
-        return int(Fraction(x) * self.unit // self.unit_time)
+    def wt(self, x) -> int:      # weight x time: time in quanta of tq / unit_time
+        return int(Fraction(x) * self.unit * self.tq // self.unit_time)
 
     # ------------------------------------------------------------------ bounds
     def horizon(self) -> int:
@@ -881,6 +881,12 @@ class Reifier:
         self.unit_cost = 10 ** dcost
         self.unit_time = 10 ** dtime
         self.unit = self.unit_cost * self.unit_time * 10 ** dw
+        # the time quantum of the schedule's thresholds (schedule.lp): gcd of the durations
+        import math
+        scaled = [int(Fraction(hi) * self.unit_time) for (_, hi) in self.durs.values()]
+        self.tq = max(1, math.gcd(*scaled)) if scaled else 1
+        for sym, (lo, hi) in self.durs.items():
+            self.emit(f"tdur({sym},{int(Fraction(hi) * self.unit_time) // self.tq}).")
         for sym, c in self.costs.items():
             self.emit(f"cost({sym},{int(Fraction(c) * self.unit)}). rawcost({sym},{int(Fraction(c) * self.unit_cost)}).")
             lo, hi = self.durs[sym]
