@@ -16,6 +16,32 @@ Reading guide (the sections below, in order):
   result                        canonical ids, streams, links (plan.py)
 
 Nothing here is shared with the ASP planner or the validator: a disagreement finds a bug.
+
+Readings chosen where docs/semantics.md leaves room (each is marked in the code):
+  * S6: `v in s` / `v not in s` are false when the set is UNKNOWN or KNOWN (or not a set);
+    an UNKNOWN element is just a value that is not in the set.
+  * S10: an IF inside the effects of a non-communication action asks only when it is on the
+    branch taken (its reads still count for S19 when it is not); FORALL filters in effects
+    never ask. The agent asked for an IF is chosen as for the action (participants first).
+  * S15: the consistency check runs before the preconditions are tested (as Tree_develop).
+  * S16: effects apply in the order written, each on the value left by the previous ones:
+    `<<=` / `=>>` change the current set (myself's current set for a plain target), so
+    additions in a FORALL accumulate; an undefined right-hand side is NULL (also as the
+    element of `<<=`); a target whose base is undefined writes nothing.
+  * S17: a compound task deeper than max_depth fails before its goal is evaluated; only
+    compound tasks count for the depth. A question is not limited by max_steps.
+  * S19: the reads of effects are those of every IF branch and every FORALL object.
+  * A reference to an attribute the entity's type does not have is an input error.
+  * Streams list every agent of the domain (empty when it does nothing). An inserted
+    communication action is labelled with its Table 1 type; a commAction used as a task with
+    the first type it is mapped to (None if unmapped).
+
+The search explores one branch per distinct ground decomposition (two bindings or
+alternatives giving the same ground subtasks in the same order give the same plans; the first
+is kept, as a tie would be) and prunes with lower bounds that only grow along a branch: cost
+so far plus the cost of the pending primitive tasks and a static minimum for the pending
+compound tasks, undesirable states and sequences so far, intricate links so far, wasted time
+so far (appending an action never moves an earlier one); effort balancing counts 0.
 """
 
 from __future__ import annotations
