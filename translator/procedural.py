@@ -82,19 +82,19 @@ SHARED = "<shared state>"          # S3: the one state when no agent is `myself`
 
 
 def is_number(v: object) -> bool:
-    """S5: int and Fraction are numbers; bool is not."""
-    return isinstance(v, (int, Fraction)) and not isinstance(v, bool)
+    """S5: int and Fraction are numbers; bool is not (exact types: the values of the model)."""
+    t = type(v)
+    return t is int or t is Fraction
 
 
 def same(a: object, b: object) -> bool:
     """S5 structural equality: bool is not a number, a string is not an entity name."""
-    if isinstance(a, bool) or isinstance(b, bool):
-        return type(a) is type(b) and a == b
-    if is_number(a) or is_number(b):
-        return is_number(a) and is_number(b) and a == b
-    if isinstance(a, frozenset) and isinstance(b, frozenset):
-        return len(a) == len(b) and all(any(same(x, y) for y in b) for x in a)
-    return type(a) is type(b) and a == b
+    ta, tb = type(a), type(b)
+    if ta is tb:
+        if ta is frozenset:
+            return len(a) == len(b) and all(any(same(x, y) for y in b) for x in a)
+        return a == b
+    return is_number(a) and is_number(b) and a == b          # 1 == Fraction(1)
 
 
 def num(x: Number) -> Number:
@@ -259,20 +259,19 @@ class Evaluation:
     # ----------------------------------------------------------------- terms (S4)
 
     def term(self, t: Any, env: dict[str, Value]) -> Any:
-        if isinstance(t, Lit):
-            return t.value
-        if isinstance(t, BeliefLit):
-            return t.value
-        if isinstance(t, ObjRef):
-            return t.name
-        if isinstance(t, Myself):
-            return self.w.myself if self.w.myself is not None else BOTTOM
-        if isinstance(t, Var):
+        tt = type(t)
+        if tt is AttrRef:
+            return self.attr_ref(t, env)
+        if tt is Var:
             if t.name not in env:
                 raise HatpError(t.pos, f"unbound variable '{t.name}'")
             return env[t.name]
-        if isinstance(t, AttrRef):
-            return self.attr_ref(t, env)
+        if tt is ObjRef:
+            return t.name
+        if tt is Lit or tt is BeliefLit:
+            return t.value
+        if tt is Myself:
+            return self.w.myself if self.w.myself is not None else BOTTOM
         if isinstance(t, Size):
             s = self.term(t.ref, env)
             return len(s) if isinstance(s, frozenset) else BOTTOM
@@ -339,24 +338,25 @@ class Evaluation:
 
     def cond(self, c: Any, env: dict[str, Value]) -> bool:
         """Two-valued; every part is evaluated (no short-circuit), so that reads are complete."""
-        if isinstance(c, And):
+        tc = type(c)
+        if tc is And:
             results = [self.cond(i, env) for i in c.items]
             return all(results)
-        if isinstance(c, Or):
+        if tc is Compare:
+            return self.compare(c, env)
+        if tc is Or:
             results = [self.cond(i, env) for i in c.items]
             return any(results)
-        if isinstance(c, Not):
+        if tc is Not:
             return not self.cond(c.item, env)
-        if isinstance(c, Compare):
-            return self.compare(c, env)
-        if isinstance(c, Member):
+        if tc is Member:
             v = self.term(c.elem, env)
             s = self.term(c.set_ref, env)
             if v is BOTTOM or not isinstance(s, frozenset):     # ⊥, UNKNOWN, KNOWN sets: false
                 return False
             inside = any(same(v, x) for x in s)
             return not inside if c.negated else inside
-        if isinstance(c, Quant):
+        if tc is Quant:
             results = []
             for o in self.w.objects_of(c.type):
                 env2 = {**env, c.var: o}
@@ -373,8 +373,8 @@ class Evaluation:
         right = self.term(c.right, env)
         if left is BOTTOM or right is BOTTOM:
             return False
-        if isinstance(c.left, BeliefLit) or isinstance(c.right, BeliefLit):
-            special, other = (left, right) if isinstance(c.left, BeliefLit) else (right, left)
+        if type(c.left) is BeliefLit or type(c.right) is BeliefLit:
+            special, other = (left, right) if type(c.left) is BeliefLit else (right, left)
             if c.op == "==":
                 return other == special
             if c.op == "!=":
@@ -478,14 +478,20 @@ class Executor:
     def __init__(self, w: World):
         self.w = w
 
-    def run(self, action: Action, args: tuple[Value, ...], state: State, asking: bool
+    def run(self, action: Action, args: tuple[Value, ...], state: State, asking: bool,
+            pre: Optional[Evaluation] = None
             ) -> Union[tuple[State, frozenset, frozenset], Asked, _NoKnower]:
+        """`pre`: the evaluation of the preconditions in `state`, if already done."""
         w = self.w
         env = {p.name: v for p, v in zip(action.params, args)}
         participants = w.participants(action, args)
-        ev = Evaluation(w, state)
-        ev.cond(action.preconditions, env)
-        pre_reads = set(ev.reads)
+        if pre is None:
+            pre = Evaluation(w, state)
+            pre.cond(action.preconditions, env)
+        pre_reads = set(pre.reads)
+        ev = Evaluation(w, state)                  # everything the action reads (S19)
+        ev.reads |= pre.reads
+        ev.belief_reads |= pre.belief_reads
         effects = action.effects
         if action.is_comm:
             effects = (_implicit_comm_effect(action),) + tuple(effects)
@@ -1162,14 +1168,16 @@ class Planner:
         participants = w.participants(action, t.args)
         belief = w.myself is not None and not action.is_comm
         while True:
+            pre = Evaluation(w, state)               # the preconditions, once per state
+            holds = pre.cond(action.preconditions, env)
             if belief:
-                r = self.ask(action.preconditions, env, state, participants)     # S15.1
-                if isinstance(r, Asked):
-                    self.offer_question(state, r)
+                q = question_for(w, state, pre.reads, participants)              # S15.1
+                if isinstance(q, Asked):
+                    self.offer_question(state, q)
                     return
-                if r is NO_KNOWER:
+                if q is NO_KNOWER:
                     return
-                need = self.inconsistency(action, env, state, participants)      # S15.2
+                need = self.inconsistency(pre.reads, state, participants)        # S15.2
                 if need is not None:
                     step_state = self.communicate(need, t, state, prefix)
                     if step_state is None:
@@ -1179,9 +1187,9 @@ class Planner:
                     if self.pruned((t,) + rest, prefix):
                         return
                     continue
-            if not self.holds(action.preconditions, env, state):                 # S15.3
+            if not holds:                                                        # S15.3
                 return
-            r = self.exe.run(action, t.args, state, asking=belief)
+            r = self.exe.run(action, t.args, state, asking=belief, pre=pre)
             if isinstance(r, Asked):
                 self.offer_question(state, r)
                 return
@@ -1201,13 +1209,12 @@ class Planner:
             return None
         return next((k for k, n in self.w.domain.belief_management if n == action.name), None)
 
-    def inconsistency(self, action: Action, env: dict, state: State,
-                      participants: tuple[str, ...]) -> Optional[tuple]:
-        """S15.2: the first participant and variable whose belief differs from myself's."""
+    def inconsistency(self, reads: set, state: State, participants: tuple[str, ...]
+                      ) -> Optional[tuple]:
+        """S15.2: the first participant and variable (of those the preconditions read) whose
+        belief differs from myself's."""
         w = self.w
-        ev = Evaluation(w, state)
-        ev.cond(action.preconditions, env)
-        variables = sorted(ev.reads, key=w.state_var_key)
+        variables = sorted(reads, key=w.state_var_key)
         for p in participants:
             if p == w.myself:
                 continue
