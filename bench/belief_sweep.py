@@ -86,6 +86,46 @@ def configurations(base, truth: _Truth, seed: int):
         yield mask, dataclasses.replace(base, initial=tuple(init), problem=problem)
 
 
+_WORKER: dict = {}
+
+
+def _init_worker(job) -> None:
+    """Parse the scenario once per process and prepare every configuration's statements."""
+    from translator.parser import parse_hatp
+    tapes, seed, options, planner = job
+    base = parse_hatp(clean_table(tapes, 2, seed), f"clean_table_{tapes}_2_seed{seed}.hatp")
+    truth = _Truth(tapes, 2, seed)
+    rng = random.Random(seed)
+    on = [statements(truth, p, rng) for p in pairs(truth)]
+    planners = []
+    if planner in ("asp", "both"):
+        from translator.asp.solve import solve as asp_solve
+        planners.append(("asp", asp_solve))
+    if planner in ("procedural", "both"):
+        from translator.procedural import solve as proc_solve
+        planners.append(("procedural", proc_solve))
+    _WORKER.update(base=base, on=on, options=options, planners=planners)
+
+
+def _plan_mask(mask: int) -> dict:
+    """Plan one configuration: {planner: (report, communication kinds, seconds, objective)}."""
+    base, on = _WORKER["base"], _WORKER["on"]
+    init, world = list(base.initial), list(base.problem.world)
+    for i, (extra, answers) in enumerate(on):
+        if mask >> i & 1:
+            init += extra
+            world += answers
+    domain = dataclasses.replace(base, initial=tuple(init),
+                                 problem=dataclasses.replace(base.problem, world=tuple(world)))
+    out = {}
+    for name, solve in _WORKER["planners"]:
+        t0 = time.perf_counter()
+        r = solve(domain, _WORKER["options"])
+        out[name] = (r.report, sorted({p.communication for p in r.primitives if p.communication}),
+                     time.perf_counter() - t0, _objective(r))
+    return out
+
+
 def _objective(r):
     return [(int(p), Fraction(v)) for p, v in r.objective]
 
@@ -97,6 +137,7 @@ def main(argv=None) -> int:
     ap.add_argument("--planner", choices=("asp", "procedural", "both"), default="asp")
     ap.add_argument("--limit", type=int, default=None, help="only the first N configurations")
     ap.add_argument("--max-steps", type=int, default=None)
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (default: this one)")
     args = ap.parse_args(argv)
 
     from translator.checks import check_domain
@@ -122,29 +163,29 @@ def main(argv=None) -> int:
                     "comm": {"information": 0, "contradiction": 0, "question": 0},
                     "any_comm": 0, "times": []} for name, _ in planners}
     disagree: list[int] = []
-    n = 0
     started = time.perf_counter()
-    for mask, domain in configurations(base, truth, args.seed):
-        if args.limit is not None and n >= args.limit:
-            break
-        n += 1
-        if mask == 0 or mask == 2 ** k - 1:
-            check_domain(domain)
-        results = {}
-        for name, solve in planners:
-            t0 = time.perf_counter()
-            r = solve(domain, options)
+    total = 2 ** k if args.limit is None else min(args.limit, 2 ** k)
+    check_domain(base)
+    job = (args.tapes, args.seed, options, args.planner)
+    if args.jobs > 1:
+        import multiprocessing
+        with multiprocessing.Pool(args.jobs, initializer=_init_worker, initargs=(job,)) as pool:
+            outcomes = pool.map(_plan_mask, range(total), chunksize=8)
+    else:
+        _init_worker(job)
+        outcomes = [_plan_mask(mask) for mask in range(total)]
+    n = len(outcomes)
+    for mask, results in enumerate(outcomes):
+        for name, (report, kinds, seconds, obj) in results.items():
             s = stats[name]
-            s["times"].append(time.perf_counter() - t0)
-            s["reports"][r.report] += 1
-            kinds = {p.communication for p in r.primitives if p.communication}
+            s["times"].append(seconds)
+            s["reports"][report] += 1
             s["any_comm"] += bool(kinds)
             for c in kinds:
                 s["comm"][c] += 1
-            results[name] = r
         if len(results) == 2:
             a, p = results["asp"], results["procedural"]
-            if a.report != p.report or (a.report != "NO_PLAN" and _objective(a) != _objective(p)):
+            if a[0] != p[0] or (a[0] != "NO_PLAN" and a[3] != p[3]):
                 disagree.append(mask)
     wall = time.perf_counter() - started
 

@@ -467,13 +467,18 @@ class _Gen:
         state: dict[tuple[str, str], object] = {}
         for o in self.objects:
             for a in self.attrs_of(o.type):
+                undone = self.sweep_spec is not None and self.sweep_spec[:2] == (o.name, a.name)
                 if a.is_set:
                     vals = {self.random_value(a.value_type) for _ in range(self.int(0, 2))}
+                    if undone:   # the recursion of sweep() has something to do
+                        vals.discard(self.sweep_spec[2])
                     for v in sorted(vals, key=str):
                         init.append(InitialValue(o.name, a.name, None, "<<=", v))
                     state[(o.name, a.name)] = frozenset(vals)
-                elif a.static or self.bool(0.7):
+                elif a.static or undone or self.bool(0.7):
                     v = self.random_value(a.value_type)
+                    if undone and v == self.sweep_spec[2]:
+                        v = self.other_value(a.value_type, v)
                     init.append(InitialValue(o.name, a.name, None, "=", v))
                     state[(o.name, a.name)] = v
                 else:
@@ -549,10 +554,13 @@ class _Gen:
         use = Action(self.fresh("use"), params, And(pre), self.effects(env, 1, 2, focus="X0"),
                      Call("cost_fn", (Var("A"),)), self.duration(list(params)))
         v = self.fresh("W")
-        m = Method(self.fresh("delegate"), (Param("P0", o.type),), None,
-                   (Decomposition(And(()), (Binding(v, self.pick(["select", "select", "selectonce"]),
-                                                    AGENT, And((Compare("!=", Var(v), Myself()),))),),
-                                  (Subtask(1, use.name, (Var(v), Var("P0"))),)),))
+        if self.bool(0.6):      # the human who believes otherwise does it
+            alt = Decomposition(And(()), (), (Subtask(1, use.name, (ObjRef(h), Var("P0"))),))
+        else:                   # any human (the other one, if any, may believe as myself)
+            alt = Decomposition(And(()), (Binding(v, self.pick(["select", "select", "selectonce"]),
+                                                  AGENT, And((Compare("!=", Var(v), Myself()),))),),
+                                (Subtask(1, use.name, (Var(v), Var("P0"))),))
+        m = Method(self.fresh("delegate"), (Param("P0", o.type),), None, (alt,))
         return use, m, (m.name, (ObjRef(o.name),))
 
     # the whole domain -----------------------------------------------------------------
@@ -566,6 +574,8 @@ class _Gen:
             return None
         t, a = self.pick(cands)
         c = self.random_value(a.value_type)
+        first = self.objs_of(t)[0]
+        self.sweep_spec = (first, a.name, c)
         v = self.fresh("V")
         if a.is_set:
             done = lambda x: Member(Lit(c) if not isinstance(c, str) else ObjRef(c), AttrRef(x, a.name))
@@ -605,6 +615,7 @@ class _Gen:
         self.factdatabase()
         n_actions = self.int(2, 4)
         actions = [self.action(i) for i in range(n_actions)]
+        self.sweep_spec = None
         sweep = self.sweep(actions) if self.bool(0.4) else None
         if sweep is not None:
             actions.append(sweep[0])

@@ -115,8 +115,8 @@ def measure(n: int, with_planner: bool = True) -> tuple[collections.Counter, int
 
 
 def test_the_distribution_is_not_trivial():
-    """Minimum shares over 200 derandomized examples (measured values are in the report of
-    tests/test_strategies.py: the shares below are about half of them)."""
+    """Minimum shares over 200 derandomized examples: about half of what 300 examples measure
+    (`python tests/test_strategies.py 300`; the numbers are in the report of this work)."""
     try:
         import translator.procedural  # noqa: F401
     except ImportError:
@@ -124,13 +124,13 @@ def test_the_distribution_is_not_trivial():
     counts, n, times = measure(200)
     share = {k: v / n for k, v in counts.items()}
     minimum = {
-        "OK": 0.30, "NO_PLAN": 0.10, "QUESTION": 0.01,
+        "OK": 0.30, "NO_PLAN": 0.15, "QUESTION": 0.005,
         "OK, >= 3 actions": 0.05, "OK, with communication": 0.02,
-        "OK, recursion in the tree": 0.01, "OK, a SELECT binding used": 0.03,
-        "OK, several agents act": 0.05,
-        "has recursive method": 0.25, "has belief divergence": 0.25, "has myself unknown": 0.05,
-        "has selectordered": 0.10, "has unordered siblings": 0.30, "has IF effect": 0.20,
-        "has FORALL effect": 0.15, "has set effect": 0.25,
+        "OK, recursion in the tree": 0.03, "OK, a SELECT binding used": 0.06,
+        "OK, several agents act": 0.04,
+        "has recursive method": 0.25, "has belief divergence": 0.25, "has myself unknown": 0.10,
+        "has selectordered": 0.12, "has unordered siblings": 0.35, "has IF effect": 0.12,
+        "has FORALL effect": 0.20, "has set effect": 0.25,
     }
     low = {k: round(share.get(k, 0.0), 3) for k, m in minimum.items() if share.get(k, 0.0) < m}
     assert not low, f"too rare in the generated scenarios: {low} (all: {dict(counts)})"
