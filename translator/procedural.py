@@ -1298,7 +1298,7 @@ def build_plan(planner: Planner, best: _Best, optimal: bool, stats: dict) -> Pla
                for a in w.agents}                     # every agent, in declaration order
     links = [Link(source=i + 1, target=j + 1, kind="causal",
                   variables=[w.var_name(v) for v in sorted(vs, key=w.var_key)])
-             for i, j, vs in sorted(prefix.links, key=lambda l: (l[0], l[1]))]
+             for i, j, vs in sorted(prefix.links, key=lambda l: (l[1], l[0]))]   # by target
     makespan = max((e for _, e in prefix.times), default=0)
     objective = [(p, num(v)) for p, v in zip(planner.scorer.priorities, best.objective)]
     return PlanResult(report="OK", planner="procedural", optimal=optimal and not planner.options.first,
