@@ -208,8 +208,10 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
                     r.status = "invalid"
                     r.message = problems_found[0][:200]
             break
-        # NO_PLAN: a proof that the horizon has no plan (optimal true) or a time-out
-        if not obj.get("optimal", True):
+        # NO_PLAN: a proof that the bound has no plan, or the planner's time limit ran out
+        # (optimal false; in first-plan mode the ASP planner reports optimal false for a
+        # proof too, so the time it took tells the two apart)
+        if not obj.get("optimal", True) and wall >= budget - 2.0:
             r.status = "timeout"
             if last or budget >= remaining:
                 break
