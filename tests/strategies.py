@@ -27,8 +27,7 @@ appear only when myself is declared, communication actions have the prototype
 from __future__ import annotations
 
 import os
-import random
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Optional
 
@@ -741,33 +740,6 @@ def _attr_refs(node) -> list[AttrRef]:
         elif isinstance(n, Size):
             stack.append(n.ref)
         elif isinstance(n, (And, Or)):
-            stack += list(n.items)
-        elif isinstance(n, Not):
-            stack.append(n.item)
-        elif isinstance(n, Quant):
-            stack += [n.filter, n.body]
-    return out
-
-
-def _attr_names(node) -> set[str]:
-    """Names of the attributes a condition mentions (used to aim belief divergences)."""
-    out: set[str] = set()
-    stack = [node]
-    while stack:
-        n = stack.pop()
-        if isinstance(n, AttrRef):
-            if isinstance(n.attr, str):
-                out.add(n.attr)
-            stack.append(n.base)
-        elif isinstance(n, (Compare,)):
-            stack += [n.left, n.right]
-        elif isinstance(n, Member):
-            stack += [n.elem, n.set_ref]
-        elif isinstance(n, Size):
-            stack.append(n.ref)
-        elif isinstance(n, And):
-            stack += list(n.items)
-        elif isinstance(n, Or):
             stack += list(n.items)
         elif isinstance(n, Not):
             stack.append(n.item)

@@ -28,7 +28,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from strategies import belief_configurations  # noqa: E402
-from translator.model import AGENT, KNOWN, UNKNOWN, AttrName  # noqa: E402
+from translator.model import KNOWN, UNKNOWN, AttrName  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 
 procedural = pytest.importorskip("translator.procedural")
