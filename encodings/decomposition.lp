@@ -104,7 +104,8 @@ qctx(R,k)  :- nca(k,G), pre(G,R).
 askp(k,R)  :- nca(k,G), pre(G,R), question(R,k).
 :- nca(k,G), pre(G,R), blocked(R,k).
 checkc(k,G) :- nca(k,G), pre(G,R), not hasunk(R,k).
-occurs(k,G) :- checkc(k,G), not commtick(k), pre(G,R), ctrue(R,k).
+execok(k,G) :- checkc(k,G), not commtick(k), pre(G,R), ctrue(R,k).
+occurs(k,G) :- execok(k,G), not ifasks(k).
 :- checkc(k,G), not commtick(k), pre(G,R), not ctrue(R,k).
 % a communication action given as a task: its preconditions must hold (never a question)
 occurs(k,G) :- frontp(k,G), comm(G,_).

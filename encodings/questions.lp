@@ -2,14 +2,30 @@
 % A branch ends at its first question: the tick of the question is the last event of the
 % branch (nothing is pushed after it). The plan then holds only the question action.
 #program step(k).
+% an IF inside the effects of a non-communication action is evaluated by myself when it is
+% executed (S10, S16): in walk order, the first active IF that reads a variable myself does not
+% know asks (or, when nobody knows it, the branch has no plan); the action is then not executed
+qctx(R,k)  :- execok(k,G), ifcond(G,_,R).
+ctx(R,k)   :- execok(k,G), ifguard(G,_,R,_).
+ifoff(k,J) :- execok(k,G), ifguard(G,J,R,pos), not ctrue(R,k).
+ifoff(k,J) :- execok(k,G), ifguard(G,J,R,neg), ctrue(R,k).
+ifunk(k,J) :- execok(k,G), ifcond(G,J,R), not ifoff(k,J), hasunk(R,k).
+ifasks(k)  :- ifunk(k,_).
+firstif(k,R) :- ifasks(k), J = #min{ J2 : ifunk(k,J2) }, execok(k,G), ifcond(G,J,R).
+:- firstif(k,R), blocked(R,k).
+askif(k,R) :- firstif(k,R), not blocked(R,k).
+
 ask(k,R) :- askc(k,R).
 ask(k,R) :- askp(k,R).
+ask(k,R) :- askif(k,R).
 % the variable asked: the first unknown one read (S9)
 qv(k,V) :- ask(k,R), qvar(R,V,k).
 knows(k,Q,V) :- qv(k,V), believes(Q,V,known,k), not myself(Q).
 % the agent asked: for an action, its first participant who knows, else the first agent in
 % declaration order who knows
-pknows(k,Q,I) :- askp(k,_), nca(k,G), qv(k,V), participant(G,Q,I), knows(k,Q,V).
+actask(k) :- askp(k,_).
+actask(k) :- askif(k,_).
+pknows(k,Q,I) :- actask(k), nca(k,G), qv(k,V), participant(G,Q,I), knows(k,Q,V).
 haspk(k) :- pknows(k,_,_).
 qagent(k,Q) :- pknows(k,Q,I), I = #min{ J : pknows(k,_,J) }.
 qagent(k,Q) :- ask(k,_), not haspk(k), knows(k,Q,_), agent(Q,I), I = #min{ J : knows(k,Q2,_), agent(Q2,J) }.

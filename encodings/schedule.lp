@@ -8,13 +8,16 @@ rd(k,b(Ag,V)) :- sched, stepbread(k,Ag,V).
 wr(k,s(V))    :- sched, written(k,M,V), myself(M).
 wr(k,b(Ag,V)) :- sched, written(k,Ag,V), not myself(Ag).
 part(k,P)     :- sched, occurs(k,G), participant(G,P,_).
-% lw(X,I,k): the last writer of X before tick k is the action at tick I
-lw(X,k,k+1) :- wr(k,X).
+% lw(X,I,k): the last writer of X before tick k is the action at tick I (only for
+% intricateLinks, fact needlinks: the fluent is ground per key, writer and tick)
+lw(X,k,k+1) :- needlinks, wr(k,X).
 lw(X,I,k+1) :- lw(X,I,k), not wr(k,X).
 % a causal link I -> k: k reads a variable whose last writer is I (one per pair)
 link(I,k) :- rd(k,X), lw(X,I,k).
-% precedence (S20): a causal link, a shared participant, or k writes what I read or wrote
-prec(I,k) :- link(I,k).
+% precedence (S20): a causal link, a shared participant, or k writes what I read or wrote.
+% For the times, any earlier writer of what k reads may stand for the last one: it precedes
+% the last writer (both write the variable), so the latest end is the same.
+prec(I,k) :- rd(k,X), wr(I,X), I < k.
 prec(I,k) :- part(k,P), part(I,P), I < k.
 prec(I,k) :- wr(k,X), rd(I,X), I < k.
 prec(I,k) :- wr(k,X), wr(I,X), I < k.

@@ -425,3 +425,16 @@ def test_session_answer_outside_the_foreseen_values_rebuilds():
     assert s.solve().report == "QUESTION"
     s.answer("T1", "isIn", 42, "H")          # not an object of Bin: the program is rebuilt
     assert s.solve().report == "NO_PLAN"     # Look needs T1.isIn == B1
+
+
+def test_question_from_an_if_inside_effects():
+    # S10: myself evaluates the IF when it executes Mark; T1.isIn is unknown to myself
+    htn = ACTIONS + COMM + """
+      action Mark(Agent A) { preconditions { };
+        effects { IF { T1.isIn == B1; } { B1.count = 1; } ELSE { B2.count = 1; }; }; cost { 1 }; }
+      action Quiet(Agent A) { preconditions { }; effects { IF { T2.isIn == NULL; } { B1.count = 2; }; }; cost { 1 }; }"""
+    facts = BASE + "T1(R).isIn = unknown; T1(H).isIn = known;"
+    r = solve(dom(facts, htn, "1: Quiet(R); 2: Mark(H) > 1;"), OPTS)
+    assert r.report == "QUESTION" and steps(r) == [("Ask", "R", "H", "T1", "isIn")]
+    facts2 = BASE + "T1(R).isIn = unknown; T1(H).isIn = unknown;"
+    assert solve(dom(facts2, htn, "1: Mark(H);"), OPTS).report == "NO_PLAN"

@@ -123,6 +123,8 @@ class Reifier:
         self.dec_children: dict[str, list] = {}
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
+        self.if_idx = 0
+        self.asking = False
 
     # ------------------------------------------------------------------ values
     def _number_scale(self) -> int:
@@ -155,9 +157,9 @@ class Reifier:
     def val(self, v) -> str:
         if v is None:
             return "null"
-        if v is UNKNOWN:
+        if v == UNKNOWN:
             return "unknown"
-        if v is KNOWN:
+        if v == KNOWN:
             return "known"
         if isinstance(v, bool):
             return "true" if v else "false"
@@ -343,7 +345,7 @@ class Reifier:
                     self.emit(f"initm({q(h)},{vs},{self.val(x)}).")
             else:
                 self.emit(f"init({q(h)},{vs},{self.val(v)}).")
-            if self.bm and h == self.me and v is UNKNOWN and an not in self.set_attrs:
+            if self.bm and h == self.me and v == UNKNOWN and an not in self.set_attrs:
                 self.answerable[(e, an)] = vs
         # candidate answers (S12): objects of the attribute's type, NULL, and the world block
         for (e, an), vs in self.answerable.items():
@@ -512,6 +514,7 @@ class Reifier:
             pa, pb, pe, pt = a.params
             effs = [Assign(AttrRef(Var(pe.name), Var(pt.name), Var(pb.name)),
                            AttrRef(Var(pe.name), Var(pt.name), Var(pa.name)))] + effs
+        self.asking = not a.is_comm
         self.effects(sym, effs, env, ())
         others = [p for p in parts if p != self.me]
         self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions)
@@ -541,6 +544,13 @@ class Reifier:
         for e in effs:
             if isinstance(e, IfEff):
                 r = self.cond(e.cond, env)
+                if self.asking:
+                    # S10: myself evaluates the IF when executing the action; ifcond/3 in walk
+                    # order, with the guards that make it active (encodings/questions.lp)
+                    self.if_idx += 1
+                    self.emit(f"ifcond({sym},{self.if_idx},{r}).")
+                    for (gr, pol) in guards:
+                        self.emit(f"ifguard({sym},{self.if_idx},{gr},{pol}).")
                 self.effects(sym, e.then, env, guards + ((r, "pos"),))
                 self.effects(sym, e.otherwise, env, guards + ((r, "neg"),))
             elif isinstance(e, ForallEff):
@@ -638,6 +648,8 @@ class Reifier:
             self.kept_rules.append(r)
         if any(isinstance(r, (WastedTime, IntricateLinks)) for r in self.kept_rules):
             self.emit("sched.")
+        if any(isinstance(r, IntricateLinks) for r in self.kept_rules):
+            self.emit("needlinks.")
         prios = sorted({r.priority for r in self.kept_rules} | {1})
         self.emit(f"top({max(prios) + 1}).")
         for r in self.kept_rules:
