@@ -502,9 +502,10 @@ def test_first_and_time_limit():
 
 
 def test_input_errors():
+    # S4: an attribute the entity's type lacks reads as undefined, so the comparison is false
+    # (the front end's static checks report such a name before planning)
     bad = action("Do", "Agent A", pre=[eq(("?A", "nosuch"), "L1")])
-    with pytest.raises(HatpError):
-        plan(world(actions=(bad,), tasks=[sub(1, "Do", "R")]))
+    assert plan(world(actions=(bad,), tasks=[sub(1, "Do", "R")])).report == "NO_PLAN"
     with pytest.raises(HatpError):
         plan(world(tasks=[sub(1, "Nothing", "R")]))
 

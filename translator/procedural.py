@@ -316,10 +316,9 @@ class Evaluation:
             return x
         return BOTTOM
 
-    def check_attr(self, entity: str, attr: str, pos) -> None:
-        if (entity, attr) not in self.w.attr_index:
-            raise HatpError(pos, f"'{entity}' (type {self.w.obj_type[entity]}) has no attribute "
-                                 f"'{attr}'")
+    def has_attr(self, entity: str, attr: str) -> bool:
+        """S4: an attribute E's type lacks (reachable through Entity-typed values) is ⊥."""
+        return (entity, attr) in self.w.attr_index
 
     def attr_ref(self, ref: AttrRef, env: dict[str, Value]) -> Any:
         base = self.term(ref.base, env)
@@ -327,7 +326,8 @@ class Evaluation:
         attr = self.attr_name(ref.attr, env)
         if agent is BOTTOM or not self.w.is_entity(base) or attr is None or attr is BOTTOM:
             return BOTTOM
-        self.check_attr(base, attr, ref.pos)
+        if not self.has_attr(base, attr):
+            return BOTTOM
         if agent is None:
             self.reads.add((base, attr))
             return self.state.get(self.w.self_key, base, attr)
@@ -558,7 +558,8 @@ class Executor:
         value = ev.term(eff.value, env)
         if not self.w.is_entity(base) or attr is None or attr is BOTTOM or agent is BOTTOM:
             return
-        ev.check_attr(base, attr, target.pos)
+        if not ev.has_attr(base, attr):
+            return
         if active:
             out.append(_Write(agent, base, attr, op, value))
 
