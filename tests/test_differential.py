@@ -4,7 +4,8 @@ implementation) accepts both plans.
 
 For every random scenario of tests/strategies.py and small bounds (max_steps 6..10,
 max_depth 6):
-  * both planners give the same report (OK / QUESTION / NO_PLAN);
+  * both planners give the same report (OK / QUESTION / NO_PLAN), and both claim optimality
+    (no time limit: the optimum within the bound is proven);
   * for OK and QUESTION, the same optimal objective vector (plans may differ on ties);
   * the validator accepts both results (an OK plan is replayed step by step and its objective
     recomputed; a QUESTION is checked against the initial beliefs);
@@ -78,6 +79,9 @@ def disagreement(domain, options) -> Optional[str]:
     proc, asp = both(domain, options)
     if asp.report != proc.report:
         return f"reports differ: procedural {proc.report}, asp {asp.report}"
+    for r in (proc, asp):
+        if not r.optimal:
+            return f"{r.planner} does not claim optimality"
     if proc.report != "NO_PLAN" and objective(asp) != objective(proc):
         return "optimal objectives differ"
     for r in (proc, asp):
@@ -107,6 +111,8 @@ def check_agreement(domain, options) -> None:
 def _check_agreement(domain, options) -> None:
     proc, asp = both(domain, options)
     assert asp.report == proc.report, "reports differ" + explain(domain, options, proc, asp)
+    for r in (proc, asp):    # no time limit, not --first: the optimum is proven within the bound
+        assert r.optimal, f"{r.planner} does not claim optimality" + explain(domain, options, r)
     if proc.report != "NO_PLAN":
         assert objective(asp) == objective(proc), \
             "optimal objectives differ" + explain(domain, options, proc, asp)
