@@ -18,6 +18,7 @@ tape unknown (tests/strategies.py, belief_configurations). For each configuratio
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 
@@ -189,6 +190,8 @@ def test_planners_agree_and_communication_follows_table_1(config):
             "objectives differ" + context
     for r in (proc, asp):
         check_table1(domain, r)
+        if r.report == "NO_PLAN":   # validated as a claim that no branch ends in a plan or question
+            r = dataclasses.replace(r, optimal=True)
         problems = validate_mod.validate(domain, r, options)
         assert not problems, f"validator rejects {r.planner}: {problems}" + context
 
