@@ -438,3 +438,16 @@ def test_question_from_an_if_inside_effects():
     assert r.report == "QUESTION" and steps(r) == [("Ask", "R", "H", "T1", "isIn")]
     facts2 = BASE + "T1(R).isIn = unknown; T1(H).isIn = unknown;"
     assert solve(dom(facts2, htn, "1: Mark(H);"), OPTS).report == "NO_PLAN"
+
+
+def test_question_about_a_set_and_its_answer():
+    htn = ACTIONS + COMM + """
+      action Reach(Agent A) { preconditions { A in B2.reach; }; effects { }; cost { 1 }; }"""
+    facts = BASE + "B2(R).reach = unknown; B2(H).reach = known;"
+    d = dom(facts, htn, "1: Reach(R);")
+    s = AspSession(d, OPTS)
+    r = s.solve()
+    assert r.report == "QUESTION" and (r.question.entity, r.question.attribute) == ("B2", "reach")
+    s.answer("B2", "reach", frozenset({"R"}), "H")
+    r2 = s.solve()
+    assert r2.report == "OK" and steps(r2) == [("Reach", "R")]

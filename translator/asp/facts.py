@@ -345,12 +345,17 @@ class Reifier:
                     self.emit(f"initm({q(h)},{vs},{self.val(x)}).")
             else:
                 self.emit(f"init({q(h)},{vs},{self.val(v)}).")
-            if self.bm and h == self.me and v == UNKNOWN and an not in self.set_attrs:
+            if self.bm and h == self.me and v == UNKNOWN:
                 self.answerable[(e, an)] = vs
         # candidate answers (S12): objects of the attribute's type, NULL, and the world block
         for (e, an), vs in self.answerable.items():
             attr = d.attribute(obj[e].type, an)
             cands = {}
+            if attr.is_set:
+                # a set answer rebuilds the program (AspSession.answer): no externals
+                self.ansvals[(e, an)] = cands
+                self.emit(f"answerable({vs}).")
+                continue
             if attr.value_type in ("bool",):
                 cands = {self.val(True): True, self.val(False): False}
             elif attr.value_type not in ("string", "int", "number"):
