@@ -87,6 +87,7 @@ class Facts:
     unit_cost: int                     # scale of costs
     unit_time: int                     # scale of durations
     horizon: int                       # ticks
+    horizon_exact: bool = True         # the horizon bounds every branch (else a cap)
     tasks: dict[str, GroundTask] = field(default_factory=dict)      # sym -> task
     dls: dict[int, tuple[int, int, tuple[str, ...]]] = field(default_factory=dict)  # P -> (alt, P, subtask syms)
     dec_task: dict[int, str] = field(default_factory=dict)
@@ -747,6 +748,7 @@ class Reifier:
             total = sum(B(s, 1) for s in self.root_syms)
         finally:
             sys.setrecursionlimit(old)
+        self.horizon_exact = total < cap       # else the horizon cuts branches: no proof
         return max(1, min(total, cap))
 
     def min_ticks(self) -> int:
@@ -927,6 +929,7 @@ class Reifier:
         self.emit(f"#const ns={self.ns}.")
         f = Facts(text="\n".join(self.out) + "\n", ns=self.ns, unit=self.unit, unit_cost=self.unit_cost,
                   unit_time=self.unit_time, horizon=self.h)
+        f.horizon_exact = self.horizon_exact
         f.tasks = self.tasks
         f.dls = self.dls
         f.dec_task = self.dec_task

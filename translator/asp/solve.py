@@ -253,8 +253,8 @@ class AspSession:
             if h >= H or (self.dead_after is not None and h >= self.dead_after):
                 # no branch runs past h: the search is complete
                 optimal = best is not None and run["exhausted"] and not opts.first
-                if h >= H and (self.dead_after is None or self.dead_after > H):
-                    self.cut_at_bound = True
+                if h >= H and (self.dead_after is None or self.dead_after > H) and not self.facts.horizon_exact:
+                    optimal = False         # branches longer than the capped horizon were cut
                 break
             # the optimality proof: every branch still running after h costs at least ...
             self._set_mode(h, "trunc")
