@@ -451,3 +451,11 @@ def test_question_about_a_set_and_its_answer():
     s.answer("B2", "reach", frozenset({"R"}), "H")
     r2 = s.solve()
     assert r2.report == "OK" and steps(r2) == [("Reach", "R")]
+
+
+def test_no_plan_is_proven():
+    facts = BASE + "T1(R).isIn = unknown; T1(H).isIn = unknown;"
+    r = solve(dom(facts, ACTIONS + COMM, "1: Look(R, T1);"), OPTS)
+    assert r.report == "NO_PLAN" and r.optimal
+    r2 = solve(dom(facts, ACTIONS + COMM, "1: Look(R, T1);"), PlanOptions(max_steps=12, first=True))
+    assert r2.report == "NO_PLAN" and r2.optimal

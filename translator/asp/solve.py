@@ -251,8 +251,8 @@ class AspSession:
                 optimal = bool(best.get("proven")) and (h >= H or (self.dead_after is not None and h >= self.dead_after))
                 break
             if h >= H or (self.dead_after is not None and h >= self.dead_after):
-                # no branch runs past h: the search is complete
-                optimal = best is not None and run["exhausted"] and not opts.first
+                # no branch runs past h: the search is complete (NO_PLAN is then proven too)
+                optimal = run["exhausted"] and (best is None or not opts.first)
                 if h >= H and (self.dead_after is None or self.dead_after > H) and not self.facts.horizon_exact:
                     optimal = False         # branches longer than the capped horizon were cut
                 break
@@ -266,7 +266,7 @@ class AspSession:
                 optimal = False
                 break
             if not tr["sat"]:
-                optimal = best is not None and run["exhausted"] and not opts.first
+                optimal = run["exhausted"] and (best is None or not opts.first)
                 break
             if best is not None and not is_question and not opts.first and _geq(tr["cost"], best["cost"]):
                 optimal = run["exhausted"] and not opts.first
