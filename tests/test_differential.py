@@ -5,7 +5,8 @@ implementation) accepts both plans.
 For every random scenario of tests/strategies.py and small bounds (max_steps 6..10,
 max_depth 6):
   * both planners give the same report (OK / QUESTION / NO_PLAN), and both claim optimality
-    (no time limit: the optimum within the bound is proven);
+    (no time limit: the optimum within the bound is proven; for NO_PLAN: that no plan and no
+    question exists within the bound);
   * for OK and QUESTION, the same optimal objective vector (plans may differ on ties);
   * the validator accepts both results (an OK plan is replayed step by step and its objective
     recomputed; a QUESTION is checked against the initial beliefs; a NO_PLAN is checked, as a
@@ -82,12 +83,11 @@ def disagreement(domain, options) -> Optional[str]:
     if asp.report != proc.report:
         return f"reports differ: procedural {proc.report}, asp {asp.report}"
     for r in (proc, asp):
-        if not r.optimal and r.report != "NO_PLAN":
+        if not r.optimal:
             return f"{r.planner} does not claim optimality"
     if proc.report != "NO_PLAN" and objective(asp) != objective(proc):
         return "optimal objectives differ"
     for r in (proc, asp):
-        r = dataclasses.replace(r, optimal=True) if r.report == "NO_PLAN" else r
         if validate_mod.validate(domain, r, options):
             return f"the validator rejects the {r.planner} result"
     return None
@@ -115,9 +115,7 @@ def _check_agreement(domain, options) -> None:
     proc, asp = both(domain, options)
     assert asp.report == proc.report, "reports differ" + explain(domain, options, proc, asp)
     for r in (proc, asp):    # no time limit, not --first: the optimum is proven within the bound
-        # (a NO_PLAN of the ASP planner never claims it: checked below by the validator instead)
-        assert r.optimal or r.report == "NO_PLAN", \
-            f"{r.planner} does not claim optimality" + explain(domain, options, r)
+        assert r.optimal, f"{r.planner} does not claim optimality" + explain(domain, options, r)
     if proc.report != "NO_PLAN":
         assert objective(asp) == objective(proc), \
             "optimal objectives differ" + explain(domain, options, proc, asp)
@@ -128,8 +126,8 @@ def _check_agreement(domain, options) -> None:
             assert len(r.primitives) == 1 and r.primitives[0].communication == "question", \
                 explain(domain, options, r)
     for r in (proc, asp):
-        # a NO_PLAN is validated as a claim that no branch ends in a plan or a question
-        r = dataclasses.replace(r, optimal=True) if r.report == "NO_PLAN" else r
+        # a NO_PLAN claiming optimality: the validator's branch search checks that no branch
+        # ends in a plan or a question
         problems = validate_mod.validate(domain, r, options)
         assert not problems, f"the validator rejects the {r.planner} result" + \
             explain(domain, options, r, problems=problems)
