@@ -134,7 +134,8 @@ class Reifier:
             nonlocal d
             if isinstance(v, Fraction) and not isinstance(v, bool):
                 d = max(d, decimals(v))
-        for iv in self.d.initial:
+        world = self.d.problem.world if self.d.problem else ()
+        for iv in self.d.initial + tuple(world):   # world values answer questions (S12)
             if isinstance(iv.value, frozenset):
                 for x in iv.value:
                     visit(x)
@@ -153,6 +154,7 @@ class Reifier:
         walk(tuple(a.preconditions for a in self.d.actions))
         walk(tuple(a.effects for a in self.d.actions))
         walk(self.d.social_rules)
+        walk(self.d.problem.goal if self.d.problem else None)
         return 10 ** d
 
     def val(self, v) -> str:

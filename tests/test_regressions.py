@@ -1,0 +1,48 @@
+"""Disagreements the differential tests found, kept as fixed cases for both planners.
+
+Each scenario is the minimal domain the property tests shrank a failure to; the expected
+results follow docs/semantics.md (S10-S12: a question, the world's answer, a complete plan).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from translator.driver import run_rounds
+from translator.options import PlanOptions
+from translator.parser import parse_hatp
+
+SET_UNKNOWN_TO_MYSELF = """
+factdatabase { define entityType Item, Place;
+  define entityAttributes Place { dynamic set Item s1p; }
+  R = myself; H1 = new Agent; ITEM0 = new Item; PLACE0 = new Place;
+  PLACE0(R).s1p = unknown; PLACE0(H1).s1p = known; }
+HTN { method task2(Item P0) { { subtasks { 1: Do(R, PLACE0); }; } }
+  action Do(Agent A, Place L) { preconditions { ITEM0 in L.s1p; }; cost { 1 }; }
+  commAction Ask(Agent A, Agent B, Entity E, Attribute T) { cost { 1 }; }
+  beliefManagement { question { Ask; }; } }
+problem { tasks { 1: task2(ITEM0); }; world { PLACE0.s1p <<= ITEM0; }; }
+"""
+
+DECIMAL_ANSWER = """
+factdatabase { define entityType Item; define entityAttributes Item { dynamic atom number n; }
+  R = myself; H1 = new Agent; ITEM0 = new Item; ITEM0(R).n = unknown; ITEM0(H1).n = known; }
+HTN { action Do(Agent A, Item X) { preconditions { X.n > 0; }; }
+  commAction Ask(Agent A, Agent B, Entity E, Attribute T) { cost { 1 }; }
+  beliefManagement { question { Ask; }; } }
+problem { tasks { 1: Do(R, ITEM0); }; world { ITEM0.n = 0.25; }; }
+"""
+
+
+@pytest.mark.parametrize("planner", ["asp", "procedural"])
+@pytest.mark.parametrize("text,question", [
+    (SET_UNKNOWN_TO_MYSELF, ("H1", "PLACE0", "s1p")),   # a set myself does not know
+    (DECIMAL_ANSWER, ("H1", "ITEM0", "n")),             # the world's answer has decimals
+], ids=["set-unknown-to-myself", "decimal-answer"])
+def test_question_then_complete_plan(planner, text, question):
+    domain = parse_hatp(text, "<regression>")
+    result = run_rounds(domain, planner, PlanOptions(max_steps=4), echo=lambda s: None)
+    assert [r["report"] for r in result.rounds] == ["QUESTION", "OK"]
+    asked = result.rounds[0]["question"]
+    assert (asked["agent"], asked["entity"], asked["attribute"]) == question
+    assert result.report == "OK" and [p.name for p in result.primitives] == ["Do"]
