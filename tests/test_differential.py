@@ -42,7 +42,9 @@ procedural = pytest.importorskip("translator.procedural")
 asp_solve = pytest.importorskip("translator.asp.solve")
 validate_mod = pytest.importorskip("translator.validate")
 
-_SETTINGS = settings(deadline=None, suppress_health_check=list(HealthCheck))
+# 200 examples in CI (issue 3), the long profile's 2000 with HYPOTHESIS_PROFILE=long.
+_SETTINGS = settings(max_examples=max(200, settings.default.max_examples), deadline=None,
+                     suppress_health_check=list(HealthCheck))
 
 
 def objective(result) -> list[tuple[int, Fraction]]:
