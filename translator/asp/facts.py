@@ -753,14 +753,15 @@ class Reifier:
         self.horizon_exact = total < cap       # else the horizon cuts branches: no proof
         return max(1, min(total, cap))
 
-    def min_ticks(self) -> int:
-        """The fewest ticks any complete branch takes (the first horizon tried)."""
+    def fewest_ticks(self):
+        """sym -> the fewest ticks a ground task takes in the depth-first order (memoised; a
+        cycle gives nothing shorter). Shared by the first horizon and the windows."""
         memo: dict[str, int] = {}
 
         def M(sym):
             if sym in memo:
                 return memo[sym]
-            memo[sym] = 10 ** 6          # a cycle gives nothing shorter
+            memo[sym] = 10 ** 6
             gt = self.tasks[sym]
             if gt.primitive:
                 r = 1
@@ -771,6 +772,11 @@ class Reifier:
                 r = min(opts, default=10 ** 6)
             memo[sym] = r
             return r
+        return M
+
+    def min_ticks(self) -> int:
+        """The fewest ticks any complete branch takes (the first horizon tried)."""
+        M = self.fewest_ticks()
         return max(1, min(self.h, sum(M(s) for s in self.root_syms)))
 
     def windows(self) -> None:
@@ -778,23 +784,7 @@ class Reifier:
         fewest ticks of everything that must come before G, L the most of everything that may;
         both are sound bounds of the depth-first order, so the grounder need not consider G
         outside its window (ordered tasks then occupy bands of ticks, not every tick)."""
-        mins: dict[str, int] = {}
-
-        def M(sym):
-            if sym in mins:
-                return mins[sym]
-            mins[sym] = 10 ** 6
-            gt = self.tasks[sym]
-            if gt.primitive:
-                r = 1
-            else:
-                m = self.d.method(gt.name)
-                opts = [1] if m.goal is not None else []
-                opts += [1 + sum(M(c) for c in ch) for ch in self.task_children.get(sym, [])]
-                r = min(opts, default=10 ** 6)
-            mins[sym] = r
-            return r
-
+        M = self.fewest_ticks()
         maxs = self.maxsize
         H = self.h
         early: dict[str, int] = {}
