@@ -35,7 +35,7 @@ def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: 
         result = session.solve()
         elapsed = time.perf_counter() - started
         entry = {"round": number, "report": result.report,
-                 "objective": [[p, _num(v)] for p, v in result.objective],
+                 "objective": _objective(result),
                  "steps": len(result.primitives), "time_s": round(elapsed, 4)}
         echo(f"round {number}: {_describe(result)} ({elapsed:.3f} s)")
         if result.report != "QUESTION":
@@ -64,12 +64,13 @@ def _describe(result: PlanResult) -> str:
     if result.report == "OK":
         comms = sum(1 for p in result.primitives if p.communication)
         return (f"OK, {len(result.primitives)} actions ({comms} communication), "
-                f"objective {[[p, _num(v)] for p, v in result.objective]}")
+                f"objective {_objective(result)}")
     return "NO_PLAN"
 
 
-def _num(v):
-    return value_to_json(v)
+def _objective(result: PlanResult) -> list:
+    """The objective vector as JSON prints it."""
+    return [[p, value_to_json(v)] for p, v in result.objective]
 
 
 # --------------------------------------------------------------------------- answers
