@@ -46,3 +46,38 @@ def test_question_then_complete_plan(planner, text, question):
     asked = result.rounds[0]["question"]
     assert (asked["agent"], asked["entity"], asked["attribute"]) == question
     assert result.report == "OK" and [p.name for p in result.primitives] == ["Do"]
+
+
+# --------------------------------------------------------------------------- the horizon cap
+# The ASP horizon is capped at 4 * max_steps + 64 ticks (translator/asp/facts.py). At the cap
+# solve.py asks whether any branch still runs past it (trunc): if none does, the search was
+# complete and NO_PLAN / the optimum is proven; if one does, the result is not proven.
+
+import os
+
+from translator.frontend import load_scenario
+from translator.asp.solve import solve as asp_solve
+from translator.procedural import solve as procedural_solve
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def test_no_plan_proven_at_the_horizon_cap_in_a_recursive_domain():
+    """The long differential run's case: every branch dies before the cap, so ASP proves it."""
+    domain, _ = load_scenario([os.path.join(HERE, "known", "asp_no_plan_unproven.hatp")],
+                           os.path.join(HERE, "strategy_costs.py"), None)
+    opts = PlanOptions(max_steps=6, max_depth=6)
+    asp = asp_solve(domain, opts)
+    proc = procedural_solve(domain, opts)
+    assert (asp.report, asp.optimal) == ("NO_PLAN", True)
+    assert (proc.report, proc.optimal) == ("NO_PLAN", True)
+
+
+def test_a_branch_beyond_the_horizon_cap_is_not_claimed_proven():
+    domain, _ = load_scenario([os.path.join(HERE, "cases", "beyond_horizon_cap.hatp")], None, None)
+    opts = PlanOptions(max_steps=1, max_depth=10)
+    asp = asp_solve(domain, opts)
+    proc = procedural_solve(domain, opts)
+    assert asp.stats["horizons"][-1] == 68
+    assert (asp.report, asp.optimal) == ("NO_PLAN", False)
+    assert proc.report == "OK" and [p.name for p in proc.primitives] == ["Act"]

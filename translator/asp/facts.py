@@ -734,12 +734,13 @@ class Reifier:
             elif dd > depth:
                 r = 1
             else:
-                memo[key] = cap
+                # exact, not capped: dd grows along every path, so there is no cycle, and the
+                # windows' late ends (sums of these) must not be cut short by the cap
                 best = 1
                 for ch in self.task_children.get(sym, []):
                     s = 1 + sum(B(c, dd + 1) for c in ch)
                     best = max(best, s)
-                r = min(best, cap)
+                r = best
             memo[key] = r
             return r
         import sys
@@ -791,12 +792,16 @@ class Reifier:
         late: dict[str, int] = {}
         work = []
 
+        # past the horizon (a capped one): every position at tick H+1 stays representable, so
+        # that a branch still running after the cap is seen by trunc(H+1), not cut as overdue
+        beyond = H + 1 + (0 if self.horizon_exact else self.list_bound())
+
         def offer(sym, e, l):
             changed = False
             if e < early.get(sym, 10 ** 9):
                 early[sym] = e
                 changed = True
-            l = min(l, H + 1)
+            l = min(l, H + 1) if l <= H + 1 else beyond
             if l > late.get(sym, -1):
                 late[sym] = l
                 changed = True
@@ -843,7 +848,7 @@ class Reifier:
         for sym, gt in self.tasks.items():
             if sym in early:
                 l = late[sym] + (self.prim_comm_bound.get(sym, 0) if gt.primitive else 0)
-                self.emit(f"window({sym},{early[sym]},{min(l, H + 1)}).")
+                self.emit(f"window({sym},{early[sym]},{min(l, beyond)}).")
 
     def max_tree_depth(self) -> int:
         """The deepest compound task of any tree (10**6 if the task graph has a cycle)."""

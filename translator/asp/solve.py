@@ -247,14 +247,13 @@ class AspSession:
                 optimal = False
                 break
             is_question = best is not None and _asked(best)
+            at_cap = h >= H and (self.dead_after is None or self.dead_after > H) and not self.facts.horizon_exact
             if best is not None and opts.first and not is_question:
-                optimal = bool(best.get("proven")) and (h >= H or (self.dead_after is not None and h >= self.dead_after))
+                optimal = bool(best.get("proven")) and ((h >= H and not at_cap) or (self.dead_after is not None and h >= self.dead_after))
                 break
-            if h >= H or (self.dead_after is not None and h >= self.dead_after):
+            if (h >= H or (self.dead_after is not None and h >= self.dead_after)) and not at_cap:
                 # no branch runs past h: the search is complete (NO_PLAN is then proven too)
                 optimal = run["exhausted"] and (best is None or not opts.first)
-                if h >= H and (self.dead_after is None or self.dead_after > H) and not self.facts.horizon_exact:
-                    optimal = False         # branches longer than the capped horizon were cut
                 break
             # the optimality proof: every branch still running after h costs at least ...
             self._set_mode(h, "trunc")
@@ -270,6 +269,10 @@ class AspSession:
                 break
             if best is not None and not is_question and not opts.first and _geq(tr["cost"], best["cost"]):
                 optimal = run["exhausted"] and not opts.first
+                break
+            if at_cap:
+                # a branch runs past the capped horizon and may do better: it was cut, no proof
+                optimal = False
                 break
             h = min(H, h + max(2, h // 2))
         st = self.ctl.statistics
