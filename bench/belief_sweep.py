@@ -92,35 +92,63 @@ _WORKER: dict = {}
 def _init_worker(job) -> None:
     """Parse the scenario once per process and prepare every configuration's statements."""
     from translator.parser import parse_hatp
-    tapes, seed, options, planner = job
+    tapes, seed, options, planner, shared = job
     base = parse_hatp(clean_table(tapes, 2, seed), f"clean_table_{tapes}_2_seed{seed}.hatp")
     truth = _Truth(tapes, 2, seed)
     rng = random.Random(seed)
     on = [statements(truth, p, rng) for p in pairs(truth)]
     planners = []
     if planner in ("asp", "both"):
-        from translator.asp.solve import solve as asp_solve
-        planners.append(("asp", asp_solve))
+        if shared:
+            planners.append(("asp", _shared_asp(base, on, options)))
+        else:
+            from translator.asp.solve import solve as asp_solve
+            planners.append(("asp", asp_solve))
     if planner in ("procedural", "both"):
         from translator.procedural import solve as proc_solve
         planners.append(("procedural", proc_solve))
     _WORKER.update(base=base, on=on, options=options, planners=planners)
 
 
-def _plan_mask(mask: int) -> dict:
-    """Plan one configuration: {planner: (report, communication kinds, seconds, objective)}."""
-    base, on = _WORKER["base"], _WORKER["on"]
+def _configuration(base, on, mask):
     init, world = list(base.initial), list(base.problem.world)
     for i, (extra, answers) in enumerate(on):
         if mask >> i & 1:
             init += extra
             world += answers
-    domain = dataclasses.replace(base, initial=tuple(init),
-                                 problem=dataclasses.replace(base.problem, world=tuple(world)))
+    return dataclasses.replace(base, initial=tuple(init),
+                               problem=dataclasses.replace(base.problem, world=tuple(world)))
+
+
+def _shared_asp(base, on, options):
+    """The ASP planner with one ground program for every configuration: the initial values
+    the configurations disagree on are externals (AspSession's variants), set per mask. The
+    program is ground lazily by the first solves (their time includes it)."""
+    from translator.asp.solve import AspSession
+    variants = tuple(_configuration(base, on, mask) for mask in range(2 ** len(on)))
+    session = {}
+
+    def solve(domain, opts, mask):
+        if "s" not in session:
+            session["s"] = AspSession(base, opts, variants)
+        s = session["s"]
+        s.select(mask)
+        return s.solve()
+    solve.by_mask = True
+    return solve
+
+
+def _plan_mask(mask: int) -> dict:
+    """Plan one configuration: {planner: (report, communication kinds, seconds, objective)}."""
+    base, on = _WORKER["base"], _WORKER["on"]
+    domain = _configuration(base, on, mask)
     out = {}
     for name, solve in _WORKER["planners"]:
         t0 = time.perf_counter()
-        r = solve(domain, _WORKER["options"])
+        if getattr(solve, "by_mask", False):
+            r = solve(domain, _WORKER["options"], mask)
+        else:
+            r = solve(domain, _WORKER["options"])
         out[name] = (r.report, sorted({p.communication for p in r.primitives if p.communication}),
                      time.perf_counter() - t0, _objective(r))
     return out
@@ -138,6 +166,9 @@ def main(argv=None) -> int:
     ap.add_argument("--limit", type=int, default=None, help="only the first N configurations")
     ap.add_argument("--max-steps", type=int, default=None)
     ap.add_argument("--jobs", type=int, default=1, help="worker processes (default: this one)")
+    ap.add_argument("--asp", choices=("shared", "fresh"), default="shared",
+                    help="shared (default): one ground program for all configurations, the "
+                         "differing initial values as externals; fresh: ground each one anew")
     args = ap.parse_args(argv)
 
     from translator.checks import check_domain
@@ -147,16 +178,10 @@ def main(argv=None) -> int:
     truth = _Truth(args.tapes, 2, args.seed)
     k = len(pairs(truth))
     options = PlanOptions(max_steps=args.max_steps or 3 * args.tapes + k + 2)
-    planners = []
-    if args.planner in ("asp", "both"):
-        from translator.asp.solve import solve as asp_solve
-        planners.append(("asp", asp_solve))
-    if args.planner in ("procedural", "both"):
-        from translator.procedural import solve as proc_solve
-        planners.append(("procedural", proc_solve))
+    planners = [(name, None) for name in ("asp", "procedural") if args.planner in (name, "both")]
 
     print(f"clean-table, {args.tapes} tapes, 2 agents, seed {args.seed}; k = {k} divergences "
-          f"({2 ** k} configurations), max_steps {options.max_steps}")
+          f"({2 ** k} configurations), max_steps {options.max_steps}, ASP program: {args.asp}")
     for h, t, a, kind in pairs(truth):
         print(f"  {h} / {t}.{a}: {kind}")
     stats = {name: {"reports": {"OK": 0, "QUESTION": 0, "NO_PLAN": 0},
@@ -166,7 +191,7 @@ def main(argv=None) -> int:
     started = time.perf_counter()
     total = 2 ** k if args.limit is None else min(args.limit, 2 ** k)
     check_domain(base)
-    job = (args.tapes, args.seed, options, args.planner)
+    job = (args.tapes, args.seed, options, args.planner, args.asp == "shared")
     if args.jobs > 1:
         import multiprocessing
         with multiprocessing.Pool(args.jobs, initializer=_init_worker, initargs=(job,)) as pool:

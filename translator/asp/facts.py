@@ -100,10 +100,14 @@ class Facts:
     ansvals: dict[tuple[str, str], dict[str, Any]] = field(default_factory=dict)  # (E,a) -> {value sym: value}
     myself: str = NOMYSELF
     rules: list = field(default_factory=list)      # social rules kept (not disabled)
+    variant_externals: list = field(default_factory=list)   # per variant: the init atoms it sets
 
 
 class Reifier:
-    def __init__(self, domain: Domain, options: PlanOptions):
+    def __init__(self, domain: Domain, options: PlanOptions, variants: tuple = ()):
+        # variants: domains equal to `domain` but for their initial statements and world
+        # block (a belief sweep); the initial values they disagree on become externals
+        self.variants = tuple(variants)
         self.d = domain
         self.o = options
         self.ev = CostEvaluator(domain)
@@ -134,8 +138,11 @@ class Reifier:
             nonlocal d
             if isinstance(v, Fraction) and not isinstance(v, bool):
                 d = max(d, decimals(v))
-        world = self.d.problem.world if self.d.problem else ()
-        for iv in self.d.initial + tuple(world):   # world values answer questions (S12)
+        statements = []
+        for dom in (self.d,) + self.variants:
+            world = dom.problem.world if dom.problem else ()
+            statements += list(dom.initial) + list(world)   # world values answer questions (S12)
+        for iv in statements:
             if isinstance(iv.value, frozenset):
                 for x in iv.value:
                     visit(x)
@@ -307,13 +314,49 @@ class Reifier:
                 order += 1
                 self.vars.append((o.name, a))
         self.nvars = max(order, 1)
-        # S2: apply the initial statements in file order, per agent
+        obj = {o.name: o for o in d.objects}
+        vals = self.initial_values(d.initial, holders, obj)
+        self.init_vals = vals
+        self.answerable = {}
+        self.ansvals = {}
+        if self.variants:
+            # a belief sweep: one ground program for every variant. A value the variants agree
+            # on is a fact; the others are externals init/initm, one per value some variant
+            # gives, switched per variant by AspSession.select (variant_externals).
+            per = [self.initial_values(v.initial, holders, obj) for v in self.variants]
+            self.variant_externals = [[] for _ in per]
+            for key, v in vals.items():
+                if all(p[key] == v for p in per):
+                    self.emit_initial(key, v)
+                    continue
+                seen = {}
+                for i, p in enumerate(per):
+                    for atom in self.initial_atoms(key, p[key]):
+                        seen.setdefault(atom, []).append(i)
+                for atom, users in seen.items():
+                    self.emit(f"#external {atom}.")
+                    for i in users:
+                        self.variant_externals[i].append(atom)
+            for p in per:
+                for (h, e, an), v in p.items():
+                    if self.bm and h == self.me and v == UNKNOWN:
+                        self.answerable[(e, an)] = self.var(e, an)
+        else:
+            for key, v in vals.items():
+                self.emit_initial(key, v)
+        for (h, e, an), v in vals.items():
+            if self.bm and h == self.me and v == UNKNOWN:
+                self.answerable[(e, an)] = self.var(e, an)
+        self.candidate_answers(obj)
+
+    def initial_values(self, initial, holders, obj) -> dict:
+        """S2: the initial statements applied in file order, per agent: (holder, E, a) -> value."""
+        d = self.d
         vals: dict[tuple[str, str, str], Any] = {}
         for (e, a) in self.vars:
             for h in holders:
                 vals[(h, e, a.name)] = frozenset() if a.is_set else None
-        obj = {o.name: o for o in d.objects}
-        for iv in d.initial:
+        for iv in initial:
             targets = holders if iv.agent is None else [iv.agent if self.bm else self.me]
             if iv.entity not in obj:
                 continue
@@ -337,20 +380,22 @@ class Reifier:
                         if an in self.set_attrs and v is None:
                             v = frozenset()
                         vals[key] = v
-        self.init_vals = vals
-        self.answerable = {}
-        self.ansvals = {}
-        for (h, e, an), v in vals.items():
-            vs = self.var(e, an)
-            if isinstance(v, frozenset):
-                self.emit(f"init({q(h)},{vs},elems).")
-                for x in v:
-                    self.emit(f"initm({q(h)},{vs},{self.val(x)}).")
-            else:
-                self.emit(f"init({q(h)},{vs},{self.val(v)}).")
-            if self.bm and h == self.me and v == UNKNOWN:
-                self.answerable[(e, an)] = vs
-        # candidate answers (S12): objects of the attribute's type, NULL, and the world block
+        return vals
+
+    def initial_atoms(self, key, v) -> list[str]:
+        h, e, an = key
+        vs = self.var(e, an)
+        if isinstance(v, frozenset):
+            return [f"init({q(h)},{vs},elems)"] + [f"initm({q(h)},{vs},{self.val(x)})" for x in sorted(v, key=str)]
+        return [f"init({q(h)},{vs},{self.val(v)})"]
+
+    def emit_initial(self, key, v) -> None:
+        for atom in self.initial_atoms(key, v):
+            self.emit(f"{atom}.")
+
+    def candidate_answers(self, obj) -> None:
+        """S12: objects of the attribute's type, NULL, and the world block (of every variant)."""
+        d = self.d
         for (e, an), vs in self.answerable.items():
             attr = d.attribute(obj[e].type, an)
             cands = {}
@@ -365,8 +410,8 @@ class Reifier:
                 for o in d.objects_of(attr.value_type) if attr.value_type != "Entity" else d.objects:
                     cands[self.val(o.name)] = o.name
             cands["null"] = None
-            if d.problem:
-                for iv in d.problem.world:
+            for dom in (d,) + self.variants:
+                for iv in (dom.problem.world if dom.problem else ()):
                     if iv.entity == e and iv.attr == an and iv.op == "=":
                         cands[self.val(iv.value)] = iv.value
             self.ansvals[(e, an)] = cands
@@ -939,11 +984,14 @@ class Reifier:
         f.ansvals = self.ansvals
         f.myself = self.me
         f.rules = self.kept_rules
+        f.variant_externals = getattr(self, "variant_externals", [])
         return f
 
 
-def reify(domain: Domain, options: PlanOptions) -> Facts:
-    return Reifier(domain, options).run()
+def reify(domain: Domain, options: PlanOptions, variants: tuple = ()) -> Facts:
+    """The domain as facts. With variants (domains that differ from it only in their initial
+    statements and world block), one program for all of them: see AspSession.select."""
+    return Reifier(domain, options, variants).run()
 
 
 def domain_facts(domain: Domain, options: PlanOptions) -> str:

@@ -95,11 +95,12 @@ def _num(x: Fraction):
 class AspSession:
     """One ground program; solve, answer a question, solve again without re-grounding."""
 
-    def __init__(self, domain: Domain, options: PlanOptions):
+    def __init__(self, domain: Domain, options: PlanOptions, variants: tuple = ()):
         self.domain = domain
         self.options = options
+        self.variants = tuple(variants)
         t0 = time.perf_counter()
-        self.facts: Facts = reify(domain, options)
+        self.facts: Facts = reify(domain, options, self.variants)
         self.translate_s = time.perf_counter() - t0
         args = ["--opt-mode=opt", "-W", "none"]
         if options.threads and options.threads > 1:
@@ -123,6 +124,19 @@ class AspSession:
         self.told: list = []
         self.original = domain
         self.rebuilt = False
+
+    # -- a belief sweep: one ground program, one variant at a time
+    def select(self, i: int) -> None:
+        """Plan the i-th variant next: its initial values (externals of facts.py) on, every
+        other variant's off. The ground program, and what later solves ground, is shared."""
+        if not hasattr(self, "_variant_syms"):
+            self._variant_syms = {a: clingo.parse_term(a) for atoms in self.facts.variant_externals
+                                  for a in atoms}
+        mine = set(self.facts.variant_externals[i])
+        for a, sym in self._variant_syms.items():
+            self.ctl.assign_external(sym, a in mine)
+        self.domain = self.variants[i]
+        self.rounds = 0
 
     def _ground_to(self, h: int) -> None:
         """Ground step(1..h+1) and horizon(h)."""
