@@ -112,11 +112,7 @@ def streams_table(domain: Domain, result: PlanResult) -> list[str]:
 
 def objective_lines(domain: Domain, result: PlanResult, options=None) -> list[str]:
     """The objective per priority, the cost and every penalty with how it was obtained."""
-    from .options import PlanOptions
-    from .validate import objective_explanation
-    options = options or PlanOptions()
     rules = {r.name: r for r in domain.social_rules}
-    explained = {name: text for name, _, _, text in objective_explanation(domain, result, options)}
     out = ["objective: [" + ", ".join(f"[{p}, {num(v)}]" for p, v in result.objective) + "]"
            + "  (lexicographic, highest priority first)"]
     for prio, value in result.objective:
@@ -131,6 +127,12 @@ def objective_lines(domain: Domain, result: PlanResult, options=None) -> list[st
     out.append(f"cost: {num(result.cost)} = sum of the {len(result.primitives)} action costs"
                + (f" ({n_comm} communication action(s): {num(comm_cost)})" if n_comm else ""))
     if result.penalties:
+        # The explanations replay the plan with the validator: only when there is a penalty
+        # to explain (translator/validate.py is the largest module to import).
+        from .options import PlanOptions
+        from .validate import objective_explanation
+        explained = {name: text for name, _, _, text
+                     in objective_explanation(domain, result, options or PlanOptions())}
         out.append("penalties:")
         for name, v in result.penalties.items():
             r = rules.get(name)
