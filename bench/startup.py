@@ -77,6 +77,7 @@ def run(cmd: list[str], cwd: Path, env: dict) -> tuple[float, str, int, str]:
 
 def checkout(rev: str, into: Path) -> Path:
     archive = subprocess.run(["git", "archive", rev], cwd=ROOT, capture_output=True, check=True)
+    into.mkdir(parents=True)
     subprocess.run(["tar", "-x", "-C", str(into)], input=archive.stdout, check=True)
     return into
 
@@ -104,7 +105,9 @@ def main() -> int:
         for label, cmd in cmds:          # warm-up: lark's cache, bytecode, the OS file cache
             for tree, path in trees.items():
                 _, out, rc, err = run(cmd, path, env)
-                outputs[tree, label] = (out, rc)
+                # the stats line holds the measured times
+                outputs[tree, label] = ([x for x in out.splitlines()
+                                         if not x.startswith("stats:")], rc)
                 if rc not in (0, 1) or (label.startswith("solve") and rc != 0):
                     print(f"{tree}: {label}: exit {rc}\n{err}", file=sys.stderr)
         for _ in range(args.n):
@@ -133,7 +136,8 @@ def main() -> int:
         if args.against:
             differ = [label for label, _ in cmds if not label.startswith(("solve imports"))
                       and outputs["before", label] != outputs["now", label]]
-            print("outputs (stdout, exit code) identical in both trees" if not differ
+            print("outputs (stdout but the stats line, exit code) identical in both trees"
+                  if not differ
                   else "outputs DIFFER: " + ", ".join(differ))
     return 0
 
