@@ -6,8 +6,9 @@ Errors are printed as `FILE:LINE:COL: error: MESSAGE`, never as a traceback.
 
 from __future__ import annotations
 
+# Each command imports what it needs when it runs (translator.validate, render, procedural,
+# hddl... are large): every process pays for its imports (issue 6, bench/startup.py).
 import functools
-import json
 import sys
 from typing import Callable, Optional
 
@@ -142,6 +143,7 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
 @_fail_on_input_errors
 def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, plan_file):
     """Replay a JSON plan against the scenario; exit 0 if it is valid, 1 if not."""
+    import json
     from translator.validate import result_from_json, validate as replay
     domain = _load(paths, costs, task)
     try:
@@ -187,6 +189,7 @@ def _print(domain, result, fmt: str) -> None:
     from translator import output
     from translator.plan import to_json
     if fmt == "json":
+        import json
         click.echo(json.dumps(to_json(result), indent=2))
     elif fmt == "hddl":
         click.echo(output.hddl_plan(domain, result))
