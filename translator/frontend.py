@@ -11,7 +11,6 @@ from typing import Optional
 from .checks import check_domain
 from .errors import HatpError, HatpWarning
 from .model import Domain, Pos, Problem
-from .parser import parse_hatp, parse_task_call
 
 TASK_FILE = "<--task>"
 
@@ -34,6 +33,7 @@ def load_scenario(paths: tuple[str, ...], costs: Optional[str] = None,
         if len(paths) != 1:
             raise HatpError(Pos(paths[1], 1, 1), f"a HATP scenario is one file, got "
                                                  f"{len(paths)} files")
+        from .parser import parse_hatp  # lark and the grammar: not for HDDL
         domain = parse_hatp(texts[0], paths[0])
     if costs is not None:
         if not os.path.isfile(costs):
@@ -73,6 +73,7 @@ def _load_hddl(paths: tuple[str, ...], texts: list[str]) -> Domain:
 
 def with_task(domain: Domain, task: str) -> Domain:
     """Replace the problem's tasks by the one `--task` call, keeping the world block."""
+    from .parser import parse_task_call
     subtask = parse_task_call(task, TASK_FILE, domain)
     problem = domain.problem or Problem((), (), None, subtask.pos)
     return dataclasses.replace(domain, problem=dataclasses.replace(problem, tasks=(subtask,)))
