@@ -1,6 +1,6 @@
 """Fixed per-process cost of the command line (issue 6): wall time of fresh processes.
 
-    python bench/startup.py [-n 7] [--against REV] [--bytecode]
+    python bench/startup.py [-n 7] [--against REV [--paths FILE...]] [--bytecode]
 
 Every command is run N times in fresh processes (round robin over the commands, so that the
 load of a shared machine spreads over all of them alike), after one warm-up run each (lark's
@@ -16,8 +16,9 @@ grammar cache); the table gives the median wall time in seconds:
 
 for the three paper scenarios. With --against REV the same commands also run, interleaved, in
 a copy of commit REV (`git archive`, nothing in the repository changes) and the table gives
-both columns and their ratio; the outputs (stdout and exit code) of the two trees are compared
-and any difference is reported.
+both columns and their ratio (--paths: HEAD with only those files as they were at REV); the
+outputs (stdout but the stats line, and the exit code) of the two trees are compared and any
+difference is reported.
 
 The environment is passed on as it is: if PYTHONDONTWRITEBYTECODE is set (it is on this
 machine) every project module is compiled from source in every process. --bytecode measures
@@ -75,10 +76,18 @@ def run(cmd: list[str], cwd: Path, env: dict) -> tuple[float, str, int, str]:
     return wall, p.stdout, p.returncode, p.stderr
 
 
-def checkout(rev: str, into: Path) -> Path:
-    archive = subprocess.run(["git", "archive", rev], cwd=ROOT, capture_output=True, check=True)
+def checkout(rev: str, into: Path, paths: list[str]) -> Path:
+    """A copy of commit REV; with paths, a copy of HEAD with only those files from REV."""
+    archive = subprocess.run(["git", "archive", "HEAD" if paths else rev], cwd=ROOT,
+                             capture_output=True, check=True)
     into.mkdir(parents=True)
     subprocess.run(["tar", "-x", "-C", str(into)], input=archive.stdout, check=True)
+    for path in paths:
+        old = subprocess.run(["git", "show", f"{rev}:{path}"], cwd=ROOT, capture_output=True)
+        if old.returncode == 0:
+            (into / path).write_bytes(old.stdout)
+        else:
+            (into / path).unlink(missing_ok=True)    # not there yet at REV
     return into
 
 
@@ -86,6 +95,9 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-n", type=int, default=7, help="runs per command (default 7)")
     ap.add_argument("--against", metavar="REV", help="also measure commit REV, interleaved")
+    ap.add_argument("--paths", nargs="+", default=[], metavar="PATH",
+                    help="with --against: HEAD, but these files as they were at REV (what "
+                         "they changed, apart from the other changes since REV)")
     ap.add_argument("--bytecode", action="store_true",
                     help="let Python write and reuse bytecode (temporary PYTHONPYCACHEPREFIX)")
     args = ap.parse_args()
@@ -98,7 +110,8 @@ def main() -> int:
             env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
         trees = {"now": ROOT}
         if args.against:
-            trees = {"before": checkout(args.against, Path(tmp) / "before"), "now": ROOT}
+            trees = {"before": checkout(args.against, Path(tmp) / "before", args.paths),
+                     "now": ROOT}
         cmds = commands()
         times: dict[tuple[str, str], list[float]] = {}
         outputs: dict[tuple[str, str], tuple[str, int]] = {}
