@@ -16,9 +16,9 @@ grammar cache); the table gives the median wall time in seconds:
 
 for the three paper scenarios. With --against REV the same commands also run, interleaved, in
 a copy of commit REV (`git archive`, nothing in the repository changes) and the table gives
-both columns and their ratio (--paths: HEAD with only those files as they were at REV); the
-outputs (stdout but the stats line, and the exit code) of the two trees are compared and any
-difference is reported.
+both columns and their ratio; with --paths, in a copy of the working tree with only those
+files as they were at REV. The outputs (stdout but the stats line, and the exit code) of the
+two trees are compared and any difference is reported.
 
 The environment is passed on as it is: if PYTHONDONTWRITEBYTECODE is set (it is on this
 machine) every project module is compiled from source in every process. --bytecode measures
@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -77,11 +78,20 @@ def run(cmd: list[str], cwd: Path, env: dict) -> tuple[float, str, int, str]:
 
 
 def checkout(rev: str, into: Path, paths: list[str]) -> Path:
-    """A copy of commit REV; with paths, a copy of HEAD with only those files from REV."""
-    archive = subprocess.run(["git", "archive", "HEAD" if paths else rev], cwd=ROOT,
-                             capture_output=True, check=True)
+    """A copy of commit REV; with paths, a copy of the working tree (the tracked files as they
+    are on disk, uncommitted changes included) with only those files from REV."""
     into.mkdir(parents=True)
-    subprocess.run(["tar", "-x", "-C", str(into)], input=archive.stdout, check=True)
+    if not paths:
+        archive = subprocess.run(["git", "archive", rev], cwd=ROOT, capture_output=True,
+                                 check=True)
+        subprocess.run(["tar", "-x", "-C", str(into)], input=archive.stdout, check=True)
+        return into
+    tracked = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True,
+                             check=True).stdout.decode().split("\0")
+    for name in filter(None, tracked):
+        if (ROOT / name).is_file():
+            (into / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(ROOT / name, into / name)
     for path in paths:
         old = subprocess.run(["git", "show", f"{rev}:{path}"], cwd=ROOT, capture_output=True)
         if old.returncode == 0:
@@ -96,8 +106,8 @@ def main() -> int:
     ap.add_argument("-n", type=int, default=7, help="runs per command (default 7)")
     ap.add_argument("--against", metavar="REV", help="also measure commit REV, interleaved")
     ap.add_argument("--paths", nargs="+", default=[], metavar="PATH",
-                    help="with --against: HEAD, but these files as they were at REV (what "
-                         "they changed, apart from the other changes since REV)")
+                    help="with --against: the working tree, but these files as they were at "
+                         "REV (what they changed, apart from the other changes since REV)")
     ap.add_argument("--bytecode", action="store_true",
                     help="let Python write and reuse bytecode (temporary PYTHONPYCACHEPREFIX)")
     args = ap.parse_args()
