@@ -215,10 +215,9 @@ class AspSession:
         conf.models = "1" if self.options.first else "0"
         conf.opt_mode = "opt"
 
-    def _solve_once(self, deadline, verbose, start, complete=True, budget=None) -> dict:
-        """One optimization run in the current mode: the best model's symbols and cost. With
-        a budget (seconds) the run is given up after it (timedout: nothing is known)."""
-        best: dict[str, Any] = {"models": 0, "finished": True, "timedout": False}
+    def _solve_once(self, deadline, verbose, start, complete=True) -> dict:
+        """One optimization run in the current mode: the best model's symbols and cost."""
+        best: dict[str, Any] = {"models": 0, "finished": True}
 
         def on_model(m: clingo.Model) -> None:
             best["models"] += 1
@@ -229,18 +228,11 @@ class AspSession:
                 print(f"asp: model {best['models']} cost {list(m.cost)} at "
                       f"{time.perf_counter() - start:.3f} s", file=sys.stderr)
 
-        stop_at = None if budget is None else time.perf_counter() + budget
-        if deadline is not None or stop_at is not None:
+        if deadline is not None:
             # anytime: stop at the deadline, but not before a first model (if there is one)
             with self.ctl.solve(on_model=on_model, async_=True) as handle:
-                while not handle.wait(0.05):
-                    now = time.perf_counter()
-                    if stop_at is not None and now >= stop_at:
-                        handle.cancel()
-                        best["timedout"] = True
-                        break
-                    if deadline is not None and now >= deadline and (
-                            (complete and best["models"] > 0) or self._have_best):
+                while not handle.wait(max(0.0, min(0.05, deadline - time.perf_counter()))):
+                    if time.perf_counter() >= deadline and ((complete and best["models"] > 0) or self._have_best):
                         handle.cancel()
                         best["finished"] = False
                         break
@@ -304,13 +296,10 @@ class AspSession:
                 # a program without costs: no branch can do better than the plan found
                 optimal = run["exhausted"]
                 break
-            # With no plan yet the proof solve only serves to stop early (NO_PLAN); a longer
-            # horizon settles it too, so it gets about the time the complete solve took
-            budget = None if best is not None or at_cap else max(0.5, 2 * (time.perf_counter() - t0))
             t0 = time.perf_counter()
             self._bounded(bound)
             try:
-                tr = self._solve_once(deadline, False, start, complete=False, budget=budget)
+                tr = self._solve_once(deadline, False, start, complete=False)
             finally:
                 self._unbounded()
             solve_s += time.perf_counter() - t0
@@ -318,9 +307,6 @@ class AspSession:
             if not tr["finished"]:
                 optimal = False
                 break
-            if tr["timedout"]:
-                h = min(H, h + max(2, h // 2))
-                continue
             if not tr["sat"]:
                 optimal = run["exhausted"] and (best is None or not opts.first)
                 break
