@@ -292,10 +292,6 @@ class AspSession:
             # branch suffices, so this is a satisfiability question, not an optimization
             self._set_mode(h, "trunc")
             bound = best["cost"] if best is not None and not is_question and not opts.first else None
-            if bound == {}:
-                # a program without costs: no branch can do better than the plan found
-                optimal = run["exhausted"]
-                break
             t0 = time.perf_counter()
             self._bounded(bound)
             try:
