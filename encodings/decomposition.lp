@@ -127,12 +127,3 @@ ctx(R,k) :- final(k), pgoal(R).
 #external trunc(k+1).
 :- stop(k+1), nonempty(k+1).
 :- trunc(k+1), not nonempty(k+1).
-
-#program horizon(h).
-% a branch that must finish within h ticks (cur(h): the complete solve) and asks nothing: when
-% G is the front at tick K, G and what must follow it still take at least D ticks (rest/2, the
-% translator's bound: goal skips, shortest decompositions, no communication), so K + D <= h + 1.
-% This cuts early the branches that cannot finish in time, which is what proving that no plan
-% fits a too small horizon costs. A question ends a branch early: anyask(h) exempts it.
-anyask(h) :- ask(K,_), K <= h.
-:- cur(h), not anyask(h), front(K,G), rest(G,D), K + D > h + 1.

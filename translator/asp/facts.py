@@ -875,51 +875,25 @@ class Reifier:
                 later = closure(i, succ)
                 e = sum(M(syms[j]) for j in before)
                 l = sum(maxs(syms[j]) for j in range(n) if j != i and j not in later)
-                out.append((e, l, sum(M(syms[j]) for j in later)))
+                out.append((e, l))
             return out
 
         root_after = self.root_after
-        # tail[G]: the fewest ticks of what must follow G in any list it is in (its ordered
-        # successors among its siblings, and its parent's tail), the least over its contexts
-        tail: dict[str, int] = {}
-        tails = []
-
-        def offer_tail(sym, t):
-            if t < tail.get(sym, 10 ** 9):
-                tail[sym] = t
-                tails.append(sym)
-
-        for i, (e, l, t) in enumerate(sibling_offsets(self.root_syms, root_after)):
+        for i, (e, l) in enumerate(sibling_offsets(self.root_syms, root_after)):
             offer(self.root_syms[i], 1 + e, 1 + l)
-            offer_tail(self.root_syms[i], t)
-        offsets = {}
         while work:
             sym = work.pop()
             gt = self.tasks[sym]
             if gt.primitive:
                 continue
             e0, l0 = early[sym], late[sym]
-            for n, (syms, after) in enumerate(self.dec_children.get(sym, [])):
-                if (sym, n) not in offsets:
-                    offsets[(sym, n)] = sibling_offsets(syms, after)
-                for i, (e, l, t) in enumerate(offsets[(sym, n)]):
+            for (syms, after) in self.dec_children.get(sym, []):
+                for i, (e, l) in enumerate(sibling_offsets(syms, after)):
                     offer(syms[i], e0 + 1 + e, l0 + 1 + l)
-        while tails:
-            sym = tails.pop()
-            if self.tasks[sym].primitive:
-                continue
-            for n, (syms, after) in enumerate(self.dec_children.get(sym, [])):
-                if (sym, n) not in offsets:
-                    offsets[(sym, n)] = sibling_offsets(syms, after)
-                for i, (e, l, t) in enumerate(offsets[(sym, n)]):
-                    offer_tail(syms[i], tail[sym] + t)
         for sym, gt in self.tasks.items():
             if sym in early:
                 l = late[sym] + (self.prim_comm_bound.get(sym, 0) if gt.primitive else 0)
                 self.emit(f"window({sym},{early[sym]},{min(l, beyond)}).")
-                if sym in tail:
-                    # the fewest ticks from its start to the end of the list (decomposition.lp)
-                    self.emit(f"rest({sym},{min(M(sym) + tail[sym], H + 1)}).")
 
     def max_tree_depth(self) -> int:
         """The deepest compound task of any tree (10**6 if the task graph has a cycle)."""

@@ -197,24 +197,6 @@ class AspSession:
         self.rebuilt = True
 
     # -- solving
-    def _bounded(self, cost: Optional[dict]) -> None:
-        """The next solve looks for one model, none at all if `cost` is given and no model is
-        lexicographically below it (for integers: at most it with its last level minus 1)."""
-        conf = self.ctl.configuration.solve
-        conf.models = "1"
-        if cost is None:
-            conf.opt_mode = "ignore"
-        else:
-            levels = sorted(cost, reverse=True)
-            bounds = [cost[p] for p in levels]
-            bounds[-1] -= 1
-            conf.opt_mode = "enum," + ",".join(str(b) for b in bounds)
-
-    def _unbounded(self) -> None:
-        conf = self.ctl.configuration.solve
-        conf.models = "1" if self.options.first else "0"
-        conf.opt_mode = "opt"
-
     def _solve_once(self, deadline, verbose, start, complete=True) -> dict:
         """One optimization run in the current mode: the best model's symbols and cost."""
         best: dict[str, Any] = {"models": 0, "finished": True}
@@ -287,17 +269,10 @@ class AspSession:
                 # no branch runs past h: the search is complete (NO_PLAN is then proven too)
                 optimal = run["exhausted"] and (best is None or not opts.first)
                 break
-            # the optimality proof: is there a branch still running after h whose cost so far
-            # (a lower bound of every plan it leads to) is below the best plan's? One such
-            # branch suffices, so this is a satisfiability question, not an optimization
+            # the optimality proof: every branch still running after h costs at least ...
             self._set_mode(h, "trunc")
-            bound = best["cost"] if best is not None and not is_question and not opts.first else None
             t0 = time.perf_counter()
-            self._bounded(bound)
-            try:
-                tr = self._solve_once(deadline, False, start, complete=False)
-            finally:
-                self._unbounded()
+            tr = self._solve_once(deadline, False, start, complete=False)
             solve_s += time.perf_counter() - t0
             models += tr["models"]
             if not tr["finished"]:
@@ -306,8 +281,8 @@ class AspSession:
             if not tr["sat"]:
                 optimal = run["exhausted"] and (best is None or not opts.first)
                 break
-            if bound is not None and _geq(tr["cost"], best["cost"]):
-                optimal = run["exhausted"] and not opts.first      # (not reached: bounded)
+            if best is not None and not is_question and not opts.first and _geq(tr["cost"], best["cost"]):
+                optimal = run["exhausted"] and not opts.first
                 break
             if at_cap:
                 # a branch runs past the capped horizon and may do better: it was cut, no proof
