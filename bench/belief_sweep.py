@@ -12,7 +12,9 @@ unknown (the human does not know), different (the human believes another value),
 the question has an answer). Off: the human believes what myself believes.
 
 The scenario is parsed once; each configuration is the parsed model with extra initial
-statements (dataclasses.replace), planned in this one process. Printed: the outcome of the
+statements (dataclasses.replace), planned in this one process. The ASP planner grounds one
+program for all of them (--asp shared, the default: the initial values they disagree on are
+externals, AspSession.select switches them); --asp fresh grounds each configuration anew. Printed: the outcome of the
 first planning round (OK, QUESTION, NO_PLAN), the share of configurations whose result has a
 communication action of each type, and the total and median planning time per configuration.
 With --planner both, also the number of configurations on which the two planners disagree
