@@ -141,12 +141,10 @@ class _StateScanner:
         if self._uses >= self.BUSY:
             root = self._grammar.root
             self.match = Scanner(self.terminals, root.g_regex_flags, root.re, root.use_bytes).match
-        # lark 1.3 passes a TextSlice, lark 1.2 the text
-        text, end = (text, len(text)) if isinstance(text, str) else (text.text, text.end)
         first = 0
         if self._alt is not None:
             for mre in self._alt.mres:
-                m = mre.match(text, pos, end)
+                m = mre.match(text.text, pos, text.end)
                 if m:
                     if m.lastgroup in self.allowed_types:
                         return m.group(0), m.lastgroup
@@ -155,7 +153,7 @@ class _StateScanner:
             else:
                 return None
         for t in self.terminals[first:]:
-            m = self._grammar.alone(t).match(text, pos, end)
+            m = self._grammar.alone(t).match(text.text, pos, text.end)
             if m:
                 return m.group(0), t.name
         return None
@@ -183,8 +181,7 @@ class _QuickLexer(BasicLexer):
     def _build_scanner(self):
         if (self._grammar is None or self.user_callbacks or self.use_bytes or self.re is not re
                 or self.g_regex_flags or any(t.pattern.flags for t in self.terminals)):
-            scanner = super()._build_scanner()   # lark 1.3 returns it, lark 1.2 sets it
-            return scanner if scanner is not None else self._scanner
+            return super()._build_scanner()
         self._grammar.prepare()
         # lark's _create_unless: a keyword that a regex terminal of the state matches whole
         # is taken out of the state's terminals and recognised after that terminal matched.
@@ -199,9 +196,7 @@ class _QuickLexer(BasicLexer):
                     embedded.add(name)
             if types:
                 self.callback[t.name] = _Keywords(types)
-        self._scanner = _StateScanner(self._grammar,
-                                      [t for t in self.terminals if t.name not in embedded])
-        return self._scanner
+        return _StateScanner(self._grammar, [t for t in self.terminals if t.name not in embedded])
 
 
 class _ContextualLexer(ContextualLexer):
