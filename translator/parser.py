@@ -16,22 +16,10 @@ from __future__ import annotations
 
 import bisect
 import re
-import sys
-from copy import copy
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
 from typing import Iterable, Optional, Union
-
-# lark imports the `regex` package when it is installed, for Lark(regex=True), which this
-# parser does not use: 13 ms of every process. lark is imported as if it were not installed
-# (an import of a module whose sys.modules entry is None fails; the entry is removed after).
-if "lark" not in sys.modules and "regex" not in sys.modules:
-    sys.modules["regex"] = None  # type: ignore[assignment]
-    try:
-        import lark  # noqa: F401
-    finally:
-        del sys.modules["regex"]
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -200,45 +188,12 @@ class _QuickLexer(BasicLexer):
 
 
 class _ContextualLexer(ContextualLexer):
-    """lark's contextual lexer whose state lexers share one `_Grammar` and are made when their
-    state is first met (a paper scenario meets about half of the 135). Each state's terminals
-    are validated once, by the root lexer, which has them all (lark validates them again in
-    every state lexer). lark's ContextualLexer.__init__ otherwise."""
+    """lark's contextual lexer whose state lexers share one `_Grammar`."""
 
     def __init__(self, conf, states, always_accept=()):
         grammar = _Grammar(self)
-        terminals = list(conf.terminals)
-        by_name = conf.terminals_by_name
-        trad_conf = copy(conf)
-        trad_conf.terminals = terminals
-        by_tokens: dict = {}
-
-        def state_lexer(accepts) -> BasicLexer:
-            key = frozenset(accepts)
-            lexer = by_tokens.get(key)
-            if lexer is None:
-                names = set(accepts) | set(conf.ignore) | set(always_accept)
-                lexer_conf = copy(trad_conf)
-                lexer_conf.terminals = [by_name[n] for n in names if n in by_name]
-                lexer_conf.skip_validation = True
-                lexer = by_tokens[key] = _QuickLexer(lexer_conf, None, grammar)
-            return lexer
-
-        self.lexers = _StateLexers(states, state_lexer)
-        self.root_lexer = _QuickLexer(trad_conf, None, grammar)   # validates every terminal
-
-
-class _StateLexers(dict):
-    """parser state -> its lexer, made at the first look-up."""
-
-    def __init__(self, states: dict, make):
-        super().__init__()
-        self._states = states
-        self._make = make
-
-    def __missing__(self, state):
-        lexer = self[state] = self._make(self._states[state])
-        return lexer
+        self.BasicLexer = lambda c, comparator=None: _QuickLexer(c, comparator, grammar)
+        super().__init__(conf, states, always_accept)
 
 
 _GRAMMAR = Path(__file__).with_name("grammar.lark")
