@@ -18,109 +18,14 @@ Runtime values (initial state, world, literals) are represented as:
 
 from __future__ import annotations
 
-from dataclasses import MISSING, Field, FrozenInstanceError, dataclass, field, fields
+from dataclasses import dataclass, field
 from fractions import Fraction
-from operator import attrgetter
 from typing import Optional, Union
-
-
-# --------------------------------------------------------------------------- frozen dataclasses
-
-def _frozen(cls):
-    """`@dataclass(frozen=True)` with the same fields, methods and values, at a fraction of the
-    cost of defining the class.
-
-    dataclasses compiles six methods from source for every class (__init__, __repr__, __eq__,
-    __hash__, __setattr__, __delattr__): for the 40-odd classes of this module that was about
-    40 ms of every process, more than anything else before grounding. Here the fields are
-    still dataclasses' own (`fields`, `replace`, `asdict`, `is_dataclass`, `__match_args__`
-    work unchanged) and the methods are shared functions that read the field names. They
-    behave as the generated ones: positional or keyword arguments with the declared defaults;
-    `__eq__` and `__hash__` on the tuple of the compared fields (the same hash values); the
-    same `repr`; FrozenInstanceError on assignment and deletion. What they do not cover (base
-    classes, default_factory, init=False or keyword-only fields, __post_init__, a class's own
-    __setattr__) gets the real `dataclass(frozen=True)`."""
-    own = cls.__dict__
-    if (cls.__bases__ != (object,) or hasattr(cls, "__post_init__")
-            or "__setattr__" in own or "__delattr__" in own
-            or "KW_ONLY" in str(own.get("__annotations__", {}).values())
-            or any(isinstance(v, Field) and (v.default_factory is not MISSING or not v.init
-                                             or v.kw_only is True) for v in own.values())):
-        return dataclass(frozen=True)(cls)
-    explicit_hash = "__hash__" in own and not (own["__hash__"] is None and "__eq__" in own)
-    cls = dataclass(init=False, repr=False, eq=False)(cls)
-    fs = fields(cls)
-    names = tuple(f.name for f in fs)
-    defaults = {f.name: f.default for f in fs if f.default is not MISSING}
-    shown = tuple(f.name for f in fs if f.repr)
-    compared = tuple(f.name for f in fs if f.compare)
-    hashed = tuple(f.name for f in fs if (f.compare if f.hash is None else f.hash))
-    key, hash_key = _tuple_of(compared), _tuple_of(hashed)
-    n = len(names)
-    qualname = cls.__qualname__
-
-    def __init__(self, *args, **kwargs):
-        if len(args) > n:
-            raise TypeError(f"{qualname}.__init__() takes {n + 1} positional arguments but "
-                            f"{len(args) + 1} were given")
-        values = self.__dict__      # what object.__setattr__ would write, in field order
-        values.update(zip(names, args))
-        for name in names[len(args):]:
-            if name in kwargs:
-                values[name] = kwargs.pop(name)
-            elif name in defaults:
-                values[name] = defaults[name]
-            else:
-                raise TypeError(f"{qualname}.__init__() missing required argument: {name!r}")
-        if kwargs:
-            name = next(iter(kwargs))
-            raise TypeError(f"{qualname}.__init__() got multiple values for argument {name!r}"
-                            if name in names else
-                            f"{qualname}.__init__() got an unexpected keyword argument {name!r}")
-
-    def __repr__(self):
-        return (self.__class__.__qualname__ + "("
-                + ", ".join(f"{name}={getattr(self, name)!r}" for name in shown) + ")")
-
-    def __eq__(self, other):
-        if other.__class__ is self.__class__:
-            return key(self) == key(other)
-        return NotImplemented
-
-    def __hash__(self):
-        return hash(hash_key(self))
-
-    def __setattr__(self, name, value):
-        if type(self) is cls or name in names:
-            raise FrozenInstanceError(f"cannot assign to field {name!r}")
-        super(cls, self).__setattr__(name, value)
-
-    def __delattr__(self, name):
-        if type(self) is cls or name in names:
-            raise FrozenInstanceError(f"cannot delete field {name!r}")
-        super(cls, self).__delattr__(name)
-
-    for method in (__init__, __repr__, __eq__, __hash__, __setattr__, __delattr__):
-        name = method.__name__
-        if name not in own or (name == "__hash__" and not explicit_hash):
-            method.__qualname__ = f"{qualname}.{name}"
-            setattr(cls, name, method)
-    return cls
-
-
-def _tuple_of(names: tuple):
-    """obj -> the tuple of those attributes (a tuple even of one or none, as dataclasses)."""
-    if len(names) > 1:
-        return attrgetter(*names)
-    if names:
-        one = attrgetter(names[0])
-        return lambda obj: (one(obj),)
-    return lambda obj: ()
 
 
 # --------------------------------------------------------------------------- positions
 
-@_frozen
+@dataclass(frozen=True)
 class Pos:
     """A place in a source file, 1-based line and column."""
     file: str
@@ -136,7 +41,7 @@ NOPOS = Pos("<none>", 0, 0)
 
 # --------------------------------------------------------------------------- runtime values
 
-@_frozen
+@dataclass(frozen=True)
 class StrVal:
     """A string literal value ("robot"), kept apart from entity names."""
     text: str
@@ -145,7 +50,7 @@ class StrVal:
         return '"' + self.text + '"'
 
 
-@_frozen
+@dataclass(frozen=True)
 class AttrName:
     """An attribute used as a value: the subject of a communication action."""
     name: str
@@ -154,9 +59,8 @@ class AttrName:
         return self.name
 
 
-@_frozen
+@dataclass(frozen=True)
 class _Special:
-    """A belief value that is not a value of the world: UNKNOWN or KNOWN."""
     name: str
 
     def __str__(self) -> str:
@@ -181,41 +85,41 @@ PRIMITIVE_TYPES = ("string", "bool", "int", "number")
 
 # --------------------------------------------------------------------------- terms
 
-@_frozen
+@dataclass(frozen=True)
 class Lit:
     """A literal: int, Fraction, StrVal, bool or None (NULL)."""
     value: Value
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class BeliefLit:
     """`unknown` or `known` used as a term (compared with a belief read, or assigned)."""
     value: _Special
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class ObjRef:
     """A declared object or agent by name."""
     name: str
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Myself:
     """The keyword `myself` as a term: the agent the system plans for."""
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Var:
     """A variable: a parameter, a binding, a FORALL/EXIST variable or a pattern variable."""
     name: str
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class AttrRef:
     """`base.attr` or, with `agent`, `base(agent).attr` (agent's belief).
 
@@ -228,14 +132,14 @@ class AttrRef:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Size:
     """`size(E.a)`: the number of values of a set attribute."""
     ref: AttrRef
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class BinOp:
     """Arithmetic in cost and duration expressions: op in + - * /."""
     op: str
@@ -244,7 +148,7 @@ class BinOp:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Call:
     """A call of a function from the costs module: `costFn(2)`, `durationFn(1, 3)`."""
     name: str
@@ -257,7 +161,7 @@ Term = Union[Lit, BeliefLit, ObjRef, Myself, Var, AttrRef, Size, BinOp, Call]
 
 # --------------------------------------------------------------------------- conditions
 
-@_frozen
+@dataclass(frozen=True)
 class Compare:
     """`left op right` with op in == != < <= > >=."""
     op: str
@@ -266,7 +170,7 @@ class Compare:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Member:
     """`elem in set_ref` (negated: `elem not in set_ref`)."""
     elem: Term
@@ -275,28 +179,28 @@ class Member:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class And:
     """A list of conditions: all must hold. And(()) is true."""
     items: tuple["Cond", ...] = ()
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Or:
     """`OR { conds } { conds } ...`: any block holds."""
     items: tuple[And, ...]
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Not:
     """`NOT { conds }`."""
     item: And
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Quant:
     """`FORALL(Type V, {filter}, {body})` (kind "forall") or `EXIST(...)` (kind "exist").
 
@@ -317,7 +221,7 @@ TRUE = And(())
 
 # --------------------------------------------------------------------------- effects
 
-@_frozen
+@dataclass(frozen=True)
 class Assign:
     """`target = value;` (target may be a belief write `E(X).a`)."""
     target: AttrRef
@@ -325,7 +229,7 @@ class Assign:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class SetAdd:
     """`target <<= value;` add a value to a set attribute."""
     target: AttrRef
@@ -333,7 +237,7 @@ class SetAdd:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class SetRemove:
     """`target =>> value;` remove a value from a set attribute."""
     target: AttrRef
@@ -341,7 +245,7 @@ class SetRemove:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class IfEff:
     """`IF { cond } { then } ELSE { otherwise }`."""
     cond: And
@@ -350,7 +254,7 @@ class IfEff:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class ForallEff:
     """`FORALL(Type V, {filter}, { effects })`."""
     type: str
@@ -365,7 +269,7 @@ Effect = Union[Assign, SetAdd, SetRemove, IfEff, ForallEff]
 
 # --------------------------------------------------------------------------- fact database
 
-@_frozen
+@dataclass(frozen=True)
 class EntityType:
     """A declared entity type. `parent` is a supertype (HDDL `a - b`); HATP types have none."""
     name: str
@@ -373,7 +277,7 @@ class EntityType:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Attribute:
     """An attribute of an entity type: static or dynamic, atom or set, with a value type.
 
@@ -387,7 +291,7 @@ class Attribute:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Obj:
     """A declared object (`X = new Type;`) or agent (`type == AGENT`)."""
     name: str
@@ -395,7 +299,7 @@ class Obj:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class InitialValue:
     """One initialisation statement, in file order.
 
@@ -415,7 +319,7 @@ class InitialValue:
 
 # --------------------------------------------------------------------------- HTN
 
-@_frozen
+@dataclass(frozen=True)
 class Param:
     """A typed parameter `Type Name`."""
     name: str
@@ -423,7 +327,7 @@ class Param:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Binding:
     """`V = SELECT(Type, {filter});` and its variants.
 
@@ -440,7 +344,7 @@ class Binding:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Subtask:
     """`n: Task(args) > k, j;` subtask n comes after k and j."""
     id: int
@@ -450,7 +354,7 @@ class Subtask:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Decomposition:
     """One `{ preconditions; subtasks }` alternative of a method.
 
@@ -465,7 +369,7 @@ class Decomposition:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Method:
     """A compound task: an optional goal and its alternatives."""
     name: str
@@ -475,7 +379,7 @@ class Method:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Action:
     """A primitive task (`action`) or a communication action (`commAction`).
 
@@ -499,10 +403,8 @@ class Action:
 
 # --------------------------------------------------------------------------- social rules
 
-@_frozen
+@dataclass(frozen=True)
 class UndesirableState:
-    """`undesirableState NAME { conds } penalty P`: paid for each state (after each action)
-    in which the conditions hold (LANGUAGE.md section 10)."""
     name: str
     cond: And
     penalty: Fraction
@@ -510,7 +412,7 @@ class UndesirableState:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class PatternStep:
     """One action of an undesirable-sequence pattern; args are Var (pattern variables,
     bound consistently across the pattern) or ObjRef/Lit constants."""
@@ -519,10 +421,8 @@ class PatternStep:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class UndesirableSequence:
-    """`undesirableSequence NAME { pattern } penalty P`: paid for each occurrence of the
-    pattern as consecutive actions of the sequential plan (LANGUAGE.md section 10)."""
     name: str
     pattern: tuple[PatternStep, ...]
     penalty: Fraction
@@ -530,10 +430,8 @@ class UndesirableSequence:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class EffortBalancing:
-    """`effortBalancing { agents ...; weight W; }`: weight times |effort(a) - effort(b)| for
-    each pair of the agents (LANGUAGE.md section 10)."""
     agents: tuple[str, ...]
     weight: Fraction
     priority: int = 1
@@ -541,10 +439,8 @@ class EffortBalancing:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class WastedTime:
-    """`wastedTime { agents ...; weight W; }`: weight times each agent's idle time between
-    its first and last action (LANGUAGE.md section 10)."""
     agents: tuple[str, ...]
     weight: Fraction
     priority: int = 1
@@ -552,10 +448,8 @@ class WastedTime:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class IntricateLinks:
-    """`intricateLinks { weight W; }`: weight times the number of causal links between
-    actions of different actors (LANGUAGE.md section 10)."""
     weight: Fraction
     priority: int = 1
     name: str = "intricateLinks"
@@ -567,7 +461,7 @@ SocialRule = Union[UndesirableState, UndesirableSequence, EffortBalancing, Waste
 
 # --------------------------------------------------------------------------- the scenario
 
-@_frozen
+@dataclass(frozen=True)
 class Problem:
     """The problem: root tasks (with orderings), the true world (answers to questions), and an
     optional goal that the final state must satisfy (HDDL `:goal`; HATP problems have none)."""
@@ -577,7 +471,7 @@ class Problem:
     pos: Pos = field(default=NOPOS, compare=False)
 
 
-@_frozen
+@dataclass(frozen=True)
 class Domain:
     """Everything a scenario file declares, in declaration order.
 
