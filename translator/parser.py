@@ -14,8 +14,6 @@ left to translator/checks.py, which also serves the HDDL front end.
 
 from __future__ import annotations
 
-import bisect
-import re
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -23,7 +21,7 @@ from typing import Iterable, Optional, Union
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
-from lark.lexer import BasicLexer, ContextualLexer, PatternRE, PatternStr, Scanner
+from lark.lexer import PatternStr
 
 from .errors import HatpError
 from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
@@ -33,175 +31,11 @@ from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, A
                     Or, Param, PatternStep, Pos, Problem, Quant, SetAdd, SetRemove, Size, StrVal,
                     Subtask, Term, UndesirableSequence, UndesirableState, Var, WastedTime)
 
-# --------------------------------------------------------------------------- the lexer
-#
-# lark's contextual lexer compiles, for every parser state it meets, one regular expression
-# of the terminals that state accepts (and one of its keywords): about 140 compilations for
-# a paper scenario, 25-30 ms of every command. The classes below give the same tokens, types
-# and errors from one expression of the grammar's terminals, compiled once per process: a
-# state's terminals are a sub-sequence of the grammar's, in the same order (lark sorts them
-# with one key), and an alternation takes the first of its branches that matches.
-
-class _Alternation:
-    """Some of the grammar's terminals, in lark's order, as one regular expression (compiled
-    when first needed; lark's Scanner splits it if it has more than 100 groups)."""
-
-    def __init__(self, root: BasicLexer, terminals: list):
-        self._root = root
-        self.terminals = terminals
-        self.rank = {t.name: i for i, t in enumerate(terminals)}
-        self._mres: Optional[list] = None
-
-    @property
-    def mres(self) -> list:
-        if self._mres is None:
-            r = self._root
-            self._mres = Scanner(self.terminals, r.g_regex_flags, r.re, r.use_bytes)._mres
-        return self._mres
-
-
-class _Grammar:
-    """What the state lexers share: which keywords each regex terminal spells (lark's
-    `_create_unless`, done once), an alternation and each terminal alone."""
-
-    def __init__(self, lexer: "_ContextualLexer"):
-        self._lexer = lexer
-        self.alternation: Optional[_Alternation] = None
-        self._alone: dict = {}
-        self._spelled: dict = {}
-
-    def prepare(self) -> None:
-        if self.alternation is not None:
-            return
-        self.root = root = self._lexer.root_lexer   # every terminal, sorted as each state
-                                                    # lexer sorts its own
-        strings = [t for t in root.terminals if isinstance(t.pattern, PatternStr)]
-        for retok in root.terminals:
-            if isinstance(retok.pattern, PatternRE):
-                regexp = retok.pattern.to_regexp()
-                self._spelled[retok.name] = [
-                    (t.pattern.value, t.name) for t in strings if t.priority == retok.priority
-                    and _matches_whole(regexp, t.pattern.value)]
-        # The alternation leaves the keywords out: a state that accepts a name recognises its
-        # keywords after the name (lark takes them out of its expression too). A state that
-        # accepts keywords but no name tries its terminals one by one.
-        keywords = {name for pairs in self._spelled.values() for _, name in pairs}
-        self.alternation = _Alternation(root, [t for t in root.terminals
-                                               if t.name not in keywords])
-
-    def spelled(self, regex_terminal: str) -> list:
-        """(keyword text, keyword terminal) pairs that the regex terminal matches whole."""
-        return self._spelled.get(regex_terminal, [])
-
-    def alone(self, term):
-        mre = self._alone.get(term.name)
-        if mre is None:
-            mre = self._alone[term.name] = re.compile(term.pattern.to_regexp())
-        return mre
-
-
-def _matches_whole(regexp: str, text: str) -> bool:
-    m = re.match(regexp, text)
-    return bool(m) and m.group(0) == text
-
-
-class _StateScanner:
-    """The scanner of one parser state (lark's Scanner interface: `match`, `allowed_types`).
-
-    The first terminal of an alternation that matches is also the first of the state's, if
-    the state accepts it and every terminal of the state is in the alternation; if the state
-    does not accept it, the state's terminals after it are tried one by one. A state that has
-    matched many tokens gets lark's own expression after all (a long file: it pays off)."""
-
-    BUSY = 200   # about what one compilation costs, in matches on the shared alternation
-
-    def __init__(self, grammar: _Grammar, terminals: list):
-        self._grammar = grammar
-        self.terminals = terminals
-        self._uses = 0
-        self.allowed_types = {t.name for t in terminals}
-        alt = grammar.alternation
-        self._alt = alt if self.allowed_types <= alt.rank.keys() else None
-        self._ranks = [self._alt.rank[t.name] for t in terminals] if self._alt else []
-
-    def match(self, text, pos):
-        self._uses += 1
-        if self._uses >= self.BUSY:
-            root = self._grammar.root
-            self.match = Scanner(self.terminals, root.g_regex_flags, root.re, root.use_bytes).match
-        first = 0
-        if self._alt is not None:
-            for mre in self._alt.mres:
-                m = mre.match(text.text, pos, text.end)
-                if m:
-                    if m.lastgroup in self.allowed_types:
-                        return m.group(0), m.lastgroup
-                    first = bisect.bisect_right(self._ranks, self._alt.rank[m.lastgroup])
-                    break
-            else:
-                return None
-        for t in self.terminals[first:]:
-            m = self._grammar.alone(t).match(text.text, pos, text.end)
-            if m:
-                return m.group(0), t.name
-        return None
-
-
-class _Keywords:
-    """lark's UnlessCallback, for terminals without flags: a NAME that spells a keyword the
-    state accepts is that keyword."""
-
-    def __init__(self, types: dict):
-        self.types = types
-
-    def __call__(self, tok: Token) -> Token:
-        tok.type = self.types.get(tok.value, tok.type)
-        return tok
-
-
-class _QuickLexer(BasicLexer):
-    """lark's lexer of one parser state, whose `_build_scanner` compiles nothing."""
-
-    def __init__(self, conf, comparator=None, grammar: Optional[_Grammar] = None):
-        super().__init__(conf, comparator)
-        self._grammar = grammar
-
-    def _build_scanner(self):
-        if (self._grammar is None or self.user_callbacks or self.use_bytes or self.re is not re
-                or self.g_regex_flags or any(t.pattern.flags for t in self.terminals)):
-            return super()._build_scanner()
-        self._grammar.prepare()
-        # lark's _create_unless: a keyword that a regex terminal of the state matches whole
-        # is taken out of the state's terminals and recognised after that terminal matched.
-        names = {t.name for t in self.terminals}
-        embedded: set = set()
-        self.callback = {}
-        for t in self.terminals:
-            types: dict = {}
-            for text, name in self._grammar.spelled(t.name):
-                if name in names:
-                    types.setdefault(text, name)
-                    embedded.add(name)
-            if types:
-                self.callback[t.name] = _Keywords(types)
-        return _StateScanner(self._grammar, [t for t in self.terminals if t.name not in embedded])
-
-
-class _ContextualLexer(ContextualLexer):
-    """lark's contextual lexer whose state lexers share one `_Grammar`."""
-
-    def __init__(self, conf, states, always_accept=()):
-        grammar = _Grammar(self)
-        self.BasicLexer = lambda c, comparator=None: _QuickLexer(c, comparator, grammar)
-        super().__init__(conf, states, always_accept)
-
-
 _GRAMMAR = Path(__file__).with_name("grammar.lark")
 # cache=True: lark keeps the compiled parser in the temp directory, keyed by the grammar's hash
 # (saves about 0.6 s per command-line run).
 _LARK = Lark(_GRAMMAR.read_text(), parser="lalr", lexer="contextual", propagate_positions=True,
-             start=["start", "task_call"], maybe_placeholders=False, cache=True,
-             _plugins={"ContextualLexer": _ContextualLexer})
+             start=["start", "task_call"], maybe_placeholders=False, cache=True)
 
 # Human words for the grammar's named terminals (anonymous string terminals print as 'text').
 _TERMINAL_WORDS = {
