@@ -14,8 +14,8 @@ the question has an answer). Off: the human believes what myself believes.
 The scenario is parsed once; each configuration is the parsed model with extra initial
 statements (dataclasses.replace), planned in this one process. The ASP planner grounds one
 program for all of them (--asp shared, the default: the initial values they disagree on are
-externals, AspSession.select switches them); --asp fresh grounds each configuration anew. Printed: the outcome of the
-first planning round (OK, QUESTION, NO_PLAN), the share of configurations whose result has a
+externals, AspSession.select switches them); --asp fresh grounds each configuration anew.
+Printed: the outcome of the first planning round (OK, QUESTION, NO_PLAN), the share of configurations whose result has a
 communication action of each type, and the total and median planning time per configuration.
 With --planner both, also the number of configurations on which the two planners disagree
 (report or objective).
@@ -99,17 +99,17 @@ def _init_worker(job) -> None:
     truth = _Truth(tapes, 2, seed)
     rng = random.Random(seed)
     on = [statements(truth, p, rng) for p in pairs(truth)]
-    planners = []
+    planners = []     # (name, mask -> PlanResult)
     if planner in ("asp", "both"):
         if shared:
             planners.append(("asp", _shared_asp(base, on, options)))
         else:
             from translator.asp.solve import solve as asp_solve
-            planners.append(("asp", asp_solve))
+            planners.append(("asp", lambda mask: asp_solve(_configuration(base, on, mask), options)))
     if planner in ("procedural", "both"):
         from translator.procedural import solve as proc_solve
-        planners.append(("procedural", proc_solve))
-    _WORKER.update(base=base, on=on, options=options, planners=planners)
+        planners.append(("procedural", lambda mask: proc_solve(_configuration(base, on, mask), options)))
+    _WORKER.update(planners=planners)
 
 
 def _configuration(base, on, mask):
@@ -130,27 +130,20 @@ def _shared_asp(base, on, options):
     variants = tuple(_configuration(base, on, mask) for mask in range(2 ** len(on)))
     session = {}
 
-    def solve(domain, opts, mask):
+    def solve(mask):
         if "s" not in session:
-            session["s"] = AspSession(base, opts, variants)
-        s = session["s"]
-        s.select(mask)
-        return s.solve()
-    solve.by_mask = True
+            session["s"] = AspSession(base, options, variants)
+        session["s"].select(mask)
+        return session["s"].solve()
     return solve
 
 
 def _plan_mask(mask: int) -> dict:
     """Plan one configuration: {planner: (report, communication kinds, seconds, objective)}."""
-    base, on = _WORKER["base"], _WORKER["on"]
-    domain = _configuration(base, on, mask)
     out = {}
     for name, solve in _WORKER["planners"]:
         t0 = time.perf_counter()
-        if getattr(solve, "by_mask", False):
-            r = solve(domain, _WORKER["options"], mask)
-        else:
-            r = solve(domain, _WORKER["options"])
+        r = solve(mask)
         out[name] = (r.report, sorted({p.communication for p in r.primitives if p.communication}),
                      time.perf_counter() - t0, _objective(r))
     return out

@@ -108,6 +108,7 @@ class Reifier:
         # variants: domains equal to `domain` but for their initial statements and world
         # block (a belief sweep); the initial values they disagree on become externals
         self.variants = tuple(variants)
+        self.variant_externals: list[list[str]] = [[] for _ in self.variants]
         self.d = domain
         self.o = options
         self.ev = CostEvaluator(domain)
@@ -319,34 +320,26 @@ class Reifier:
         self.init_vals = vals
         self.answerable = {}
         self.ansvals = {}
-        if self.variants:
-            # a belief sweep: one ground program for every variant. A value the variants agree
-            # on is a fact; the others are externals init/initm, one per value some variant
-            # gives, switched per variant by AspSession.select (variant_externals).
-            per = [self.initial_values(v.initial, holders, obj) for v in self.variants]
-            self.variant_externals = [[] for _ in per]
-            for key, v in vals.items():
-                if all(p[key] == v for p in per):
-                    self.emit_initial(key, v)
-                    continue
-                seen = {}
-                for i, p in enumerate(per):
-                    for atom in self.initial_atoms(key, p[key]):
-                        seen.setdefault(atom, []).append(i)
-                for atom, users in seen.items():
-                    self.emit(f"#external {atom}.")
-                    for i in users:
-                        self.variant_externals[i].append(atom)
-            for p in per:
-                for (h, e, an), v in p.items():
-                    if self.bm and h == self.me and v == UNKNOWN:
-                        self.answerable[(e, an)] = self.var(e, an)
-        else:
-            for key, v in vals.items():
+        # a belief sweep (variants): one ground program for every variant. A value they all
+        # agree on is a fact; the others are externals init/initm, one per value some variant
+        # gives, switched per variant by AspSession.select (variant_externals).
+        per = [self.initial_values(v.initial, holders, obj) for v in self.variants]
+        for key, v in vals.items():
+            if all(p[key] == v for p in per):
                 self.emit_initial(key, v)
-        for (h, e, an), v in vals.items():
-            if self.bm and h == self.me and v == UNKNOWN:
-                self.answerable[(e, an)] = self.var(e, an)
+                continue
+            users: dict[str, list[int]] = {}
+            for i, p in enumerate(per):
+                for atom in self.initial_atoms(key, p[key]):
+                    users.setdefault(atom, []).append(i)
+            for atom, ids in users.items():
+                self.emit(f"#external {atom}.")
+                for i in ids:
+                    self.variant_externals[i].append(atom)
+        for values in [vals] + per:
+            for (h, e, an), v in values.items():
+                if self.bm and h == self.me and v == UNKNOWN:
+                    self.answerable[(e, an)] = self.var(e, an)
         self.candidate_answers(obj)
 
     def initial_values(self, initial, holders, obj) -> dict:
@@ -984,7 +977,7 @@ class Reifier:
         f.ansvals = self.ansvals
         f.myself = self.me
         f.rules = self.kept_rules
-        f.variant_externals = getattr(self, "variant_externals", [])
+        f.variant_externals = self.variant_externals
         return f
 
 

@@ -124,14 +124,13 @@ class AspSession:
         self.told: list = []
         self.original = domain
         self.rebuilt = False
+        self._variant_syms = {a: clingo.parse_term(a) for atoms in self.facts.variant_externals
+                              for a in atoms}
 
     # -- a belief sweep: one ground program, one variant at a time
     def select(self, i: int) -> None:
         """Plan the i-th variant next: its initial values (externals of facts.py) on, every
         other variant's off. The ground program, and what later solves ground, is shared."""
-        if not hasattr(self, "_variant_syms"):
-            self._variant_syms = {a: clingo.parse_term(a) for atoms in self.facts.variant_externals
-                                  for a in atoms}
         mine = set(self.facts.variant_externals[i])
         for a, sym in self._variant_syms.items():
             self.ctl.assign_external(sym, a in mine)
