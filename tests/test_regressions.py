@@ -81,3 +81,11 @@ def test_a_branch_beyond_the_horizon_cap_is_not_claimed_proven():
     assert asp.stats["horizons"][-1] == 68
     assert (asp.report, asp.optimal) == ("NO_PLAN", False)
     assert proc.report == "OK" and [p.name for p in proc.primitives] == ["Act"]
+
+
+@pytest.mark.parametrize("planner", [asp_solve, procedural_solve], ids=["asp", "procedural"])
+def test_a_cycle_in_the_task_graph_does_not_inflate_the_fewest_ticks(planner):
+    domain, _ = load_scenario([os.path.join(HERE, "cases", "cycle_fewest_ticks.hatp")], None, None)
+    result = planner(domain, PlanOptions(max_steps=6))
+    assert (result.report, result.optimal) == ("OK", True)
+    assert [p.name for p in result.primitives] == ["Act", "Act2"]

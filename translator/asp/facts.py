@@ -126,6 +126,7 @@ class Reifier:
         self.dls = {}
         self.dec_task = {}
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
+        self._fewest: Optional[dict[str, int]] = None             # fewest_ticks, once computed
         self.dec_children: dict[str, list] = {}
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
@@ -793,25 +794,33 @@ class Reifier:
         return max(1, min(total, cap))
 
     def fewest_ticks(self):
-        """sym -> the fewest ticks a ground task takes in the depth-first order (memoised; a
-        cycle gives nothing shorter). Shared by the first horizon and the windows."""
-        memo: dict[str, int] = {}
-
-        def M(sym):
-            if sym in memo:
-                return memo[sym]
-            memo[sym] = 10 ** 6
+        """sym -> the fewest ticks a ground task takes in the depth-first order (10**6: none
+        finishes). Shared by the first horizon and the windows, which must be sound lower
+        bounds: computed as the least fixpoint over the task graph, because in a cycle a value
+        read while the cycle is being explored is not yet final (A -> [B] | [], B -> [A, act]:
+        B takes 3 ticks, not "A's unknown value + 2")."""
+        if self._fewest is not None:
+            return self._fewest.__getitem__
+        INF = 10 ** 6
+        val: dict[str, int] = {}
+        parents: dict[str, set[str]] = {}
+        for sym, gt in self.tasks.items():
+            val[sym] = 1 if gt.primitive else INF
+            for ch in self.task_children.get(sym, []):
+                for c in ch:
+                    parents.setdefault(c, set()).add(sym)
+        work = [s for s, gt in self.tasks.items() if not gt.primitive]
+        while work:
+            sym = work.pop()
             gt = self.tasks[sym]
-            if gt.primitive:
-                r = 1
-            else:
-                m = self.d.method(gt.name)
-                opts = [1] if m.goal is not None else []
-                opts += [1 + sum(M(c) for c in ch) for ch in self.task_children.get(sym, [])]
-                r = min(opts, default=10 ** 6)
-            memo[sym] = r
-            return r
-        return M
+            opts = [1] if self.d.method(gt.name).goal is not None else []
+            opts += [min(INF, 1 + sum(val.get(c, INF) for c in ch)) for ch in self.task_children.get(sym, [])]
+            r = min(opts, default=INF)
+            if r < val[sym]:
+                val[sym] = r
+                work.extend(parents.get(sym, ()))
+        self._fewest = val
+        return val.__getitem__
 
     def min_ticks(self) -> int:
         """The fewest ticks any complete branch takes (the first horizon tried)."""
