@@ -35,6 +35,11 @@ act(k) :- occurs(k,_).
 nsteps(k+1,N+1) :- nsteps(k,N), act(k).
 nsteps(k+1,N)   :- nsteps(k,N), not act(k).
 :- nsteps(k,N), act(k), N >= maxsteps.
+% the actions left: when no question can be asked (noquestion), a branch ends well only by
+% executing its whole list, and every entry still holds at least its fewest actions (fewacts/2,
+% the translator's bound). A branch whose steps so far and those exceed maxsteps has no plan
+% ahead, so it is cut in every mode: the truncated solve need not find it still running.
+:- noquestion, #sum{ A,P : ltask(k,P,G), fewacts(G,A) ; N,steps : nsteps(k,N) } > maxsteps.
 
 % ---------------------------------------------------------------------------- compound task (S14)
 % 1. the goal: holds -> done with no children; unknown read -> question (or no plan)
@@ -127,3 +132,11 @@ ctx(R,k) :- final(k), pgoal(R).
 #external trunc(k+1).
 :- stop(k+1), nonempty(k+1).
 :- trunc(k+1), not nonempty(k+1).
+
+#program horizon(h).
+% the work left (the complete solve at h, cur(h), of a branch that asks nothing): every entry
+% of the list before tick K still takes at least its fewest ticks (fewest/2, the translator's
+% bound), and ticks K..h are all there is. The sum cuts a branch as soon as its list outgrows
+% the horizon, not when it reaches it; a question ends a branch early (anyask(h) exempts it).
+anyask(h) :- ask(K,_), K <= h.
+:- cur(h), not anyask(h), K = 1..h, #sum{ M,P : ltask(K,P,G), fewest(G,M) } > h + 1 - K.

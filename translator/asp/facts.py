@@ -127,6 +127,7 @@ class Reifier:
         self.dec_task = {}
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
         self._fewest: Optional[dict[str, int]] = None             # fewest_ticks, once computed
+        self.questions = 0    # qact facts: question actions that can be inserted
         self.dec_children: dict[str, list] = {}
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
@@ -684,6 +685,7 @@ class Reifier:
                     sym = self.use_task(name, (self.me, p, e, AttrName(an)))
                     self.tasks[sym].comm = "question"
                     self.emit(f"qact({q(p)},{vs},{sym}).")
+                    self.questions += 1
 
     # ------------------------------------------------------------------ social rules
     def social(self) -> None:
@@ -793,14 +795,12 @@ class Reifier:
         self.horizon_exact = total < cap       # else the horizon cuts branches: no proof
         return max(1, min(total, cap))
 
-    def fewest_ticks(self):
-        """sym -> the fewest ticks a ground task takes in the depth-first order (10**6: none
-        finishes). Shared by the first horizon and the windows, which must be sound lower
-        bounds: computed as the least fixpoint over the task graph, because in a cycle a value
-        read while the cycle is being explored is not yet final (A -> [B] | [], B -> [A, act]:
-        B takes 3 ticks, not "A's unknown value + 2")."""
-        if self._fewest is not None:
-            return self._fewest.__getitem__
+    def _least(self, node: int, goal_skip: int) -> dict[str, int]:
+        """sym -> the least total over its decompositions, a primitive task counting 1, a
+        compound `node` plus its children, a goal skip `goal_skip` (10**6: none finishes). The
+        least fixpoint over the task graph, because in a cycle a value read while the cycle is
+        being explored is not yet final (A -> [B] | [], B -> [A, act]: B takes 3 ticks, not
+        "A's unknown value + 2"); the bounds built on it must be sound lower bounds."""
         INF = 10 ** 6
         val: dict[str, int] = {}
         parents: dict[str, set[str]] = {}
@@ -813,14 +813,24 @@ class Reifier:
         while work:
             sym = work.pop()
             gt = self.tasks[sym]
-            opts = [1] if self.d.method(gt.name).goal is not None else []
-            opts += [min(INF, 1 + sum(val.get(c, INF) for c in ch)) for ch in self.task_children.get(sym, [])]
+            opts = [goal_skip] if self.d.method(gt.name).goal is not None else []
+            opts += [min(INF, node + sum(val.get(c, INF) for c in ch)) for ch in self.task_children.get(sym, [])]
             r = min(opts, default=INF)
             if r < val[sym]:
                 val[sym] = r
                 work.extend(parents.get(sym, ()))
-        self._fewest = val
-        return val.__getitem__
+        return val
+
+    def fewest_ticks(self):
+        """sym -> the fewest ticks a ground task takes in the depth-first order. Shared by the
+        first horizon and the windows."""
+        if self._fewest is None:
+            self._fewest = self._least(node=1, goal_skip=1)
+        return self._fewest.__getitem__
+
+    def fewest_actions(self):
+        """sym -> the fewest actions (S17's steps) a ground task's decomposition holds."""
+        return self._least(node=0, goal_skip=0).__getitem__
 
     def min_ticks(self) -> int:
         """The fewest ticks any complete branch takes (the first horizon tried)."""
@@ -833,6 +843,7 @@ class Reifier:
         both are sound bounds of the depth-first order, so the grounder need not consider G
         outside its window (ordered tasks then occupy bands of ticks, not every tick)."""
         M = self.fewest_ticks()
+        A = self.fewest_actions()
         maxs = self.maxsize
         H = self.h
         early: dict[str, int] = {}
@@ -896,6 +907,9 @@ class Reifier:
             if sym in early:
                 l = late[sym] + (self.prim_comm_bound.get(sym, 0) if gt.primitive else 0)
                 self.emit(f"window({sym},{early[sym]},{min(l, beyond)}).")
+                # the fewest ticks and actions G takes (decomposition.lp: the work left)
+                self.emit(f"fewest({sym},{min(M(sym), H + 2)}).")
+                self.emit(f"fewacts({sym},{min(A(sym), self.o.max_steps + 1)}).")
 
     def max_tree_depth(self) -> int:
         """The deepest compound task of any tree (10**6 if the task graph has a cycle)."""
@@ -936,6 +950,10 @@ class Reifier:
         self.expand_all()
         self.communication()
         self.expand_all()
+        if not self.questions:
+            # no question action: a read of a variable myself does not know ends its branch
+            # without a plan, so a branch ends well only by executing its whole list
+            self.emit("noquestion.")
         dcost = max([0] + [decimals(c) for c in self.costs.values()])
         dtime = max([0] + [decimals(x) for d in self.durs.values() for x in d])
         dw = 0
