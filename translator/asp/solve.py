@@ -30,7 +30,7 @@ from .facts import Facts, reify, q
 
 ENC_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "encodings")
 ENCODINGS = ("conditions.lp", "state.lp", "decomposition.lp", "beliefs.lp", "questions.lp",
-             "schedule.lp", "social.lp", "objective.lp", "show.lp")
+             "schedule.lp", "social.lp", "objective.lp", "heuristic.lp", "show.lp")
 
 
 def encodings_text() -> str:
@@ -102,7 +102,7 @@ class AspSession:
         t0 = time.perf_counter()
         self.facts: Facts = reify(domain, options, self.variants)
         self.translate_s = time.perf_counter() - t0
-        args = ["--opt-mode=opt", "-W", "none"]
+        args = ["--opt-mode=opt", "--heuristic=Domain", "-W", "none"]
         if options.threads and options.threads > 1:
             args += ["-t", str(options.threads)]
         if options.first:
@@ -196,9 +196,10 @@ class AspSession:
         self.rebuilt = True
 
     # -- solving
-    def _solve_once(self, deadline, verbose, start, complete=True) -> dict:
-        """One optimization run in the current mode: the best model's symbols and cost."""
-        best: dict[str, Any] = {"models": 0, "finished": True}
+    def _solve_once(self, deadline, verbose, start, complete=True, give_up=None) -> dict:
+        """One optimization run in the current mode: the best model's symbols and cost. At
+        `give_up` (a perf_counter time) the run stops whatever it has ("gave_up")."""
+        best: dict[str, Any] = {"models": 0, "finished": True, "gave_up": False}
 
         def on_model(m: clingo.Model) -> None:
             best["models"] += 1
@@ -209,11 +210,16 @@ class AspSession:
                 print(f"asp: model {best['models']} cost {list(m.cost)} at "
                       f"{time.perf_counter() - start:.3f} s", file=sys.stderr)
 
-        if deadline is not None:
+        if deadline is not None or give_up is not None:
             # anytime: stop at the deadline, but not before a first model (if there is one)
             with self.ctl.solve(on_model=on_model, async_=True) as handle:
-                while not handle.wait(max(0.0, min(0.05, deadline - time.perf_counter()))):
-                    if time.perf_counter() >= deadline and ((complete and best["models"] > 0) or self._have_best):
+                while not handle.wait(0.05 if deadline is None else max(0.0, min(0.05, deadline - time.perf_counter()))):
+                    now = time.perf_counter()
+                    if give_up is not None and now >= give_up:
+                        handle.cancel()
+                        best["gave_up"] = True
+                        break
+                    if deadline is not None and now >= deadline and ((complete and best["models"] > 0) or self._have_best):
                         handle.cancel()
                         best["finished"] = False
                         break
@@ -251,7 +257,8 @@ class AspSession:
             self._set_mode(h, "complete")
             t0 = time.perf_counter()
             run = self._solve_once(deadline, opts.time_limit is not None, start)
-            solve_s += time.perf_counter() - t0
+            complete_s = time.perf_counter() - t0
+            solve_s += complete_s
             models += run["models"]
             if "symbols" in run:
                 best = run
@@ -271,9 +278,25 @@ class AspSession:
             # the optimality proof: every branch still running after h costs at least ...
             self._set_mode(h, "trunc")
             t0 = time.perf_counter()
-            tr = self._solve_once(deadline, False, start, complete=False)
+            # without a plan to compare against (none yet, or --first), only whether such a
+            # branch exists matters: a satisfiability question, not an optimization
+            # branch exists matters: a satisfiability question, not an optimization. Below the
+            # cap it gets as long as the complete solve took (at least 0.5 s): giving up only
+            # means that a branch may still run, so the horizon grows as if one did
+            cost_matters = best is not None and not is_question and not opts.first
+            give_up = None if cost_matters or at_cap else t0 + max(0.5, complete_s)
+            conf = self.ctl.configuration.solve
+            if not cost_matters:
+                conf.models, conf.opt_mode = "1", "ignore"
+            try:
+                tr = self._solve_once(deadline, False, start, complete=False, give_up=give_up)
+            finally:
+                conf.models, conf.opt_mode = ("1" if opts.first else "0"), "opt"
             solve_s += time.perf_counter() - t0
             models += tr["models"]
+            if tr["gave_up"]:
+                h = min(H, h + max(2, h // 2))
+                continue
             if not tr["finished"]:
                 optimal = False
                 break
