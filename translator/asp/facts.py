@@ -128,6 +128,7 @@ class Reifier:
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
         self._fewest: Optional[dict[str, int]] = None             # fewest_ticks, once computed
         self.questions = 0    # qact facts: question actions that can be inserted
+        self._static: Optional[dict] = None   # static_state, once computed ({}: not usable)
         self.dec_children: dict[str, list] = {}
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
@@ -491,6 +492,105 @@ class Reifier:
             self.bindings(gt, ai, dec, 0, p0, env, kids_all)
         self.task_children[gt.sym] = kids_all
 
+    # ------------------------------------------------------------------ static filters
+    def static_state(self) -> Optional[dict]:
+        """(E, a) -> value, for every attribute no effect writes, when the state is one shared
+        state fixed by the initial statements (S3: no myself; no belief-sweep variants), else
+        None. Atoms default to NULL (None), sets to the empty set (S1). A (E, a) missing from
+        the map (an unusual statement, an answer) is not decided here."""
+        if self._static is not None:
+            return self._static or None
+        self._static = {}
+        if self.bm or self.variants:
+            return None
+        written: set[str] = set()
+
+        def walk(effs):
+            for e in effs:
+                if isinstance(e, (Assign, SetAdd, SetRemove)):
+                    written.add(e.target.attr if isinstance(e.target.attr, str) else "")
+                    if not isinstance(e.target.attr, str):
+                        written.add("*")      # an attribute variable: anything may be written
+                elif isinstance(e, IfEff):
+                    walk(e.then)
+                    walk(e.otherwise)
+                elif isinstance(e, ForallEff):
+                    walk(e.body)
+        for a in self.d.actions:
+            walk(a.effects)
+        if "*" in written:
+            return None
+        static = {a.name for a in self.d.attributes if a.static and a.name not in written}
+        values: dict = {}
+        undecided: set = set()
+        for o in self.d.objects:
+            for a in self.d.attributes_of(o.type):
+                if a.name in static:
+                    values[(o.name, a.name)] = frozenset() if a.is_set else None
+        for iv in self.d.initial:
+            key = (iv.entity, iv.attr)
+            if key not in values:
+                continue
+            if iv.agent is not None or iv.value in (UNKNOWN, KNOWN):
+                undecided.add(key)
+            elif iv.op == "<<=" and isinstance(values[key], frozenset):
+                values[key] = values[key] | {iv.value}
+            elif iv.op == "=":
+                values[key] = iv.value
+            else:
+                undecided.add(key)
+        for key in undecided:
+            del values[key]
+        self._static = values
+        return values or None
+
+    def statically_false(self, cond, env) -> bool:
+        """True when a conjunct of `cond` reads only static attributes and is false in the
+        initial state (S5, S6), so that it is false in every state: a SELECT candidate with
+        such a filter is never a branch. Only the plain forms HDDL preconditions take are
+        decided (`x.a == lit`, `x.a != lit`, `y in x.a`, `y not in x.a`); anything else is left
+        to the solver."""
+        values = self.static_state()
+        if values is None:
+            return False
+        items = cond.items if isinstance(cond, And) else (cond,)
+
+        def name(term):
+            if isinstance(term, Var):
+                v = env.get(term.name)
+                return v if isinstance(v, str) and not isinstance(v, AttrName) else None
+            if isinstance(term, ObjRef):
+                return term.name
+            return None
+
+        def same(x, y):
+            return type(x) is type(y) and x == y
+
+        for c in items:
+            if isinstance(c, Compare) and c.op in ("==", "!=") and isinstance(c.right, Lit) \
+                    and isinstance(c.left, AttrRef) and c.left.agent is None and isinstance(c.left.attr, str):
+                e = name(c.left.base)
+                key = (e, c.left.attr)
+                lit = c.right.value
+                if e is None or key not in values or isinstance(values[key], frozenset):
+                    continue
+                if not (lit is None or isinstance(lit, (bool, str))) or isinstance(lit, (StrVal, AttrName)):
+                    continue
+                v = values[key]
+                if not (v is None or isinstance(v, (bool, str))) or isinstance(v, (StrVal, AttrName)):
+                    continue
+                if same(v, lit) != (c.op == "=="):
+                    return True
+            elif isinstance(c, Member) and c.set_ref.agent is None and isinstance(c.set_ref.attr, str):
+                e = name(c.set_ref.base)
+                x = name(c.elem)
+                key = (e, c.set_ref.attr)
+                if e is None or x is None or key not in values or not isinstance(values[key], frozenset):
+                    continue
+                if (x in values[key]) == c.negated:
+                    return True
+        return False
+
     def new_partial(self) -> int:
         self.partial_id += 1
         return self.partial_id
@@ -525,6 +625,8 @@ class Reifier:
         for rank, o in enumerate(cands, 1):
             e2 = dict(env)
             e2[b.var] = o.name
+            if b.mode == "select" and self.statically_false(b.filter, e2):
+                continue        # never a branch (SELECTONCE ranks stay as they are)
             r = self.cond(b.filter, e2)
             qn = self.new_partial()
             if b.mode == "select":
