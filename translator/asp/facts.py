@@ -508,9 +508,8 @@ class Reifier:
         def walk(effs):
             for e in effs:
                 if isinstance(e, (Assign, SetAdd, SetRemove)):
-                    written.add(e.target.attr if isinstance(e.target.attr, str) else "")
-                    if not isinstance(e.target.attr, str):
-                        written.add("*")      # an attribute variable: anything may be written
+                    # an attribute variable (E(X).T = ...) may write any attribute: "*"
+                    written.add(e.target.attr if isinstance(e.target.attr, str) else "*")
                 elif isinstance(e, IfEff):
                     walk(e.then)
                     walk(e.otherwise)
@@ -563,8 +562,8 @@ class Reifier:
                 return term.name
             return None
 
-        def same(x, y):
-            return type(x) is type(y) and x == y
+        def plain(x):        # NULL, a bool or an object name: compared structurally (S5)
+            return x is None or isinstance(x, (bool, str)) and not isinstance(x, (StrVal, AttrName))
 
         for c in items:
             if isinstance(c, Compare) and c.op in ("==", "!=") and isinstance(c.right, Lit) \
@@ -572,14 +571,10 @@ class Reifier:
                 e = name(c.left.base)
                 key = (e, c.left.attr)
                 lit = c.right.value
-                if e is None or key not in values or isinstance(values[key], frozenset):
-                    continue
-                if not (lit is None or isinstance(lit, (bool, str))) or isinstance(lit, (StrVal, AttrName)):
+                if e is None or key not in values or not plain(values[key]) or not plain(lit):
                     continue
                 v = values[key]
-                if not (v is None or isinstance(v, (bool, str))) or isinstance(v, (StrVal, AttrName)):
-                    continue
-                if same(v, lit) != (c.op == "=="):
+                if (type(v) is type(lit) and v == lit) != (c.op == "=="):
                     return True
             elif isinstance(c, Member) and c.set_ref.agent is None and isinstance(c.set_ref.attr, str):
                 e = name(c.set_ref.base)
@@ -626,7 +621,7 @@ class Reifier:
             e2 = dict(env)
             e2[b.var] = o.name
             if b.mode == "select" and self.statically_false(b.filter, e2):
-                continue        # never a branch (SELECTONCE ranks stay as they are)
+                continue        # never a branch (SELECT only: SELECTONCE's ranks stay contiguous)
             r = self.cond(b.filter, e2)
             qn = self.new_partial()
             if b.mode == "select":

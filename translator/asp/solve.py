@@ -279,7 +279,6 @@ class AspSession:
             self._set_mode(h, "trunc")
             t0 = time.perf_counter()
             # without a plan to compare against (none yet, or --first), only whether such a
-            # branch exists matters: a satisfiability question, not an optimization
             # branch exists matters: a satisfiability question, not an optimization. Below the
             # cap it gets as long as the complete solve took (at least 0.5 s): giving up only
             # means that a branch may still run, so the horizon grows as if one did
