@@ -128,12 +128,12 @@ class Reifier:
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
         self._fewest: Optional[dict[str, int]] = None             # fewest_ticks, once computed
         self.questions = 0    # qact facts: question actions that can be inserted
-        self._static: Optional[dict] = None   # static_state, once computed ({}: not usable)
         self.dec_children: dict[str, list] = {}
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
         self.if_idx = 0
         self.asking = False
+        self.static_values = self.static_state()   # for statically_false (None: not usable)
 
     # ------------------------------------------------------------------ values
     def _number_scale(self) -> int:
@@ -498,9 +498,6 @@ class Reifier:
         state fixed by the initial statements (S3: no myself; no belief-sweep variants), else
         None. Atoms default to NULL (None), sets to the empty set (S1). A (E, a) missing from
         the map (an unusual statement, an answer) is not decided here."""
-        if self._static is not None:
-            return self._static or None
-        self._static = {}
         if self.bm or self.variants:
             return None
         written: set[str] = set()
@@ -540,7 +537,6 @@ class Reifier:
                 undecided.add(key)
         for key in undecided:
             del values[key]
-        self._static = values
         return values or None
 
     def statically_false(self, cond, env) -> bool:
@@ -549,7 +545,7 @@ class Reifier:
         such a filter is never a branch. Only the plain forms HDDL preconditions take are
         decided (`x.a == lit`, `x.a != lit`, `y in x.a`, `y not in x.a`); anything else is left
         to the solver."""
-        values = self.static_state()
+        values = self.static_values
         if values is None:
             return False
         items = cond.items if isinstance(cond, And) else (cond,)

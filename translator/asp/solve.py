@@ -294,7 +294,7 @@ class AspSession:
             solve_s += time.perf_counter() - t0
             models += tr["models"]
             if tr["gave_up"]:
-                h = min(H, h + max(2, h // 2))
+                h = _next_horizon(h, H)
                 continue
             if not tr["finished"]:
                 optimal = False
@@ -309,7 +309,7 @@ class AspSession:
                 # a branch runs past the capped horizon and may do better: it was cut, no proof
                 optimal = False
                 break
-            h = min(H, h + max(2, h // 2))
+            h = _next_horizon(h, H)
         st = self.ctl.statistics
         stats = {
             "ground_s": round(self.ground_s - ground0, 4),
@@ -328,6 +328,11 @@ class AspSession:
         result.optimal = optimal
         result.stats = stats
         return result
+
+
+def _next_horizon(h: int, H: int) -> int:
+    """The horizon after h: half as many ticks again (at least 2 more), at most H."""
+    return min(H, h + max(2, h // 2))
 
 
 def _asked(run) -> bool:
