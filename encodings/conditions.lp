@@ -9,6 +9,16 @@ bellit(N) :- tconst(N,X), special(X).
 #program step(k).
 need(R,k) :- ctx(R,k).
 need(C,k) :- need(N,k), edge(N,C).
+% rneed(N,k): the reads of needed node N at k matter: to the question check (only with belief
+% management) and to the reads and belief reads of the executed action, shown to solve.py
+% (links, precedence, the schedule). Elsewhere (the preconditions of decompositions and
+% bindings without belief management: every HDDL domain) no reads are ground.
+rneed(R,k) :- qctx(R,k), bm.
+rneed(R,k) :- occurs(k,G), pre(G,R).
+rneed(R,k) :- occurs(k,G), eguard(G,_,R,_).
+rneed(N,k) :- occurs(k,G), eff(G,_,_,N,_,_,_).
+rneed(N,k) :- occurs(k,G), eff(G,_,_,_,_,_,N).
+rneed(C,k) :- rneed(N,k), edge(N,C).
 
 % myself's state, and myself's set members (state.lp keeps believes/4 for every agent)
 holds(V,X,k)   :- believes(M,V,X,k), myself(M).
@@ -20,25 +30,25 @@ tval(N,X,k) :- need(N,k), tconst(N,X).
 % base.a: base must evaluate to an entity that has attribute a; (E,a) is read (S8)
 tval(N,X,k) :- need(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,_), holds(var(E,A),X,k).
 tmem(N,X,k) :- need(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,set), hmember(var(E,A),X,k).
-reads(N,var(E,A),k) :- need(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,_).
+reads(N,var(E,A),k) :- rneed(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,_).
 % base(X).a with X myself is base.a
 tval(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,_), holds(var(E,A),X,k).
 tmem(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,set), hmember(var(E,A),X,k).
-reads(N,var(E,A),k) :- need(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,_).
+reads(N,var(E,A),k) :- rneed(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,_).
 % base(X).a with X another agent: X's belief (may be unknown/known); a belief read, not a read (S4)
 tval(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,_), not myself(Ag), tval(B,E,k),
                hasattr(E,A,_), believes(Ag,var(E,A),X,k).
 tmem(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,_), not myself(Ag), tval(B,E,k),
                hasattr(E,A,set), bmember(Ag,var(E,A),X,k).
-breads(N,Ag,var(E,A),k) :- need(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,_), not myself(Ag),
+breads(N,Ag,var(E,A),k) :- rneed(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,_), not myself(Ag),
                tval(B,E,k), hasattr(E,A,_).
 % size(ref): the number of members of a defined set (scaled like every number, S23)
 tval(N,num(C*ns),k) :- need(N,k), tsize(N,S), tval(S,elems,k), C = #count{ X : tmem(S,X,k) }.
 tdef(N,k) :- tval(N,_,k).
 
 % reads of a node: its own and every descendant's, all branches, no short-circuit (S8)
-reads(N,V,k) :- need(N,k), edge(N,C), reads(C,V,k).
-breads(N,Ag,V,k) :- need(N,k), edge(N,C), breads(C,Ag,V,k).
+reads(N,V,k) :- rneed(N,k), edge(N,C), reads(C,V,k).
+breads(N,Ag,V,k) :- rneed(N,k), edge(N,C), breads(C,Ag,V,k).
 
 % ---------------------------------------------------------------------------- comparisons (S5)
 % a side that is the literal unknown/known compares with the special value itself
