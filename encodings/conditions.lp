@@ -12,9 +12,10 @@ need(C,k) :- need(N,k), edge(N,C).
 % rneed(N,k): the reads of needed node N at k matter: to the question check (only with belief
 % management) and to the reads and belief reads of the executed action, shown to solve.py
 % (links, precedence, the schedule). Elsewhere (the preconditions of decompositions and
-% bindings without belief management: every HDDL domain) no reads are ground.
+% bindings without belief management: every HDDL domain) no reads are ground; nor where the
+% translator found them static (sreads/sread: no belief management, constant bases).
 rneed(R,k) :- qctx(R,k), bm.
-rneed(R,k) :- occurs(k,G), pre(G,R).
+rneed(R,k) :- occurs(k,G), pre(G,R), not sreads(G).
 rneed(R,k) :- occurs(k,G), eguard(G,_,R,_).
 rneed(N,k) :- occurs(k,G), eff(G,_,_,N,_,_,_).
 rneed(N,k) :- occurs(k,G), eff(G,_,_,_,_,_,N).

@@ -74,12 +74,17 @@ askopt(k,R) :- reach(k,Q), bonce(_,Q,_,R), question(R,k).
 % 3. one branch: a full decomposition, or a question
 1 { choose(k,P) : pass(k,P), full(P) ; askc(k,R) : askopt(k,R) } 1 :- branching(k).
 % ... and one linearization of its subtasks consistent with their orderings (S14.3):
-% lin(k,J,I) subtask J at position I; identical subtasks keep their order (symmetry)
+% lin(k,J,I) subtask J at position I; identical subtasks keep their order (symmetry).
+% A decomposition whose orderings admit only the written order (dtotal: every HDDL method)
+% takes it without a choice; the per-candidate choice and its ordering constraints (the
+% bulk of the ground program where methods have many bindings) are for the others only.
 chlen(k,M) :- choose(k,P), dlen(P,M).
-1 { lin(k,J,I) : I = 1..M } 1 :- choose(k,P), dlen(P,M), dsub(P,J,_).
-1 { lin(k,J,I) : dsub(P,J,_) } 1 :- choose(k,P), dlen(P,M), I = 1..M.
+tot(k) :- choose(k,P), dtotal(P).
+lin(k,J,J) :- tot(k), chlen(k,M), J = 1..M.
+1 { lin(k,J,I) : I = 1..M } 1 :- choose(k,P), not dtotal(P), dlen(P,M), dsub(P,J,_).
+1 { lin(k,J,I) : dsub(P,J,_) } 1 :- choose(k,P), not dtotal(P), dlen(P,M), I = 1..M.
 :- choose(k,P), dafter(P,J,J2), lin(k,J,I), lin(k,J2,I2), I < I2.
-:- choose(k,P), dsub(P,J,G), dsub(P,J2,G), J < J2, lin(k,J,I), lin(k,J2,I2), I > I2.
+:- choose(k,P), not dtotal(P), dsub(P,J,G), dsub(P,J2,G), J < J2, lin(k,J,I), lin(k,J2,I2), I > I2.
 
 % ---------------------------------------------------------------------------- list progression
 % the subtasks replace the front task, contiguously; an executed action or a skipped goal
@@ -87,8 +92,10 @@ chlen(k,M) :- choose(k,P), dlen(P,M).
 % an entry at position P after tick k reaches the front at tick k+P at the earliest; past its
 % window's end no branch gets there (the translator's bound), so it is not carried on: the
 % branch is cut instead (overdue), which keeps the grounding to the bands of the windows
-ltask(k+1,I,G)  :- choose(k,P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I <= L.
-overdue(k+1)    :- choose(k,P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I > L.
+ltask(k+1,I,G)  :- choose(k,P), not dtotal(P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I <= L.
+overdue(k+1)    :- choose(k,P), not dtotal(P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I > L.
+ltask(k+1,J,G)  :- choose(k,P), dtotal(P), dsub(P,J,G), window(G,_,L), k+J <= L.
+overdue(k+1)    :- choose(k,P), dtotal(P), dsub(P,J,G), window(G,_,L), k+J > L.
 ldep(k+1,I,D+1) :- chlen(k,M), I = 1..M, ldep(k,1,D), usedepth.
 shift(k,M-1) :- chlen(k,M).
 shift(k,-1)  :- skip(k).

@@ -3,6 +3,7 @@
 % of each action (for causal links, precedence and the schedule, S19-S21).
 #program step(k).
 stepread(k,V)     :- occurs(k,G), pre(G,R), reads(R,V,k).
+stepread(k,V)     :- occurs(k,G), sread(G,V).
 stepread(k,V)     :- occurs(k,G), eguard(G,_,R,_), reads(R,V,k).
 stepread(k,V)     :- occurs(k,G), eff(G,_,_,N,_,_,_), reads(N,V,k).
 stepread(k,V)     :- occurs(k,G), eff(G,_,_,_,_,_,N), reads(N,V,k).

@@ -67,6 +67,17 @@ specialcopy(k,G,Ag,V,St) :- lastcopy(k,G,Ag,V,I,VN), not opafter(k,G,Ag,V,I), tv
 believes(Ag,V,St,k+1) :- specialcopy(k,G,Ag,V,St).
 believes(Ag,V,elems,k+1) :- setw(k,G,Ag,V), not specialcopy(k,G,Ag,V,_).
 
+% static effects: for an action whose net effect the translator resolved (no belief
+% management, unguarded leaves, named targets, constant values: every HDDL action), the
+% variables written (swrite), an atom's new value (satom; none: the last write was not an
+% assignment), a written set's members: those added last (sin) and the old ones no
+% operation touched (stouch); a written set is elems. One rule per fact kind, none per leaf.
+written(k,M,V) :- occurs(k,G), swrite(G,V), myself(M).
+believes(M,V,X,k+1) :- occurs(k,G), satom(G,V,X), myself(M).
+believes(M,V,elems,k+1) :- occurs(k,G), sset(G,V), myself(M).
+bmember(M,V,X,k+1) :- occurs(k,G), sin(G,V,X), myself(M).
+bmember(M,V,X,k+1) :- occurs(k,G), sset(G,V), bmember(M,V,X,k), myself(M), not stouch(G,V,X).
+
 % ---------------------------------------------------------------------------- inertia
 % every agent not written keeps its value (S16), at every tick (compound ticks write nothing)
 believes(Ag,V,X,k+1) :- believes(Ag,V,X,k), not written(k,Ag,V).

@@ -26,11 +26,15 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
   bsel(P,Q,R). bonce(P,Q,Rank,R).      SELECT / SELECTONCE-SELECTORDERED candidate Q of P, filter R
   full(P). dlen(P,M). dsub(P,J,G). dafter(P,J,J2).  a full decomposition P: subtask J is G,
                                        J comes after J2 (the encoding chooses a linearization)
+  dtotal(P).                           P's orderings admit only the written order (no dafter)
   rtask(J,G). rafter(J,J2). rootlen(M). the problem's tasks (S13)
   pre(G,R). participant(G,P,I). actor(G,P). cost(G,C). comm(G,Type).
+  sreads(G). sread(G,V).               the variables G's preconditions read, when static
   commact(Type,P,E,T,G).               communication action G of Type to P about E.T (T null: all)
   qact(Q,V,G).                         the question action asking Q about V
   eff(G,I,Op,TB,TAg,A,VN). eguard(G,I,R,pos|neg).   leaf effects in written order, their guards
+  swrite(G,V). satom(G,V,X). sset(G,V). sin(G,V,X). stouch(G,V,X).
+                                                   or their net result, when it is static
   tconst(N,X). tattr(N,B,A). tbel(N,B,AgN,A). tsize(N,S).  terms
   ccmp(N,Op,L,R). cmem(N,X,S,pos|neg). cand(N). cor(N). cnot(N,C). cimp(N,F,B). edge(N,C).
   pgoal(R).                            the problem goal
@@ -116,6 +120,9 @@ class Reifier:
         self.bm = domain.myself is not None
         self.out: list[str] = []
         self.nodes: dict[Any, int] = {}
+        self.node_keys: dict[int, Any] = {}       # the inverse of nodes
+        self.const_raw: dict[int, Any] = {}       # constant node -> its model value
+        self.sreads_memo: dict[int, Optional[frozenset]] = {}
         self.next_id = 1
         self.ns = self._number_scale()
         self.set_attrs = {a.name for a in domain.attributes if a.is_set}
@@ -203,13 +210,49 @@ class Reifier:
             n = self.next_id
             self.next_id += 1
             self.nodes[key] = n
+            self.node_keys[n] = key
             for f in facts(n):
                 self.emit(f)
         return n
 
     def const(self, v) -> int:
         s = self.val(v)
-        return self.node(("c", s), lambda n: [f"tconst({n},{s})."])
+        n = self.node(("c", s), lambda n: [f"tconst({n},{s})."])
+        self.const_raw[n] = v
+        return n
+
+    def static_reads(self, n: int) -> Optional[frozenset]:
+        """The variables node n reads (S8: every branch, no short-circuit) when they are the
+        same at every tick: every attribute read has a constant base and no agent. None when
+        some read depends on the state (a chain E.a.b, a belief E(X).a)."""
+        if n in self.sreads_memo:
+            return self.sreads_memo[n]
+        key = self.node_keys[n]
+        kind = key[0]
+        if kind in ("c", "undef"):
+            r = frozenset()
+        elif kind == "a":
+            base, a = key[1], key[2]
+            if self.node_keys[base][0] != "c":
+                r = None
+            else:
+                ob = self.d.object(self.const_raw[base]) if isinstance(self.const_raw[base], str) else None
+                has = ob is not None and any(x.name == a for x in self.d.attributes_of(ob.type))
+                r = frozenset([self.var(ob.name, a)]) if has else frozenset()
+        elif kind == "b":
+            r = None
+        else:
+            kids = {"size": key[1:2], "and": key[1], "or": key[1], "not": key[1:2],
+                    "cmp": key[2:4], "mem": key[1:3], "imp": key[1:3]}[kind]
+            r = frozenset()
+            for k in kids:
+                kr = self.static_reads(k)
+                if kr is None:
+                    r = None
+                    break
+                r |= kr
+        self.sreads_memo[n] = r
+        return r
 
     def term(self, t, env) -> int:
         if isinstance(t, Lit):
@@ -594,13 +637,17 @@ class Reifier:
             self.dec_task[p] = gt.sym
             self.dls[p] = (ai, p, tuple(subs))
             self.emit(f"dlen({p},{len(subs)}).")
+            after = {j: [ids.index(a) for a in st.after if a in ids] for j, st in enumerate(dec.subtasks)}
+            total = written_order_forced(after)
+            if total:
+                self.emit(f"dtotal({p}).")
             for j, (st, sym) in enumerate(zip(dec.subtasks, subs), 1):
                 self.emit(f"dsub({p},{j},{sym}).")
-                for a in st.after:
-                    if a in ids:
-                        self.emit(f"dafter({p},{j},{ids.index(a) + 1}).")
+                if not total:
+                    for a in st.after:
+                        if a in ids:
+                            self.emit(f"dafter({p},{j},{ids.index(a) + 1}).")
             kids_all.append(list(subs))
-            after = {j: [ids.index(a) for a in st.after if a in ids] for j, st in enumerate(dec.subtasks)}
             self.dec_children.setdefault(gt.sym, []).append((tuple(subs), after))
             return
         b: Binding = dec.bindings[bi]
@@ -631,7 +678,15 @@ class Reifier:
         env = {p.name: v for p, v in zip(a.params, gt.args)}
         sym = gt.sym
         self.emit(f"prim({sym}).")
-        self.emit(f"pre({sym},{self.cond(a.preconditions, env)}).")
+        pre = self.cond(a.preconditions, env)
+        self.emit(f"pre({sym},{pre}).")
+        # without belief management the reads of the preconditions matter only to the plan's
+        # links (stepread): when they are static, they are facts (conditions.lp, show.lp)
+        sr = None if self.bm else self.static_reads(pre)
+        if sr is not None:
+            self.emit(f"sreads({sym}).")
+            for v in sorted(sr):
+                self.emit(f"sread({sym},{v}).")
         seen = set()
         parts = []
         for i in a.participant_indexes:
@@ -656,7 +711,12 @@ class Reifier:
             effs = [Assign(AttrRef(Var(pe.name), Var(pt.name), Var(pb.name)),
                            AttrRef(Var(pe.name), Var(pt.name), Var(pa.name)))] + effs
         self.asking = not a.is_comm
-        self.effects(sym, effs, env, ())
+        static = None if (self.bm or a.is_comm) else self.static_effects(effs, env)
+        if static is None:
+            self.effects(sym, effs, env, ())
+        else:
+            for f in static:
+                self.emit(f.format(g=sym))
         others = [p for p in parts if p != self.me]
         self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions)
 
@@ -725,6 +785,68 @@ class Reifier:
                     self.emit(f"eff({sym},{i},{op},{tb},{tag},{q(an)},{vn}).")
                     for (r, pol) in guards:
                         self.emit(f"eguard({sym},{i},{r},{pol}).")
+
+    def static_effects(self, effs, env) -> Optional[list[str]]:
+        """The effects of an action as their net result, when that is the same at every tick:
+        without belief management (only myself is written), every leaf unguarded (no IF, no
+        FORALL), its target a named entity and its value a constant, no whole-set assignment.
+        The last write per atom variable and per set element wins (S16) here, at translation,
+        so that encodings/state.lp grounds nothing per effect leaf for such an action (swrite,
+        satom, sset, sin, stouch facts; None: the general eff/eguard path)."""
+        writes: dict[str, tuple] = {}        # var -> ("atom", value or None) | ("set", {x: in?})
+        order: list[str] = []
+        for e in effs:
+            if not isinstance(e, (Assign, SetAdd, SetRemove)):
+                return None
+            t = e.target
+            if t.agent is not None:
+                continue                       # a belief target writes nothing without bm
+            if not isinstance(t.base, (Var, ObjRef, Myself)):
+                return None
+            ent = self.term_value(t.base, env)
+            ob = self.d.object(ent) if isinstance(ent, str) else None
+            if ob is None:
+                continue                       # an undefined base writes nothing
+            attrs = {x.name: x for x in self.d.attributes_of(ob.type)}
+            attr = self.attr_name(t.attr, env)
+            names = [attr] if attr is not None else list(attrs)
+            for an in names:
+                if an not in attrs:
+                    continue
+                vt = e.value
+                if isinstance(vt, (Lit, BeliefLit)):
+                    x = self.val(vt.value)
+                elif isinstance(vt, (Var, ObjRef, Myself)):
+                    x = self.val(self.term_value(vt, env))
+                else:
+                    return None
+                v = self.var(ent, an)
+                if v not in writes:
+                    order.append(v)
+                if attrs[an].is_set:
+                    if isinstance(e, Assign):
+                        return None
+                    old = writes.get(v, ("set", {}))[1]
+                    ops = dict(old)
+                    ops.pop(x, None)
+                    ops[x] = isinstance(e, SetAdd)
+                    writes[v] = ("set", ops)
+                else:
+                    writes[v] = ("atom", x if isinstance(e, Assign) else None)
+        facts = []
+        for v in order:
+            kind, w = writes[v]
+            facts.append(f"swrite({{g}},{v}).")
+            if kind == "atom":
+                if w is not None:
+                    facts.append(f"satom({{g}},{v},{w}).")
+            else:
+                facts.append(f"sset({{g}},{v}).")
+                for x, isin in w.items():
+                    facts.append(f"stouch({{g}},{v},{x}).")
+                    if isin:
+                        facts.append(f"sin({{g}},{v},{x}).")
+        return facts
 
     def term_value(self, t, env):
         if isinstance(t, Var):
@@ -1099,6 +1221,21 @@ class Reifier:
         f.rules = self.kept_rules
         f.variant_externals = self.variant_externals
         return f
+
+
+def written_order_forced(after: dict[int, list[int]]) -> bool:
+    """Whether the orderings of a decomposition's subtasks (after[j]: the subtasks j comes
+    after, 0-based) admit only the written order: every subtask comes, directly or through
+    others, after the one written before it. (Every HDDL method with ordered subtasks.)"""
+    def before(j: int) -> set[int]:
+        seen, todo = set(), list(after.get(j, ()))
+        while todo:
+            i = todo.pop()
+            if i not in seen:
+                seen.add(i)
+                todo.extend(after.get(i, ()))
+        return seen
+    return all(j - 1 in before(j) for j in range(1, len(after)))
 
 
 def reify(domain: Domain, options: PlanOptions, variants: tuple = ()) -> Facts:

@@ -1,0 +1,167 @@
+"""Two things the ASP translator resolves at translation instead of per tick in the ground
+program (translator/asp/facts.py), both for the HDDL benchmarks' sake:
+
+- static effects: without belief management, an action whose leaf effects are unguarded and
+  write constants into named variables gets its net result as facts (swrite/satom/sset/sin/
+  stouch), the last write per variable and per set element winning (S16), instead of eff/3
+  leaves that state.lp resolves at every tick;
+- static reads: without belief management, the variables an action's preconditions read (for
+  the plan's links) are facts (sread) when no read depends on the state;
+- forced orders: a decomposition whose orderings admit only the written order (dtotal) takes it
+  without the linearization choice (decomposition.lp).
+
+Each is checked at the facts (the feature is there) and by solving with it switched off (the
+plans and objectives must not change, and must be the procedural planner's)."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from translator.asp import facts as asp_facts
+from translator.asp.facts import domain_facts, written_order_forced
+from translator.asp.solve import solve as asp_solve
+from translator.options import PlanOptions
+from translator.parser import parse_hatp
+from translator.procedural import solve as procedural_solve
+
+# Do writes I.v twice and touches I.s three times: only the last write per variable and per
+# element counts, and Check can run only if that was resolved so. Fix is guarded (an IF), so
+# it stays on the general path. Either's subtasks are unordered, and only Touch before Mark
+# works: its linearization is chosen.
+TEXT = """
+factdatabase {
+  define entityType Item; define entityType Box;
+  define entityAttributes Item { dynamic atom number v; dynamic set Box s; dynamic atom bool done; }
+  %s
+  I1 = new Item; B1 = new Box; B2 = new Box; B3 = new Box;
+  I1.v = 0; I1.s <<= B3; I1.done = false;
+}
+HTN {
+  method Work(Agent A, Item I) {
+    { preconditions { };
+      subtasks { 1: Do(A, I); 2: Check(A, I) > 1; 3: Fix(A, I) > 2; }; }
+  }
+  method Either(Agent A, Item I) {
+    { preconditions { };
+      subtasks { 1: Mark(A, I); 2: Touch(A, I); }; }
+  }
+  action Do(Agent A, Item I) {
+    preconditions { I.v == 0; };
+    effects { I.v = 1; I.s <<= B1; I.s =>> B1; I.s <<= B2; I.s =>> B3; I.s <<= B3; I.v = 2; };
+    cost { 1 };
+  }
+  action Touch(Agent A, Item I) {
+    preconditions { };
+    effects { I.s =>> B2; };
+    cost { 2 };
+  }
+  action Mark(Agent A, Item I) {
+    preconditions { B2 not in I.s; };
+    effects { I.v = 4; };
+    cost { 1 };
+  }
+  action Check(Agent A, Item I) {
+    preconditions { I.v == 2; B2 in I.s; B3 in I.s; B1 not in I.s; };
+    effects { I.done = true; };
+    cost { 1 };
+  }
+  action Fix(Agent A, Item I) {
+    preconditions { I.done == true; };
+    effects { IF { I.v == 2; } { I.v = 3; }; };
+    cost { 1 };
+  }
+}
+problem { tasks { 1: Work(R, I1); 2: Either(R, I1) > 1; }; }
+"""
+
+NO_MYSELF = "R = new Agent;"
+WITH_MYSELF = "R = myself;"
+
+
+def facts_of(agent_line: str) -> str:
+    return domain_facts(parse_hatp(TEXT % agent_line, "compiled.hatp"), PlanOptions(max_steps=8))
+
+
+def facts_for(facts: str, action: str) -> list[str]:
+    return [f for f in facts.splitlines() if f'("{action}",' in f]
+
+
+def test_written_order_forced():
+    assert written_order_forced({0: [], 1: [0], 2: [1]})            # a chain
+    assert written_order_forced({0: [], 1: [0], 2: [1, 0]})         # with a shortcut
+    assert written_order_forced({0: [], 1: []}) is False            # unordered siblings
+    assert written_order_forced({0: [1], 1: []}) is False           # the reverse order
+    assert written_order_forced({0: [], 1: [0], 2: [0]}) is False   # 1 and 2 unordered
+    assert written_order_forced({0: []})                            # one subtask
+    assert written_order_forced({})                                 # none
+
+
+def test_static_effects_are_facts_without_belief_management():
+    f = facts_of(NO_MYSELF)
+    do = facts_for(f, "Do")
+    assert not [x for x in do if x.startswith("eff(")]
+    var_v, var_s = 'var("I1","v")', 'var("I1","s")'
+    assert f'satom(t("Do","R","I1"),{var_v},num(2)).' in do
+    assert f'sset(t("Do","R","I1"),{var_s}).' in do
+    # the last operation per element: B1 removed, B2 and B3 added
+    assert {x for x in do if x.startswith("sin(")} == {
+        f'sin(t("Do","R","I1"),{var_s},"B2").', f'sin(t("Do","R","I1"),{var_s},"B3").'}
+    assert len([x for x in do if x.startswith("stouch(")]) == 3
+    check = facts_for(f, "Check")
+    assert {x for x in check if x.startswith("sread(")} == {
+        f'sread(t("Check","R","I1"),{var_v}).', f'sread(t("Check","R","I1"),{var_s}).'}
+    # the guarded effect stays a leaf with its guard
+    fix = facts_for(f, "Fix")
+    assert [x for x in fix if x.startswith("eff(")] and [x for x in fix if x.startswith("eguard(")]
+    assert not [x for x in fix if x.startswith("swrite(")]
+
+
+def test_with_belief_management_effects_stay_leaves():
+    do = facts_for(facts_of(WITH_MYSELF), "Do")
+    assert len([x for x in do if x.startswith("eff(")]) == 7
+    assert not [x for x in do if x.startswith(("swrite(", "satom(", "sin(", "sread("))]
+
+
+def test_forced_orders_have_no_linearization_facts():
+    f = facts_of(NO_MYSELF)
+    total = set(re.findall(r"^dtotal\((\d+)\)\.", f, re.M))
+    ordered = set(re.findall(r'^dsub\((\d+),3,t\("Fix"', f, re.M))
+    unordered = set(re.findall(r'^dsub\((\d+),2,t\("Touch"', f, re.M))
+    assert len(ordered) == len(unordered) == 1
+    assert ordered <= total                             # Work: 1 < 2 < 3
+    assert not unordered & total                        # Either: unordered siblings
+    for p in ordered:
+        assert not re.findall(rf"^dafter\({p},", f, re.M)
+
+
+def solve_both(agent_line: str, switched_off: bool, monkeypatch):
+    if switched_off:
+        monkeypatch.setattr(asp_facts.Reifier, "static_effects", lambda self, effs, env: None)
+        monkeypatch.setattr(asp_facts, "written_order_forced", lambda after: False)
+        monkeypatch.setattr(asp_facts.Reifier, "static_reads", lambda self, n: None)
+    domain = parse_hatp(TEXT % agent_line, "compiled.hatp")
+    opts = PlanOptions(max_steps=8)
+    return asp_solve(domain, opts), procedural_solve(domain, opts)
+
+
+@pytest.mark.parametrize("switched_off", [False, True], ids=["compiled", "general"])
+@pytest.mark.parametrize("agent_line", [NO_MYSELF, WITH_MYSELF], ids=["no-myself", "myself"])
+def test_the_plans_are_the_procedural_planners(agent_line, switched_off, monkeypatch):
+    asp, proc = solve_both(agent_line, switched_off, monkeypatch)
+    assert asp.report == proc.report == "OK"
+    assert asp.objective == proc.objective
+    assert asp.optimal and proc.optimal
+    assert [p.name for p in asp.primitives] == ["Do", "Check", "Fix", "Touch", "Mark"]
+    assert [p.name for p in proc.primitives] == ["Do", "Check", "Fix", "Touch", "Mark"]
+    # the causal links come from the reads and writes: static reads (sread) and static
+    # writes give the procedural planner's links
+    assert links(asp) == links(proc)
+    assert ("Do", "Check") in {(a, b) for a, b, _ in links(asp)}
+
+
+def links(result):
+    name = {p.id: p.name for p in result.primitives}
+    return sorted((name[l.source], name[l.target], tuple(sorted(map(str, l.variables))))
+                  for l in result.links)
