@@ -165,3 +165,86 @@ def links(result):
     name = {p.id: p.name for p in result.primitives}
     return sorted((name[l.source], name[l.target], tuple(sorted(map(str, l.variables))))
                   for l in result.links)
+
+
+# Depth (S17): Walk recurses with a Step before the recursive call, so reaching depth d costs
+# d - 1 actions; Spin recurses with nothing beside it. With no question action, a branch whose
+# actions so far plus the fewest actions of its list exceed max_steps is cut anyway, so the
+# depth of list entries (ldep/3) need not be ground when no path to a depth beyond the bound
+# weighs at most max_steps (depth_bound_redundant).
+DEPTH = """
+factdatabase {
+  define entityType Token;
+  define entityAttributes Agent { dynamic set Token done; }
+  R = new Agent; T1 = new Token; T2 = new Token; T3 = new Token; T4 = new Token;
+}
+HTN {
+  method Walk(Agent A) {
+    { preconditions { size(A.done) >= 3; }; subtasks { }; }
+    { preconditions { };
+      subtasks { T = SELECTONCE(Token, { T not in A.done; }); 1: Step(A, T); 2: Walk(A) > 1; }; }
+  }
+  method Spin(Agent A) {
+    { preconditions { }; subtasks { 1: Spin(A); }; }
+    { preconditions { }; subtasks { T = SELECTONCE(Token, { T not in A.done; }); 1: Step(A, T); }; }
+  }
+  action Step(Agent A, Token T) { preconditions { }; effects { A.done <<= T; }; cost { 1 }; }
+}
+problem { tasks { 1: %s(R); }; }
+"""
+
+
+@pytest.mark.parametrize("task,max_steps,max_depth,grounds_depth,report", [
+    ("Walk", 3, 5, False, "OK"),       # depth 6 needs 5 Steps done or kept: more than 3
+    ("Walk", 3, 2, True, "NO_PLAN"),   # depth 3 needs 2: the bound bites (Walk needs depth 4)
+    ("Spin", 6, 3, True, "OK"),        # any depth with no action: the bound bites
+])
+def test_depth_is_ground_only_where_the_bound_can_bite(task, max_steps, max_depth, grounds_depth, report):
+    domain = parse_hatp(DEPTH % task, "depth.hatp")
+    opts = PlanOptions(max_steps=max_steps, max_depth=max_depth)
+    facts = domain_facts(domain, opts)
+    assert ("usedepth." in facts.splitlines()) == grounds_depth
+    asp, proc = asp_solve(domain, opts), procedural_solve(domain, opts)
+    assert asp.report == proc.report == report
+    assert asp.objective == proc.objective
+
+
+# The cost floor (facts.cost_floor): the least cost the root tasks' decompositions can hold,
+# preconditions ignored. A plan that costs it is optimal without a proof, even in --first mode.
+FLOOR = """
+factdatabase {
+  define entityType Spot;
+  define entityAttributes Agent { dynamic atom Spot at; }
+  R = new Agent; S1 = new Spot; S2 = new Spot; R.at = S1;
+}
+HTN {
+  method Go(Agent A, Spot S) {
+    { preconditions { }; subtasks { 1: Hop(A, S); }; }
+    { preconditions { }; subtasks { 1: Walk(A, S); }; }
+  }
+  action Hop(Agent A, Spot S) { preconditions { %s }; effects { A.at = S; }; cost { 1 }; }
+  action Walk(Agent A, Spot S) { preconditions { }; effects { A.at = S; }; cost { 3 }; }
+}
+problem { tasks { 1: Go(R, S2); }; }
+"""
+
+
+@pytest.mark.parametrize("hop_pre,cost,first_proven", [
+    ("", 1, True),                     # Hop works: the plan costs the floor
+    ("A.at == S2;", 3, False),         # Hop never works: Walk costs more than the floor
+])
+def test_a_plan_at_the_cost_floor_is_optimal_without_a_proof(hop_pre, cost, first_proven):
+    domain = parse_hatp(FLOOR % hop_pre, "floor.hatp")
+    floor = asp_facts.reify(domain, PlanOptions(max_steps=4)).cost_floor
+    assert floor is not None and floor > 0
+    first = asp_solve(domain, PlanOptions(max_steps=4, first=True))
+    assert first.report == "OK" and first.cost == cost
+    assert first.optimal is first_proven
+    full = asp_solve(domain, PlanOptions(max_steps=4))
+    assert full.optimal and full.cost == cost
+
+
+def test_no_cost_floor_with_a_social_rule():
+    text = FLOOR % "" + "socialrules { undesirableState Far { R.at == S2; } penalty 1 priority 2; }"
+    domain = parse_hatp(text, "floor.hatp")
+    assert asp_facts.reify(domain, PlanOptions(max_steps=4)).cost_floor is None

@@ -19,6 +19,7 @@ from translator.model import (AGENT, And, Action, Assign, AttrRef, Attribute, Co
                               Param, Problem, Subtask, Var, UNKNOWN, KNOWN)
 from translator.options import PlanOptions
 from translator.parser import parse_hatp
+from translator.asp.facts import reify
 from translator.asp.solve import AspSession, solve, program_text
 
 OPTS = PlanOptions(max_steps=12)
@@ -411,7 +412,11 @@ def test_intricate_links():
 def test_first_and_anytime_modes():
     d = dom(BASE, TWO, "1: Put(T1, B1); 2: Put(T2, B1) > 1;")
     r = solve(d, PlanOptions(max_steps=12, first=True))
-    assert r.report == "OK" and not r.optimal and r.cost == 6
+    # the first plan costs the translator's cost floor, so it is known optimal without a
+    # proof (a first plan above the floor is not: tests/test_asp_compiled.py)
+    assert r.report == "OK" and r.cost == 6
+    f = reify(d, PlanOptions(max_steps=12))
+    assert f.cost_floor == 6 * f.unit and r.optimal
     r2 = solve(d, PlanOptions(max_steps=12, time_limit=30))
     assert r2.report == "OK" and r2.optimal and r2.cost == 6
     r3 = solve(d, PlanOptions(max_steps=12, threads=2))

@@ -98,6 +98,7 @@ class Facts:
     roots: tuple = ()
     step_rules: str = ""
     min_ticks: int = 1
+    cost_floor: Optional[int] = None   # no plan costs less (None: no such bound)
     costs: dict[str, Any] = field(default_factory=dict)
     durations: dict[str, tuple] = field(default_factory=dict)
     answerable: dict[tuple[str, str], str] = field(default_factory=dict)   # (E,a) -> var symbol
@@ -1010,17 +1011,16 @@ class Reifier:
         self.horizon_exact = total < cap       # else the horizon cuts branches: no proof
         return max(1, min(total, cap))
 
-    def _least(self, node: int, goal_skip: int) -> dict[str, int]:
+    def _least(self, node: int, goal_skip: int, prim=None, INF=10 ** 6) -> dict[str, int]:
         """sym -> the least total over its decompositions, a primitive task counting 1, a
         compound `node` plus its children, a goal skip `goal_skip` (10**6: none finishes). The
         least fixpoint over the task graph, because in a cycle a value read while the cycle is
         being explored is not yet final (A -> [B] | [], B -> [A, act]: B takes 3 ticks, not
         "A's unknown value + 2"); the bounds built on it must be sound lower bounds."""
-        INF = 10 ** 6
         val: dict[str, int] = {}
         parents: dict[str, set[str]] = {}
         for sym, gt in self.tasks.items():
-            val[sym] = 1 if gt.primitive else INF
+            val[sym] = (1 if prim is None else prim(sym)) if gt.primitive else INF
             for ch in self.task_children.get(sym, []):
                 for c in ch:
                     parents.setdefault(c, set()).add(sym)
@@ -1046,6 +1046,21 @@ class Reifier:
     def fewest_actions(self):
         """sym -> the fewest actions (S17's steps) a ground task's decomposition holds."""
         return self._least(node=0, goal_skip=0).__getitem__
+
+    def cost_floor(self) -> Optional[int]:
+        """A lower bound on the objective of every plan, in the objective's unit: the least
+        cost each root task's decompositions can hold (preconditions ignored; communication
+        actions only add). A complete plan that costs this much is optimal without a proof
+        (solve.py stops there). None where the objective is more than the actions' costs (a
+        social rule kept) or a cost is negative."""
+        if self.kept_rules:
+            return None
+        w = {sym: int(Fraction(c) * self.unit) for sym, c in self.costs.items()}
+        if any(v < 0 for v in w.values()):
+            return None
+        val = self._least(node=0, goal_skip=0, prim=lambda sym: w.get(sym, 0), INF=float("inf"))
+        total = sum(val[r] for r in self.root_syms)
+        return None if total == float("inf") else int(total)
 
     def min_ticks(self) -> int:
         """The fewest ticks any complete branch takes (the first horizon tried)."""
@@ -1149,6 +1164,43 @@ class Reifier:
         except RecursionError:
             return 10 ** 6
 
+    def depth_bound_redundant(self) -> bool:
+        """Whether every branch that decomposes a compound task deeper than the depth bound is
+        cut anyway by the actions bound (decomposition.lp: with no question action, a branch
+        whose steps so far plus the fewest actions of its list exceed max_steps). Reaching a
+        task at depth d means, at every level above it, executing the siblings before the
+        chosen child and keeping those after it: at least the fewest actions of them all (and
+        of the other root tasks). When no path to depth max_depth + 1 weighs at most
+        max_steps, no depth needs to be ground (ldep/3), which was a third of the ground program
+        of recursive domains (Blocksworld, Transport)."""
+        if self.questions:
+            return False
+        fa = self.fewest_actions()
+        cap = self.o.max_steps
+        roots = list(self.root_syms)
+        total_roots = sum(fa(r) for r in roots)
+        level: dict[str, int] = {}
+        for r in roots:
+            if not self.tasks[r].primitive:
+                w = total_roots - fa(r)
+                if w <= cap and w < level.get(r, cap + 1):
+                    level[r] = w
+        for _ in range(self.o.depth_bound):       # level d holds the compound tasks at depth d+1
+            nxt: dict[str, int] = {}
+            for sym, w in level.items():
+                for ch in self.task_children.get(sym, []):
+                    tot = sum(fa(c) for c in ch)
+                    for c in ch:
+                        if self.tasks[c].primitive:
+                            continue
+                        w2 = w + tot - fa(c)
+                        if w2 <= cap and w2 < nxt.get(c, cap + 1):
+                            nxt[c] = w2
+            if not nxt:
+                return True
+            level = nxt
+        return False
+
     def list_bound(self) -> int:
         # the task list is at most the roots plus, per level of depth, the widest decomposition
         widest = max((len(ch) for v in self.task_children.values() for ch in v), default=1)
@@ -1200,7 +1252,7 @@ class Reifier:
         self.emit(f"#const maxlist={self.list_bound()}.")
         self.emit(f"#const maxsteps={self.o.max_steps}.")
         self.emit(f"#const maxdepth={self.o.depth_bound}.")
-        if self.o.depth_bound < min(self.h, self.max_tree_depth()):
+        if self.o.depth_bound < min(self.h, self.max_tree_depth()) and not self.depth_bound_redundant():
             self.emit("usedepth.")
         self.emit(f"#const nvars={self.nvars}.")
         self.emit(f"#const ns={self.ns}.")
@@ -1211,6 +1263,7 @@ class Reifier:
         f.dls = self.dls
         f.dec_task = self.dec_task
         f.roots = tuple(self.root_syms)
+        f.cost_floor = self.cost_floor()
         f.step_rules = "\n".join(self.step_rules) + "\n"
         f.min_ticks = self.min_ticks()
         f.costs = self.costs

@@ -201,7 +201,9 @@ class AspSession:
         `give_up` (a perf_counter time) the run stops whatever it has ("gave_up")."""
         best: dict[str, Any] = {"models": 0, "finished": True, "gave_up": False}
 
-        def on_model(m: clingo.Model) -> None:
+        floor = self.facts.cost_floor if complete else None
+
+        def on_model(m: clingo.Model):
             best["models"] += 1
             best["symbols"] = m.symbols(shown=True)
             best["cost"] = dict(zip(m.priority, m.cost))
@@ -209,6 +211,14 @@ class AspSession:
             if verbose:
                 print(f"asp: model {best['models']} cost {list(m.cost)} at "
                       f"{time.perf_counter() - start:.3f} s", file=sys.stderr)
+            # a complete plan at the translator's cost floor: nothing anywhere costs less,
+            # so the search stops here, proven (only the actions' costs are in the objective)
+            if floor is not None and best["cost"].get(1, 0) == floor and \
+                    all(c == 0 for p, c in best["cost"].items() if p != 1):
+                best["at_floor"] = True
+                best["proven"] = True
+                return False
+            return True
 
         if deadline is not None or give_up is not None:
             # anytime: stop at the deadline, but not before a first model (if there is one)
@@ -265,6 +275,10 @@ class AspSession:
                 self._have_best = True
             if not run["finished"]:
                 optimal = False
+                break
+            if run.get("at_floor"):
+                # the plan costs the translator's floor: optimal, whatever lies beyond h
+                optimal = True
                 break
             is_question = best is not None and _asked(best)
             at_cap = h >= H and (self.dead_after is None or self.dead_after > H) and not self.facts.horizon_exact
