@@ -128,6 +128,12 @@ class Reifier:
         self.ns = self._number_scale()
         self.set_attrs = {a.name for a in domain.attributes if a.is_set}
         self.obj_index = {o.name: i for i, o in enumerate(domain.objects)}
+        self._objects_of: dict[str, tuple] = {}
+        self._attributes_of: dict[str, tuple] = {}
+        self._object: dict[str, Any] = {}
+        self._qstr: dict[str, str] = {}
+        for o in domain.objects:
+            self._object.setdefault(o.name, o)
         self.tasks: dict[str, GroundTask] = {}
         self.pending: list[str] = []
         self.partial_id = 0
@@ -142,6 +148,23 @@ class Reifier:
         self.if_idx = 0
         self.asking = False
         self.static_values = self.static_state()   # for statically_false (None: not usable)
+
+    # ------------------------------------------------------------------ the model, memoised
+    # (the model's lookups scan its lists; a binding tree asks them once per candidate)
+    def objects_of(self, type_name: str) -> tuple:
+        r = self._objects_of.get(type_name)
+        if r is None:
+            r = self._objects_of[type_name] = self.d.objects_of(type_name)
+        return r
+
+    def object(self, name: str):
+        return self._object.get(name)
+
+    def attributes_of(self, type_name: str) -> tuple:
+        r = self._attributes_of.get(type_name)
+        if r is None:
+            r = self._attributes_of[type_name] = self.d.attributes_of(type_name)
+        return r
 
     # ------------------------------------------------------------------ values
     def _number_scale(self) -> int:
@@ -177,6 +200,11 @@ class Reifier:
         return 10 ** d
 
     def val(self, v) -> str:
+        if type(v) is str:              # an object name, by far the most frequent
+            r = self._qstr.get(v)
+            if r is None:
+                r = self._qstr[v] = q(v)
+            return r
         if v is None:
             return "null"
         if v == UNKNOWN:
@@ -237,8 +265,8 @@ class Reifier:
             if self.node_keys[base][0] != "c":
                 r = None
             else:
-                ob = self.d.object(self.const_raw[base]) if isinstance(self.const_raw[base], str) else None
-                has = ob is not None and any(x.name == a for x in self.d.attributes_of(ob.type))
+                ob = self.object(self.const_raw[base]) if isinstance(self.const_raw[base], str) else None
+                has = ob is not None and any(x.name == a for x in self.attributes_of(ob.type))
                 r = frozenset([self.var(ob.name, a)]) if has else frozenset()
         elif kind == "b":
             r = None
@@ -319,7 +347,7 @@ class Reifier:
                                                             f"edge({n},{s})."])
         if isinstance(c, Quant):
             parts = []
-            for o in self.d.objects_of(c.type):
+            for o in self.objects_of(c.type):
                 e2 = dict(env)
                 e2[c.var] = o.name
                 f = self.cond(c.filter, e2)
@@ -564,7 +592,7 @@ class Reifier:
         values: dict = {}
         undecided: set = set()
         for o in self.d.objects:
-            for a in self.d.attributes_of(o.type):
+            for a in self.attributes_of(o.type):
                 if a.name in static:
                     values[(o.name, a.name)] = frozenset() if a.is_set else None
         for iv in self.d.initial:
@@ -649,10 +677,10 @@ class Reifier:
                         if a in ids:
                             self.emit(f"dafter({p},{j},{ids.index(a) + 1}).")
             kids_all.append(list(subs))
-            self.dec_children.setdefault(gt.sym, []).append((tuple(subs), after))
+            self.dec_children.setdefault(gt.sym, []).append((tuple(subs), None if total else after))
             return
         b: Binding = dec.bindings[bi]
-        cands = list(self.d.objects_of(b.type))
+        cands = list(self.objects_of(b.type))
         if b.mode == "selectordered":
             keyed = []
             for o in cands:
@@ -729,7 +757,7 @@ class Reifier:
                 n += mult
                 walk(x.base, mult)
             elif isinstance(x, Quant):
-                k = len(self.d.objects_of(x.type))
+                k = len(self.objects_of(x.type))
                 walk(x.filter, mult * k)
                 walk(x.body, mult * k)
             elif isinstance(x, (tuple, list)):
@@ -756,7 +784,7 @@ class Reifier:
                 self.effects(sym, e.then, env, guards + ((r, "pos"),))
                 self.effects(sym, e.otherwise, env, guards + ((r, "neg"),))
             elif isinstance(e, ForallEff):
-                for o in self.d.objects_of(e.type):
+                for o in self.objects_of(e.type):
                     e2 = dict(env)
                     e2[e.var] = o.name
                     r = self.cond(e.filter, e2)
@@ -774,8 +802,8 @@ class Reifier:
                 names = [attr] if attr is not None else None
                 if names is None:   # T bound to NULL: once per attribute of E, attribute order
                     ev = self.term_value(t.base, env)
-                    ob = self.d.object(ev)
-                    names = [a.name for a in self.d.attributes_of(ob.type)] if ob else []
+                    ob = self.object(ev)
+                    names = [a.name for a in self.attributes_of(ob.type)] if ob else []
                 for an in names:
                     vt = e.value
                     if isinstance(vt, AttrRef) and attr is None:
@@ -805,10 +833,10 @@ class Reifier:
             if not isinstance(t.base, (Var, ObjRef, Myself)):
                 return None
             ent = self.term_value(t.base, env)
-            ob = self.d.object(ent) if isinstance(ent, str) else None
+            ob = self.object(ent) if isinstance(ent, str) else None
             if ob is None:
                 continue                       # an undefined base writes nothing
-            attrs = {x.name: x for x in self.d.attributes_of(ob.type)}
+            attrs = {x.name: x for x in self.attributes_of(ob.type)}
             attr = self.attr_name(t.attr, env)
             names = [attr] if attr is not None else list(attrs)
             for an in names:
@@ -1097,8 +1125,16 @@ class Reifier:
                 work.append(sym)
 
         def sibling_offsets(syms, after):
-            """(fewest ticks that must precede, most ticks that may precede) per sibling."""
+            """(fewest ticks that must precede, most ticks that may precede) per sibling;
+            after None: the written order is forced (prefix sums)."""
             n = len(syms)
+            if after is None:
+                out, e, l = [], 0, 0
+                for sym in syms:
+                    out.append((e, l))
+                    e += M(sym)
+                    l += maxs(sym)
+                return out
             succ = {i: set() for i in range(n)}
             for i, js in after.items():
                 for j in js:
