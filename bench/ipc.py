@@ -57,7 +57,7 @@ class Run:
     problem: str
     planner: str
     mode: str
-    status: str = "error"           # solved | no_plan | timeout | memory | error | invalid
+    status: str = "error"           # solved | late (a plan after the limit) | no_plan | timeout | memory | error | invalid
     optimal: bool = False
     wall_s: float = 0.0
     peak_mb: float = 0.0
@@ -197,7 +197,9 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
         r.ground_s = (r.ground_s or 0) + float(stats.get("ground_s", 0) or 0)
         r.solve_s = (r.solve_s or 0) + float(stats.get("solve_s", 0) or 0)
         if obj.get("report") == "OK":
-            r.status = "solved"
+            # a first plan can come after the CLI's --time-limit (the anytime deadline waits
+            # for a first model): past the instance's limit it does not count
+            r.status = "solved" if r.wall_s <= limit else "late"
             r.optimal = bool(obj.get("optimal"))
             r.horizon = h
             r.steps = sum(1 for t in obj.get("tasks", []) if t.get("primitive"))
@@ -309,7 +311,7 @@ def main(argv: Optional[list[str]] = None) -> int:
                     depth = a.max_depth
                     prev = first_runs.get((planner, p))
                     if mode == "optimal" and prev is not None and a.max_steps == "auto":
-                        if prev.status != "solved":
+                        if prev.status not in ("solved", "late"):
                             r = Run(dom, os.path.basename(p), planner, mode, status="skipped",
                                     message="first mode found no plan")
                             runs.append(r)
