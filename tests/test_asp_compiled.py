@@ -138,7 +138,7 @@ def test_forced_orders_have_no_linearization_facts():
 
 def solve_both(agent_line: str, switched_off: bool, monkeypatch):
     if switched_off:
-        monkeypatch.setattr(asp_facts.Reifier, "static_effects", lambda self, effs, env: None)
+        monkeypatch.setattr(asp_facts.Reifier, "static_effects", lambda self, sym, effs, env: None)
         monkeypatch.setattr(asp_facts, "written_order_forced", lambda after: False)
         monkeypatch.setattr(asp_facts.Reifier, "static_reads", lambda self, n: None)
     domain = parse_hatp(TEXT % agent_line, "compiled.hatp")

@@ -141,6 +141,7 @@ class Reifier:
         self.dec_task = {}
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
         self._fewest: Optional[dict[str, int]] = None             # fewest_ticks, once computed
+        self._fewacts: Optional[dict[str, int]] = None            # fewest_actions, once computed
         self.questions = 0    # qact facts: question actions that can be inserted
         self.dec_children: dict[str, list] = {}
         self.prim_comm_bound: dict[str, int] = {}
@@ -740,12 +741,12 @@ class Reifier:
             effs = [Assign(AttrRef(Var(pe.name), Var(pt.name), Var(pb.name)),
                            AttrRef(Var(pe.name), Var(pt.name), Var(pa.name)))] + effs
         self.asking = not a.is_comm
-        static = None if (self.bm or a.is_comm) else self.static_effects(effs, env)
+        static = None if (self.bm or a.is_comm) else self.static_effects(sym, effs, env)
         if static is None:
             self.effects(sym, effs, env, ())
         else:
             for f in static:
-                self.emit(f.format(g=sym))
+                self.emit(f)
         others = [p for p in parts if p != self.me]
         self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions)
 
@@ -815,7 +816,7 @@ class Reifier:
                     for (r, pol) in guards:
                         self.emit(f"eguard({sym},{i},{r},{pol}).")
 
-    def static_effects(self, effs, env) -> Optional[list[str]]:
+    def static_effects(self, sym, effs, env) -> Optional[list[str]]:
         """The effects of an action as their net result, when that is the same at every tick:
         without belief management (only myself is written), every leaf unguarded (no IF, no
         FORALL), its target a named entity and its value a constant, no whole-set assignment.
@@ -855,26 +856,23 @@ class Reifier:
                 if attrs[an].is_set:
                     if isinstance(e, Assign):
                         return None
-                    old = writes.get(v, ("set", {}))[1]
-                    ops = dict(old)
-                    ops.pop(x, None)
-                    ops[x] = isinstance(e, SetAdd)
-                    writes[v] = ("set", ops)
+                    ops = writes.setdefault(v, ("set", {}))[1]
+                    ops[x] = isinstance(e, SetAdd)          # the last operation per element
                 else:
                     writes[v] = ("atom", x if isinstance(e, Assign) else None)
         facts = []
         for v in order:
             kind, w = writes[v]
-            facts.append(f"swrite({{g}},{v}).")
+            facts.append(f"swrite({sym},{v}).")
             if kind == "atom":
                 if w is not None:
-                    facts.append(f"satom({{g}},{v},{w}).")
+                    facts.append(f"satom({sym},{v},{w}).")
             else:
-                facts.append(f"sset({{g}},{v}).")
+                facts.append(f"sset({sym},{v}).")
                 for x, isin in w.items():
-                    facts.append(f"stouch({{g}},{v},{x}).")
+                    facts.append(f"stouch({sym},{v},{x}).")
                     if isin:
-                        facts.append(f"sin({{g}},{v},{x}).")
+                        facts.append(f"sin({sym},{v},{x}).")
         return facts
 
     def term_value(self, t, env):
@@ -1073,7 +1071,9 @@ class Reifier:
 
     def fewest_actions(self):
         """sym -> the fewest actions (S17's steps) a ground task's decomposition holds."""
-        return self._least(node=0, goal_skip=0).__getitem__
+        if self._fewacts is None:
+            self._fewacts = self._least(node=0, goal_skip=0)
+        return self._fewacts.__getitem__
 
     def cost_floor(self) -> Optional[int]:
         """A lower bound on the objective of every plan, in the objective's unit: the least
