@@ -43,6 +43,7 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -64,6 +65,10 @@ NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
 def q(s: str) -> str:
     """A clingo string literal."""
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+# the literal of a name, memoised: a binding tree spells the same object names ever again
+name_literal = functools.lru_cache(maxsize=None)(q)
 
 
 def decimals(x) -> int:
@@ -131,7 +136,7 @@ class Reifier:
         self._objects_of: dict[str, tuple] = {}
         self._attributes_of: dict[str, tuple] = {}
         self._object: dict[str, Any] = {}
-        self._qstr: dict[str, str] = {}
+        self._orderings: dict[int, tuple] = {}    # id(decomposition) -> orderings()
         for o in domain.objects:
             self._object.setdefault(o.name, o)
         self.tasks: dict[str, GroundTask] = {}
@@ -202,10 +207,7 @@ class Reifier:
 
     def val(self, v) -> str:
         if type(v) is str:              # an object name, by far the most frequent
-            r = self._qstr.get(v)
-            if r is None:
-                r = self._qstr[v] = q(v)
-            return r
+            return name_literal(v)
         if v is None:
             return "null"
         if v == UNKNOWN:
@@ -659,6 +661,16 @@ class Reifier:
         self.partial_id += 1
         return self.partial_id
 
+    def orderings(self, dec) -> tuple[dict[int, list[int]], bool]:
+        """A decomposition's orderings (subtask index -> the indexes it comes after) and
+        whether they force the written order; the same for every binding of its variables."""
+        r = self._orderings.get(id(dec))
+        if r is None:
+            ids = [s.id for s in dec.subtasks]
+            after = {j: [ids.index(a) for a in st.after if a in ids] for j, st in enumerate(dec.subtasks)}
+            r = self._orderings[id(dec)] = (after, written_order_forced(after))
+        return r
+
     def bindings(self, gt, ai, dec, bi, p, env, kids_all) -> None:
         if bi == len(dec.bindings):
             self.emit(f"full({p}).")
@@ -667,8 +679,7 @@ class Reifier:
             self.dec_task[p] = gt.sym
             self.dls[p] = (ai, p, tuple(subs))
             self.emit(f"dlen({p},{len(subs)}).")
-            after = {j: [ids.index(a) for a in st.after if a in ids] for j, st in enumerate(dec.subtasks)}
-            total = written_order_forced(after)
+            after, total = self.orderings(dec)
             if total:
                 self.emit(f"dtotal({p}).")
             for j, (st, sym) in enumerate(zip(dec.subtasks, subs), 1):

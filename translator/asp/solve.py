@@ -366,7 +366,6 @@ class _ValProxy:
     """The value encoder of facts.Reifier without a domain (for answers)."""
     def __init__(self, ns):
         self.ns = ns
-        self._qstr: dict[str, str] = {}     # Reifier.val's memo of name literals
 
 
 def solve(domain: Domain, options: PlanOptions) -> PlanResult:
