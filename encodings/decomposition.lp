@@ -1,8 +1,12 @@
 % ============================================================================ decomposition
 % The depth-first progression of the task list (S13-S18), one tick per event: a compound
 % expansion, a goal skip, a communication action, an action, or the question that ends the
-% branch. ltask(k,P,G): before tick k the task list holds ground task G at position P
-% (1 = front); ldep(k,P,D) its depth. The tick of an event is also its tree node's name.
+% branch. The list is a stack indexed from the bottom: llen(k,N) before tick k it holds N
+% entries; ltask(k,B,G) the entry at height B is ground task G (B = N is the front);
+% ldep(k,B,D) its depth. Only the front changes at a tick, so every entry below it keeps
+% its height and is carried on unchanged: the ground list is one atom per task a branch can
+% hold at a height, not one per distance from the front, which moves at every tick.
+% The tick of an event is also its tree node's name.
 % solve.py grounds step(1), step(2), ... as the horizon deepens (see the end of this file).
 
 #program base.
@@ -13,23 +17,31 @@
 1 { rlin(J,I) : rtask(J,_) } 1 :- rootlen(M), I = 1..M.
 :- rlin(J,I), rlin(J2,I2), rafter(J,J2), I < I2.
 :- rlin(J,I), rlin(J2,I2), rtask(J,G), rtask(J2,G), J < J2, I > I2.
-ltask(1,I,G) :- rlin(J,I), rtask(J,G).
-ldep(1,I,1)  :- rlin(J,I), usedepth.
+llen(1,M) :- rootlen(M).
+llen(1,0) :- not rootlen(_).
+ltask(1,M-I+1,G) :- rootlen(M), rlin(J,I), rtask(J,G).
+ldep(1,M-I+1,1)  :- rootlen(M), rlin(J,I), usedepth.
 nsteps(1,0).
-nonempty(1) :- ltask(1,_,_).
+nonempty(1) :- llen(1,N), N > 0.
 final(1) :- not nonempty(1).
 hasgoal(G) :- goal(G,_).
+% dof(G,P): partial decomposition P is one of compound task G's
+dof(G,P) :- alt(G,P,_,_).
+dof(G,Q) :- dof(G,P), bsel(P,Q,_).
+dof(G,Q) :- dof(G,P), bonce(P,Q,_,_).
 
 #program step(k).
 % window/3 (translator): the ticks at which G can be the front at all
-front(k,G)  :- ltask(k,1,G), window(G,E,L), E <= k, k <= L.
-:- ltask(k,1,G), not front(k,G).
+% lfront(k,N,G): the front, at height N, is G
+lfront(k,N,G) :- llen(k,N), ltask(k,N,G).
+front(k,G)  :- lfront(k,_,G), window(G,E,L), E <= k, k <= L.
+:- lfront(k,_,G), not front(k,G).
 frontc(k,G) :- front(k,G), comp(G).
 frontp(k,G) :- front(k,G), prim(G).
 
 % ---------------------------------------------------------------------------- bounds (S17)
 % a compound task decomposed deeper than maxdepth fails; at most maxsteps actions
-:- frontc(k,_), ldep(k,1,D), D > maxdepth.
+:- frontc(k,_), llen(k,N), ldep(k,N,D), D > maxdepth.
 % (the translator emits usedepth only when the depth bound can bite before the horizon)
 act(k) :- occurs(k,_).
 nsteps(k+1,N+1) :- nsteps(k,N), act(k).
@@ -39,7 +51,7 @@ nsteps(k+1,N)   :- nsteps(k,N), not act(k).
 % executing its whole list, and every entry still holds at least its fewest actions (fewacts/2,
 % the translator's bound). A branch whose steps so far and those exceed maxsteps has no plan
 % ahead, so it is cut in every mode: the truncated solve need not find it still running.
-:- noquestion, #sum{ A,P : ltask(k,P,G), fewacts(G,A) ; N,steps : nsteps(k,N) } > maxsteps.
+:- noquestion, #sum{ A,P,G : ltask(k,P,G), fewacts(G,A) ; N,steps : nsteps(k,N) } > maxsteps.
 
 % ---------------------------------------------------------------------------- compound task (S14)
 % 1. the goal: holds -> done with no children; unknown read -> question (or no plan)
@@ -87,27 +99,38 @@ lin(k,J,J) :- tot(k), chlen(k,M), J = 1..M.
 :- choose(k,P), not dtotal(P), dsub(P,J,G), dsub(P,J2,G), J < J2, lin(k,J,I), lin(k,J2,I2), I > I2.
 
 % ---------------------------------------------------------------------------- list progression
-% the subtasks replace the front task, contiguously; an executed action or a skipped goal
-% pops the front; a communication action keeps it (S15.2: step 1 starts again)
-% an entry at position P after tick k reaches the front at tick k+P at the earliest; past its
-% window's end no branch gets there (the translator's bound), so it is not carried on: the
-% branch is cut instead (overdue), which keeps the grounding to the bands of the windows
-ltask(k+1,I,G)  :- choose(k,P), not dtotal(P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I <= L.
-overdue(k+1)    :- choose(k,P), not dtotal(P), lin(k,J,I), dsub(P,J,G), window(G,_,L), k+I > L.
-ltask(k+1,J,G)  :- choose(k,P), dtotal(P), dsub(P,J,G), window(G,_,L), k+J <= L.
-overdue(k+1)    :- choose(k,P), dtotal(P), dsub(P,J,G), window(G,_,L), k+J > L.
-ldep(k+1,I,D+1) :- chlen(k,M), I = 1..M, ldep(k,1,D), usedepth.
+% the subtasks replace the front task, contiguously, the first to be done on top; an executed
+% action or a skipped goal pops the front; a communication action keeps it (S15.2: step 1
+% starts again); a question ends the branch (no shift, so no list after it)
+% subtask at position I of the M reaches the front at tick k+I at the earliest; past its
+% window's end no branch gets there (the translator's bound), so it is not put on the list:
+% the branch is cut instead (overdue), which keeps the grounding to the bands of the windows
+ltask(k+1,N+M-I,H) :- choose(k,P), not dtotal(P), dof(G,P), lfront(k,N,G), dlen(P,M),
+                      lin(k,J,I), dsub(P,J,H), window(H,_,L), k+I <= L.
+overdue(k+1)       :- choose(k,P), not dtotal(P), lin(k,J,I), dsub(P,J,H), window(H,_,L), k+I > L.
+ltask(k+1,N+M-J,H) :- choose(k,P), dtotal(P), dof(G,P), lfront(k,N,G), dlen(P,M),
+                      dsub(P,J,H), window(H,_,L), k+J <= L.
+overdue(k+1)       :- choose(k,P), dtotal(P), dsub(P,J,H), window(H,_,L), k+J > L.
+ldep(k+1,N+M-I,D+1) :- chlen(k,M), I = 1..M, llen(k,N), ldep(k,N,D), usedepth.
+% the length after the tick: the front's height plus the tick's shift; only from heights some
+% task can be the front at, so the ground lengths stay those a branch can have
+pop(k) :- skip(k).
+pop(k) :- frontp(k,G), occurs(k,G).
 shift(k,M-1) :- chlen(k,M).
-shift(k,-1)  :- skip(k).
-shift(k,-1)  :- frontp(k,G), occurs(k,G).
+shift(k,-1)  :- pop(k).
 shift(k,0)   :- commtick(k).
-ltask(k+1,P+S,G) :- ltask(k,P,G), P > 1, shift(k,S), window(G,_,L), k+P+S <= L.
-overdue(k+1)     :- ltask(k,P,G), P > 1, shift(k,S), window(G,_,L), k+P+S > L.
+height(k,N)   :- lfront(k,N,_).
+llen(k+1,N+S) :- height(k,N), llen(k,N), shift(k,S).
+% below(k,B): height B is under the front at a tick that moves the list on; its entry stays.
+% It is still there at tick k+1, so reaches the front no earlier: past its window, the cut.
+below(k,B)     :- llen(k,N), shift(k,_), B = 1..N-1.
+ltask(k+1,B,G) :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 <= L.
+overdue(k+1)   :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 > L.
 :- overdue(k+1).
-ldep(k+1,P+S,D)  :- ldep(k,P,D), P > 1, shift(k,S).
-ltask(k+1,1,G)   :- commtick(k), ltask(k,1,G).
-ldep(k+1,1,D)    :- commtick(k), ldep(k,1,D).
-nonempty(k+1) :- ltask(k+1,_,_).
+ldep(k+1,B,D)  :- ldep(k,B,D), below(k,B).
+ltask(k+1,N,G) :- commtick(k), lfront(k,N,G).
+ldep(k+1,N,D)  :- commtick(k), llen(k,N), ldep(k,N,D).
+nonempty(k+1) :- llen(k+1,N), N > 0.
 
 % ---------------------------------------------------------------------------- primitive task (S15)
 % a non-communication action: 1. question check; 2. consistency (beliefs.lp); 3. execution
@@ -146,4 +169,4 @@ ctx(R,k) :- final(k), pgoal(R).
 % bound), and ticks K..h are all there is. The sum cuts a branch as soon as its list outgrows
 % the horizon, not when it reaches it; a question ends a branch early (anyask(h) exempts it).
 anyask(h) :- ask(K,_), K <= h.
-:- cur(h), not anyask(h), K = 1..h, #sum{ M,P : ltask(K,P,G), fewest(G,M) } > h + 1 - K.
+:- cur(h), not anyask(h), K = 1..h, #sum{ M,P,G : ltask(K,P,G), fewest(G,M) } > h + 1 - K.
