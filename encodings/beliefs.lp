@@ -4,7 +4,9 @@
 % P's value unknown -> information, known -> consistent, a different value -> contradiction
 % (Table 1 of the paper). The first inconsistency gives one communication action.
 #program step(k).
-cread(k,P,V) :- checkc(k,G), pre(G,R), participant(G,P,_), not myself(P), bm, reads(R,V,k).
+% gread(k,G,P,V): G's preconditions read V, P is a participant of G; cread drops the action
+gread(k,G,P,V) :- checkc(k,G), pre(G,R), participant(G,P,_), not myself(P), bm, reads(R,V,k).
+cread(k,P,V) :- gread(k,_,P,V).
 incons(k,P,V,information)   :- cread(k,P,V), believes(P,V,unknown,k).
 incons(k,P,V,contradiction) :- cread(k,P,V), believes(P,V,X,k), holds(V,Y,k), X != Y, not special(X).
 % two defined sets differ in a member
@@ -13,7 +15,8 @@ incons(k,P,V,contradiction) :- cread(k,P,V), V = var(E,A), hasattr(E,A,set), bel
 incons(k,P,V,contradiction) :- cread(k,P,V), V = var(E,A), hasattr(E,A,set), believes(P,V,elems,k),
                                holds(V,elems,k), hmember(V,X,k), not bmember(P,V,X,k).
 % the first one: participants first, then variables
-irank(k,P,V,I*nvars+O) :- incons(k,P,V,_), checkc(k,G), participant(G,P,I), varord(V,O).
+% (through gread, so one rule per read of each candidate action, not per pair of them)
+irank(k,P,V,I*nvars+O) :- gread(k,G,P,V), incons(k,P,V,_), participant(G,P,I), varord(V,O).
 anyinc(k) :- irank(k,_,_,_).
 firstrank(k,N) :- anyinc(k), N = #min{ Rk : irank(k,_,_,Rk) }.
 firstinc(k,P,V,T) :- firstrank(k,N), irank(k,P,V,N), incons(k,P,V,T).
