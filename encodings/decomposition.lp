@@ -127,6 +127,12 @@ below(k,B)     :- llen(k,N), shift(k,_), B = 1..N-1.
 ltask(k+1,B,G) :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 <= L.
 overdue(k+1)   :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 > L.
 :- overdue(k+1).
+% an entry at height B reaches the front after the N-B entries above it, at tick k+N-B at the
+% earliest: past its window's end, the same cut. lgt(k,M): before tick k the list is longer
+% than M (a chain over the lengths, so one constraint per entry, not one per length)
+lgt(k,N-1) :- llen(k,N), N > 0.
+lgt(k,M-1) :- lgt(k,M), M > 0.
+:- ltask(k,B,G), window(G,_,L), lgt(k,L-k+B).
 ldep(k+1,B,D)  :- ldep(k,B,D), below(k,B).
 ltask(k+1,N,G) :- commtick(k), lfront(k,N,G).
 ldep(k+1,N,D)  :- commtick(k), llen(k,N), ldep(k,N,D).
