@@ -12,11 +12,12 @@
 #program base.
 % ---------------------------------------------------------------------------- root (S13)
 % one linearization of the problem's tasks consistent with their orderings:
-% rlin(J,I): root task J is at position I; identical tasks keep their order (symmetry)
+% rlin(J,I): root task J is at position I; interchangeable tasks (rsym: the same task under
+% the same orderings, facts.py) keep their order (symmetry)
 1 { rlin(J,I) : I = 1..M } 1 :- rootlen(M), rtask(J,_).
 1 { rlin(J,I) : rtask(J,_) } 1 :- rootlen(M), I = 1..M.
 :- rlin(J,I), rlin(J2,I2), rafter(J,J2), I < I2.
-:- rlin(J,I), rlin(J2,I2), rtask(J,G), rtask(J2,G), J < J2, I > I2.
+:- rlin(J,I), rlin(J2,I2), rsym(J,J2), I > I2.
 llen(1,M) :- rootlen(M).
 llen(1,0) :- not rootlen(_).
 ltask(1,M-I+1,G) :- rootlen(M), rlin(J,I), rtask(J,G).
@@ -86,7 +87,7 @@ askopt(k,R) :- reach(k,Q), bonce(_,Q,_,R), question(R,k).
 % 3. one branch: a full decomposition, or a question
 1 { choose(k,P) : pass(k,P), full(P) ; askc(k,R) : askopt(k,R) } 1 :- branching(k).
 % ... and one linearization of its subtasks consistent with their orderings (S14.3):
-% lin(k,J,I) subtask J at position I; identical subtasks keep their order (symmetry).
+% lin(k,J,I) subtask J at position I; interchangeable subtasks (dsym) keep their order.
 % A decomposition whose orderings admit only the written order (dtotal: every HDDL method)
 % takes it without a choice; the per-candidate choice and its ordering constraints (the
 % bulk of the ground program where methods have many bindings) are for the others only.
@@ -96,7 +97,7 @@ lin(k,J,J) :- tot(k), chlen(k,M), J = 1..M.
 1 { lin(k,J,I) : I = 1..M } 1 :- choose(k,P), not dtotal(P), dlen(P,M), dsub(P,J,_).
 1 { lin(k,J,I) : dsub(P,J,_) } 1 :- choose(k,P), not dtotal(P), dlen(P,M), I = 1..M.
 :- choose(k,P), dafter(P,J,J2), lin(k,J,I), lin(k,J2,I2), I < I2.
-:- choose(k,P), not dtotal(P), dsub(P,J,G), dsub(P,J2,G), J < J2, lin(k,J,I), lin(k,J2,I2), I > I2.
+:- choose(k,P), dsym(P,J,J2), lin(k,J,I), lin(k,J2,I2), I > I2.
 
 % ---------------------------------------------------------------------------- list progression
 % the subtasks replace the front task, contiguously, the first to be done on top; an executed

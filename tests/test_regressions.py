@@ -89,3 +89,30 @@ def test_a_cycle_in_the_task_graph_does_not_inflate_the_fewest_ticks(planner):
     result = planner(domain, PlanOptions(max_steps=6))
     assert (result.report, result.optimal) == ("OK", True)
     assert [p.name for p in result.primitives] == ["Act", "Act2"]
+
+
+# --------------------------------------------------------------------------- symmetry of equal tasks
+# Two equal subtasks may keep their written order (a symmetry of the ASP encoding) only when
+# they are under the same orderings (translator/asp/facts.py, interchangeable).
+
+@pytest.mark.parametrize("planner", ["asp", "procedural"])
+def test_equal_subtasks_under_different_orderings_are_not_kept_in_written_order(planner):
+    domain, _ = load_scenario([os.path.join(HERE, "cases", "equal_subtasks_different_orderings.hatp")],
+                              None, None)
+    solve = asp_solve if planner == "asp" else procedural_solve
+    result = solve(domain, PlanOptions(max_steps=3))
+    assert result.report == "OK" and result.optimal
+    assert [p.name for p in result.primitives] == ["act0", "act1", "act0"]
+
+
+def test_interchangeable_needs_the_same_task_and_the_same_orderings():
+    from translator.asp.facts import interchangeable
+    # subtasks 0..3; 1 comes after 0; 2 and 3 are free; 1, 2 and 3 are the same task
+    assert interchangeable({0: [], 1: [0], 2: [], 3: []}, ["a", "b", "b", "b"]) == [(2, 3)]
+    # the same ordering on both: interchangeable; one after the other: still (order forced)
+    assert interchangeable({0: [], 1: [0], 2: [0]}, ["a", "b", "b"]) == [(1, 2)]
+    assert interchangeable({0: [], 1: [0]}, ["b", "b"]) == [(0, 1)]
+    # the first after the second: keeping the written order would contradict it
+    assert interchangeable({0: [1], 1: []}, ["b", "b"]) == []
+    # one before a third task, the other not
+    assert interchangeable({0: [], 1: [], 2: [0]}, ["b", "b", "c"]) == []

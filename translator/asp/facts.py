@@ -27,6 +27,8 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
   full(P). dlen(P,M). dsub(P,J,G). dafter(P,J,J2).  a full decomposition P: subtask J is G,
                                        J comes after J2 (the encoding chooses a linearization)
   dtotal(P).                           P's orderings admit only the written order (no dafter)
+  dsym(P,J,J2). rsym(J,J2).            subtasks (root tasks) J < J2 are interchangeable: the same
+                                       ground task under the same orderings (symmetry)
   rtask(J,G). rafter(J,J2). rootlen(M). the problem's tasks (S13)
   pre(G,R). participant(G,P,I). actor(G,P). cost(G,C). comm(G,Type).
   sreads(G). sread(G,V).               the variables G's preconditions read, when static
@@ -540,6 +542,8 @@ class Reifier:
             for a in s.after:
                 if a in ids:
                     self.emit(f"rafter({j},{ids.index(a) + 1}).")
+        for j, j2 in interchangeable(self.root_after, self.root_syms):
+            self.emit(f"rsym({j + 1},{j2 + 1}).")
         self.emit(f"rootlen({len(tasks)}).")
         if p and p.goal is not None:
             self.emit(f"pgoal({self.cond(p.goal, {})}).")
@@ -688,6 +692,9 @@ class Reifier:
                     for a in st.after:
                         if a in ids:
                             self.emit(f"dafter({p},{j},{ids.index(a) + 1}).")
+            if not total:
+                for j, j2 in interchangeable(after, subs):
+                    self.emit(f"dsym({p},{j + 1},{j2 + 1}).")
             kids_all.append(list(subs))
             self.dec_children.setdefault(gt.sym, []).append((tuple(subs), None if total else after))
             return
@@ -1321,6 +1328,21 @@ class Reifier:
         f.rules = self.kept_rules
         f.variant_externals = self.variant_externals
         return f
+
+
+def interchangeable(after: dict[int, list[int]], tasks: list) -> list[tuple[int, int]]:
+    """The pairs (j, j2), j < j2, 0-based, of subtasks (or root tasks) that are the same ground
+    task under the same orderings: each comes after the same others and before the same
+    others, and j does not come after j2. Swapping such a pair in a linearization gives a
+    linearization with the same plan, so the encoding keeps j before j2 (symmetry). Two equal
+    tasks under different orderings are not interchangeable: keeping their written order
+    would lose the linearizations where the later one, less constrained, goes first."""
+    n = len(tasks)
+    aft = [set(after.get(j, ())) for j in range(n)]
+    bef = [{i for i in range(n) if j in aft[i]} for j in range(n)]
+    return [(j, j2) for j in range(n) for j2 in range(j + 1, n)
+            if tasks[j] == tasks[j2] and j2 not in aft[j]
+            and aft[j] - {j2} == aft[j2] - {j} and bef[j] - {j2} == bef[j2] - {j}]
 
 
 def written_order_forced(after: dict[int, list[int]]) -> bool:
