@@ -1,8 +1,8 @@
 """Shared test setup: hypothesis profiles and the front end's small valid sample scenarios.
 
 Profiles (select with the HYPOTHESIS_PROFILE environment variable):
-  default  50 examples per property, no deadline (CI-friendly; the machine is shared)
-  long     2000 examples per property, no deadline (`HYPOTHESIS_PROFILE=long pytest ...`)
+  default  50 examples per property, no deadline, the same examples at every run (CI)
+  long     2000 random examples per property, no deadline (`HYPOTHESIS_PROFILE=long pytest ...`)
 Tests override with `@settings(...)` only when they must, and scale with
 `settings.default.max_examples` when they need more or fewer examples.
 """
@@ -13,7 +13,10 @@ import os
 
 from hypothesis import HealthCheck, settings
 
-settings.register_profile("default", max_examples=50, deadline=None,
+# CI draws the same examples at every run (derandomize): an unbounded optimality proof on
+# a rare hard example must not make CI's duration a matter of luck (one random draw of the
+# social-rules test ran for over 10 minutes in session 5). The long profile explores.
+settings.register_profile("default", max_examples=50, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("long", max_examples=2000, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
