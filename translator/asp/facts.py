@@ -539,9 +539,8 @@ class Reifier:
             sym = self.use_task(s.task, self.ground_args(s, {}), s.pos)
             self.root_syms.append(sym)
             self.emit(f"rtask({j},{sym}).")
-            for a in s.after:
-                if a in ids:
-                    self.emit(f"rafter({j},{ids.index(a) + 1}).")
+            for a in self.root_after[j - 1]:
+                self.emit(f"rafter({j},{a + 1}).")
         for j, j2 in interchangeable(self.root_after, self.root_syms):
             self.emit(f"rsym({j + 1},{j2 + 1}).")
         self.emit(f"rootlen({len(tasks)}).")
@@ -665,35 +664,35 @@ class Reifier:
         self.partial_id += 1
         return self.partial_id
 
-    def orderings(self, dec) -> tuple[dict[int, list[int]], bool]:
-        """A decomposition's orderings (subtask index -> the indexes it comes after) and
-        whether they force the written order; the same for every binding of its variables."""
+    def orderings(self, dec) -> tuple[dict[int, list[int]], bool, list[tuple[int, int]]]:
+        """A decomposition's orderings (subtask index -> the indexes it comes after), whether
+        they force the written order, and the pairs of subtasks under the same orderings
+        (same_orderings); the same for every binding of its variables."""
         r = self._orderings.get(id(dec))
         if r is None:
             ids = [s.id for s in dec.subtasks]
             after = {j: [ids.index(a) for a in st.after if a in ids] for j, st in enumerate(dec.subtasks)}
-            r = self._orderings[id(dec)] = (after, written_order_forced(after))
+            total = written_order_forced(after)
+            r = self._orderings[id(dec)] = (after, total, [] if total else same_orderings(after, len(ids)))
         return r
 
     def bindings(self, gt, ai, dec, bi, p, env, kids_all) -> None:
         if bi == len(dec.bindings):
             self.emit(f"full({p}).")
             subs = [self.use_task(s.task, self.ground_args(s, env), s.pos) for s in dec.subtasks]
-            ids = [s.id for s in dec.subtasks]
             self.dec_task[p] = gt.sym
             self.dls[p] = (ai, p, tuple(subs))
             self.emit(f"dlen({p},{len(subs)}).")
-            after, total = self.orderings(dec)
+            after, total, same = self.orderings(dec)
             if total:
                 self.emit(f"dtotal({p}).")
-            for j, (st, sym) in enumerate(zip(dec.subtasks, subs), 1):
+            for j, sym in enumerate(subs, 1):
                 self.emit(f"dsub({p},{j},{sym}).")
                 if not total:
-                    for a in st.after:
-                        if a in ids:
-                            self.emit(f"dafter({p},{j},{ids.index(a) + 1}).")
-            if not total:
-                for j, j2 in interchangeable(after, subs):
+                    for a in after[j - 1]:
+                        self.emit(f"dafter({p},{j},{a + 1}).")
+            for j, j2 in same:
+                if subs[j] == subs[j2]:
                     self.emit(f"dsym({p},{j + 1},{j2 + 1}).")
             kids_all.append(list(subs))
             self.dec_children.setdefault(gt.sym, []).append((tuple(subs), None if total else after))
@@ -1330,19 +1329,23 @@ class Reifier:
         return f
 
 
-def interchangeable(after: dict[int, list[int]], tasks: list) -> list[tuple[int, int]]:
-    """The pairs (j, j2), j < j2, 0-based, of subtasks (or root tasks) that are the same ground
-    task under the same orderings: each comes after the same others and before the same
-    others, and j does not come after j2. Swapping such a pair in a linearization gives a
-    linearization with the same plan, so the encoding keeps j before j2 (symmetry). Two equal
-    tasks under different orderings are not interchangeable: keeping their written order
-    would lose the linearizations where the later one, less constrained, goes first."""
-    n = len(tasks)
+def same_orderings(after: dict[int, list[int]], n: int) -> list[tuple[int, int]]:
+    """The pairs (j, j2), j < j2, 0-based, of n subtasks (or root tasks) under the same
+    orderings: each comes after the same others and before the same others, and j does not
+    come after j2."""
     aft = [set(after.get(j, ())) for j in range(n)]
     bef = [{i for i in range(n) if j in aft[i]} for j in range(n)]
     return [(j, j2) for j in range(n) for j2 in range(j + 1, n)
-            if tasks[j] == tasks[j2] and j2 not in aft[j]
-            and aft[j] - {j2} == aft[j2] - {j} and bef[j] - {j2} == bef[j2] - {j}]
+            if j2 not in aft[j] and aft[j] - {j2} == aft[j2] - {j} and bef[j] - {j2} == bef[j2] - {j}]
+
+
+def interchangeable(after: dict[int, list[int]], tasks: list) -> list[tuple[int, int]]:
+    """The pairs of same_orderings that are also the same ground task. Swapping such a pair in
+    a linearization gives a linearization with the same plan, so the encoding keeps j before
+    j2 (symmetry). Two equal tasks under different orderings are not interchangeable:
+    keeping their written order would lose the linearizations where the later one, less
+    constrained, goes first."""
+    return [(j, j2) for j, j2 in same_orderings(after, len(tasks)) if tasks[j] == tasks[j2]]
 
 
 def written_order_forced(after: dict[int, list[int]]) -> bool:
