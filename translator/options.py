@@ -14,6 +14,9 @@ class PlanOptions:
     threads: int = 1                    # clingo's parallel solving
     first: bool = False                 # the first plan, no optimality proof
     disabled_rules: frozenset[str] = field(default_factory=frozenset)  # --no-rule NAME
+    tick_names: Optional[int] = None    # ASP: the first tick ground with per-tick predicate
+                                        # names (asp/ticks.py); 0: none; None: decided
+                                        # while grounding (solve.py, _tick_names_from)
 
     @property
     def depth_bound(self) -> int:

@@ -27,6 +27,7 @@ from ..model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalan
 from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
 from .facts import Facts, reify, q
+from .ticks import SplitProgram, split_program
 
 ENC_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "encodings")
 ENCODINGS = ("conditions.lp", "state.lp", "decomposition.lp", "beliefs.lp", "questions.lp",
@@ -41,6 +42,44 @@ def encodings_text() -> str:
             with open(path) as fh:
                 parts.append(f"% ---- encodings/{name}\n" + fh.read())
     return "\n".join(parts)
+
+
+_SPLIT_CACHE: dict = {}
+
+
+def split_encodings(facts: Facts) -> SplitProgram:
+    """The encodings and the facts' step rules with per-tick predicate names (ticks.py).
+    Rewriting takes about 0.7 s, so the result is kept per process and in the temporary
+    directory (as lark keeps its parser), keyed by the hash of the text and of ticks.py."""
+    text = "#program step(k).\n" + facts.step_rules + "\n" + encodings_text()
+    sp = _SPLIT_CACHE.get(text)
+    if sp is None:
+        import hashlib
+        import json
+        import tempfile
+        from . import ticks
+        with open(ticks.__file__, "rb") as fh:
+            key = hashlib.sha256(fh.read() + text.encode()).hexdigest()[:32]
+        path = os.path.join(tempfile.gettempdir(), f"hatp-asp-ticks-{key}.json")
+        try:
+            with open(path) as fh:
+                d = json.load(fh)
+            sp = SplitProgram(d["base"], d["horizon"], d["step"],
+                              {(n, a): i for n, a, i in d["split"]}, d["low"], d["high"])
+        except (OSError, ValueError, KeyError, TypeError):
+            sp = split_program(text)
+            try:
+                tmp = f"{path}.{os.getpid()}"
+                with open(tmp, "w") as fh:
+                    json.dump({"base": sp.base, "horizon": sp.horizon, "step": sp.step_template,
+                               "split": [[n, a, i] for (n, a), i in sp.split.items()],
+                               "low": sp.low, "high": sp.high}, fh)
+                os.replace(tmp, path)
+            except OSError:
+                pass
+        _SPLIT_CACHE[text] = sp
+    # the facts define no tick predicate (tests/test_ticks.py checks it on every scenario)
+    return sp
 
 
 def program_text(domain: Domain, options: PlanOptions) -> str:
@@ -115,6 +154,10 @@ class AspSession:
         self.ctl.add("step", ["k"], self.facts.step_rules)
         self.ctl.add("base", [], encodings_text())
         self.ctl.ground([("base", [])])
+        self.base_atoms = len(self.ctl.symbolic_atoms)
+        # the ticks from split_from on are ground with per-tick names (ticks.py)
+        self.split: Optional[SplitProgram] = None
+        self.split_from: Optional[int] = None
         self.grounded = 0          # steps ground
         self.horizons: set[int] = set()
         self.dead_after: Optional[int] = None   # no task list is possible after this tick
@@ -142,7 +185,17 @@ class AspSession:
         t0 = time.perf_counter()
         while self.grounded < h + 1:
             self.grounded += 1
-            self.ctl.ground([("step", [clingo.Number(self.grounded)])])
+            k = self.grounded
+            if self.split is None and self._tick_names_from(k, h):
+                self.split, self.split_from = split_encodings(self.facts), k
+            if self.split is None:
+                self.ctl.ground([("step", [clingo.Number(k)])])
+            else:
+                text = self.split.step_text(k)
+                if k == self.split_from:
+                    text = self.split.bridge(k) + text
+                self.ctl.add(f"step_{k}", ["k"], text)
+                self.ctl.ground([(f"step_{k}", [clingo.Number(k)])])
             if self.dead_after is None and self.ctl.symbolic_atoms[
                     clingo.Function("alive", [clingo.Number(self.grounded + 1)])] is None:
                 self.dead_after = self.grounded
@@ -150,6 +203,22 @@ class AspSession:
             self.horizons.add(h)
             self.ctl.ground([("horizon", [clingo.Number(h)])])
         self.ground_s += time.perf_counter() - t0
+
+    def _tick_names_from(self, k: int, h: int) -> bool:
+        """Whether tick k and the ticks after it are ground with per-tick names (ticks.py).
+        They pay where a tick derives many atoms and many ticks are ground: then each
+        tick's rules would scan large domains. Measured in session 6 (atoms per tick over
+        the first 8 ticks, docs/architecture.md): faster from 1 k atoms per tick (Rover p04
+        74 s to 42 s, Childsnack p04 36 s to 28.5 s, clean-table, Depots p02), slower below
+        0.6 k (Towers, Blocksworld, Transport, Barman, Robot, Satellite, Rover p01), where
+        the per-tick parts cost more than the scans they save; so from 0.9 k atoms per tick,
+        after tick 8, once at least 20 ticks are to be ground."""
+        first = self.options.tick_names
+        if first is not None:
+            return first > 0 and k >= first
+        if h + 1 < 20 or k <= 8:
+            return False
+        return (len(self.ctl.symbolic_atoms) - self.base_atoms) / (k - 1) >= 900
 
     def _set_mode(self, h: int, mode: str) -> None:
         for k in range(2, self.grounded + 2):

@@ -1,0 +1,160 @@
+"""Per-tick predicate names (translator/asp/ticks.py): the rewriting itself, and the two
+groundings agreeing (the encodings as written, and with per-tick names) on the paper's
+scenarios, the regression cases, IPC problems and random domains."""
+
+from __future__ import annotations
+
+import dataclasses
+import glob
+import os
+import re
+import sys
+
+from fractions import Fraction
+
+import clingo
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from strategies import domains_with_rules, plan_options  # noqa: E402
+from translator.asp import solve as asp_solve  # noqa: E402
+from translator.asp.facts import reify  # noqa: E402
+from translator.asp.ticks import split_program  # noqa: E402
+from translator.frontend import load_scenario  # noqa: E402
+from translator.options import PlanOptions  # noqa: E402
+from translator.validate import validate  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+IPC = "/work/shared/data/ipc2020-total-order"    # as tests/test_hddl.py
+
+PROGRAM = """
+#program base.
+init(a). init(b).
+h(X,1) :- init(X).
+#show h/2.
+#program step(k).
+#external stop(k+1).
+h(X,k+1) :- h(X,k), not w(k,X).
+w(k,a) :- h(a,k), k > 1.
+c(k,N) :- N = #count{ X : h(X,k) }.
+#program horizon(h).
+last(X) :- h(X,K), K = h.
+"""
+
+
+def test_the_tick_argument_is_dropped_from_the_name():
+    sp = split_program(PROGRAM)
+    assert sp.split == {("h", 2): 1, ("w", 2): 0, ("c", 2): 0}
+    step5 = sp.step_text(5)
+    assert "h__t6(X) :- h__t5(X); not w__t5(X)." in step5
+    assert "c__t5(N)" in step5 and "w__t5(a) :- h__t5(a); k > 1." in step5
+    # the base defines h at tick 1 under the new name, and mirrors it (shown)
+    assert "h__t1(X) :- init(X)." in sp.base and "h(X0,1) :- h__t1(X0)." in sp.base
+    # h is shown: its mirror is derived where h is defined (at k+1), and only there
+    assert "h(X0,k+1) :- h__t6(X0)." in step5 and "h(X0,k) :-" not in step5
+    # the external keeps its name; the horizon reads h under its written name
+    assert "#external stop((k+1))" in step5
+    assert "h(X,K)" in sp.horizon
+
+
+def test_a_predicate_with_a_variable_tick_somewhere_keeps_its_name():
+    sp = split_program(PROGRAM + "#program step(k).\nw(K,b) :- init(b), K = k-1.\n")
+    assert ("w", 2) not in sp.split and ("h", 2) in sp.split
+    assert "not w(k,X)" in sp.step_text(5)
+    sp = split_program(PROGRAM + "#program base.\nc(K,0) :- K = 1..3.\n")
+    assert ("c", 2) not in sp.split
+
+
+def _ground(program_parts, ticks):
+    ctl = clingo.Control(["-W", "none"])
+    for name, params, text in program_parts:
+        ctl.add(name, params, text)
+    ctl.ground([("base", [])])
+    return ctl
+
+
+def test_both_groundings_have_the_same_answer_set():
+    plain = clingo.Control(["-W", "none"])
+    plain.add("base", [], PROGRAM)
+    plain.ground([("base", [])])
+    sp = split_program(PROGRAM)
+    split = clingo.Control(["-W", "none"])
+    split.add("base", [], sp.base)
+    split.add("horizon", ["h"], sp.horizon)
+    split.ground([("base", [])])
+    for t in range(1, 5):
+        plain.ground([("step", [clingo.Number(t)])])
+        split.add(f"step_{t}", ["k"], sp.step_text(t))
+        split.ground([(f"step_{t}", [clingo.Number(t)])])
+    plain.ground([("horizon", [clingo.Number(4)])])
+    split.ground([("horizon", [clingo.Number(4)])])
+
+    def model(ctl):
+        out = []
+        ctl.solve(on_model=lambda m: out.append(sorted(map(str, m.symbols(shown=True)))))
+        return out
+    expected = model(plain)
+    assert expected and expected == model(split)
+    assert "h(b,5)" in expected[0] and "h(a,3)" not in expected[0]
+
+
+SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp"))
+                   + glob.glob(os.path.join(ROOT, "tests", "cases", "*.hatp")))
+SCENARIOS = [s for s in SCENARIOS if not s.endswith("fetch_deliver.hatp")]   # needs --costs
+IPC_SMALL = [("Transport", "pfile01"), ("Robot", "pfile_02_001"), ("Towers", "pfile_03"),
+             ("Depots", "p01"), ("Blocksworld-GTOHP", "p01")]
+
+
+def _paths(case):
+    if isinstance(case, tuple):
+        d = os.path.join(IPC, case[0])
+        if not os.path.isdir(d):
+            pytest.skip(f"{d} not present")
+        return [os.path.join(d, "domain.hddl"), os.path.join(d, case[1] + ".hddl")]
+    return [case]
+
+
+def _agree(domain, options, switches=(1, 2, 3)):
+    """The program as written against per-tick names from tick 1, 2, 3 (the switch from
+    one grounding to the other bridges the ticks before it)."""
+    a = asp_solve.solve(domain, dataclasses.replace(options, tick_names=0))
+    for first in switches:
+        b = asp_solve.solve(domain, dataclasses.replace(options, tick_names=first))
+        assert (a.report, a.optimal) == (b.report, b.optimal), first
+        assert objective(a) == objective(b), first
+        assert a.cost == b.cost
+        if b.report == "OK":
+            assert not validate(domain, b, options), "the per-tick grounding's plan does not validate"
+
+
+def objective(r):
+    return [(int(p), Fraction(v)) for p, v in r.objective]
+
+
+@pytest.mark.parametrize("case", SCENARIOS + IPC_SMALL,
+                         ids=lambda c: c[1] if isinstance(c, tuple) else os.path.basename(c))
+def test_both_groundings_agree(case):
+    domain, _ = load_scenario(_paths(case))
+    # beyond_horizon_cap: the bounds of its regression test (the search runs to the cap)
+    options = (PlanOptions(max_steps=1, max_depth=10) if "beyond_horizon_cap" in str(case) else
+               PlanOptions(max_steps=20) if isinstance(case, str) else PlanOptions())
+    _agree(domain, options)
+
+
+@pytest.mark.parametrize("case", SCENARIOS + IPC_SMALL,
+                         ids=lambda c: c[1] if isinstance(c, tuple) else os.path.basename(c))
+def test_the_facts_define_no_tick_predicate(case):
+    domain, _ = load_scenario(_paths(case))
+    facts = reify(domain, PlanOptions(), ())
+    sp = asp_solve.split_encodings(facts)
+    defined = set(re.findall(r"^([a-z_]\w*)\(", facts.text, re.M))
+    assert not defined & {n for n, _ in sp.split}
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
+@given(domains_with_rules(), plan_options())
+def test_both_groundings_agree_on_random_domains(domain, options):
+    _agree(domain, options, switches=(1, 2))
