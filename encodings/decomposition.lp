@@ -121,7 +121,7 @@ shift(k,M-1) :- chlen(k,M).
 shift(k,-1)  :- pop(k).
 shift(k,0)   :- commtick(k).
 height(k,N)   :- lfront(k,N,_).
-llen(k+1,N+S) :- height(k,N), shift(k,S).
+llen(k+1,N+S) :- height(k,N), llen(k,N), shift(k,S).
 % below(k,B): height B is under the front at a tick that moves the list on; its entry stays.
 % It is still there at tick k+1, so reaches the front no earlier: past its window, the cut.
 below(k,B)     :- llen(k,N), shift(k,_), B = 1..N-1.
