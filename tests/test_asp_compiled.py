@@ -84,8 +84,18 @@ def facts_of(agent_line: str) -> str:
     return domain_facts(parse_hatp(TEXT % agent_line, "compiled.hatp"), PlanOptions(max_steps=8))
 
 
+def task_id(facts: str, term: str) -> str:
+    """The number the facts give the ground task `term` (task/2)."""
+    m = re.search(rf"^task\((\d+),{re.escape(term)}\)\.$", facts, re.M)
+    assert m, term
+    return m.group(1)
+
+
 def facts_for(facts: str, action: str) -> list[str]:
-    return [f for f in facts.splitlines() if f'("{action}",' in f]
+    """The facts about the ground tasks of `action` (those whose first argument is one)."""
+    ids = set(re.findall(rf'^task\((\d+),t\("{action}",', facts, re.M))
+    return [f for f in facts.splitlines()
+            if (m := re.match(r"[a-z]\w*\((\d+),", f)) and m.group(1) in ids and not f.startswith("task(")]
 
 
 def test_written_order_forced():
@@ -103,15 +113,16 @@ def test_static_effects_are_facts_without_belief_management():
     do = facts_for(f, "Do")
     assert not [x for x in do if x.startswith("eff(")]
     var_v, var_s = 'var("I1","v")', 'var("I1","s")'
-    assert f'satom(t("Do","R","I1"),{var_v},num(2)).' in do
-    assert f'sset(t("Do","R","I1"),{var_s}).' in do
+    d1, c1 = task_id(f, 't("Do","R","I1")'), task_id(f, 't("Check","R","I1")')
+    assert f'satom({d1},{var_v},num(2)).' in do
+    assert f'sset({d1},{var_s}).' in do
     # the last operation per element: B1 removed, B2 and B3 added
     assert {x for x in do if x.startswith("sin(")} == {
-        f'sin(t("Do","R","I1"),{var_s},"B2").', f'sin(t("Do","R","I1"),{var_s},"B3").'}
+        f'sin({d1},{var_s},"B2").', f'sin({d1},{var_s},"B3").'}
     assert len([x for x in do if x.startswith("stouch(")]) == 3
     check = facts_for(f, "Check")
     assert {x for x in check if x.startswith("sread(")} == {
-        f'sread(t("Check","R","I1"),{var_v}).', f'sread(t("Check","R","I1"),{var_s}).'}
+        f'sread({c1},{var_v}).', f'sread({c1},{var_s}).'}
     # the guarded effect stays a leaf with its guard
     fix = facts_for(f, "Fix")
     assert [x for x in fix if x.startswith("eff(")] and [x for x in fix if x.startswith("eguard(")]
@@ -127,8 +138,10 @@ def test_with_belief_management_effects_stay_leaves():
 def test_forced_orders_have_no_linearization_facts():
     f = facts_of(NO_MYSELF)
     total = set(re.findall(r"^dtotal\((\d+)\)\.", f, re.M))
-    ordered = set(re.findall(r'^dsub\((\d+),3,t\("Fix"', f, re.M))
-    unordered = set(re.findall(r'^dsub\((\d+),2,t\("Touch"', f, re.M))
+    fix = set(re.findall(r'^task\((\d+),t\("Fix"', f, re.M))
+    touch = set(re.findall(r'^task\((\d+),t\("Touch"', f, re.M))
+    ordered = {p for p, g in re.findall(r"^dsub\((\d+),3,(\d+)\)", f, re.M) if g in fix}
+    unordered = {p for p, g in re.findall(r"^dsub\((\d+),2,(\d+)\)", f, re.M) if g in touch}
     assert len(ordered) == len(unordered) == 1
     assert ordered <= total                             # Work: 1 < 2 < 3
     assert not unordered & total                        # Either: unordered siblings

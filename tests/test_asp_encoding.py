@@ -370,7 +370,8 @@ def test_no_rule_switches_a_rule_off():
 def test_program_text_is_a_complete_program():
     d = dom(BASE, TWO, "1: Put(T1, B1);")
     text = program_text(d, OPTS)
-    assert "#program step(k)." in text and 'rtask(1,t("Put","T1","B1")).' in text
+    assert "#program step(k)." in text and "rtask(1,1)." in text
+    assert 'task(1,t("Put","T1","B1")).' in text     # what the task's number stands for
 
 
 SCHED = BASE.replace("R = myself;", "R = new Agent;")   # no myself: one shared state (S3)

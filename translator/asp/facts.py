@@ -20,7 +20,7 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
   hasattr(E,A,atom|set). varord(V,O).  state variables and their canonical order (S9)
   init(Ag,V,X). initm(Ag,V,X).         initial value / set member per agent (S2)
   answerable(V). ansval(V,X).          variables myself does not know initially, candidate answers
-  task(G). prim(G). comp(G).           ground tasks; G = t("Name",args...)
+  task(G,T). prim(G). comp(G).         ground tasks: G a number, T = t("Name",args...) what it stands for
   goal(G,R).                           method goal (condition root R)
   alt(G,P,I,R).                        alternative I of G: partial decomposition P, preconditions R
   bsel(P,Q,R). bonce(P,Q,Rank,R).      SELECT / SELECTONCE-SELECTORDERED candidate Q of P, filter R
@@ -142,6 +142,8 @@ class Reifier:
         for o in domain.objects:
             self._object.setdefault(o.name, o)
         self.tasks: dict[str, GroundTask] = {}
+        self.task_ids: dict[str, str] = {}      # term t(name, args...) -> its number
+        self.task_terms: dict[str, str] = {}    # number -> term
         self.pending: list[str] = []
         self.partial_id = 0
         self.dls = {}
@@ -494,7 +496,16 @@ class Reifier:
 
     # ------------------------------------------------------------------ tasks
     def task_sym(self, name: str, args: tuple) -> str:
-        return "t(" + ",".join([q(name)] + [self.val(a) for a in args]) + ")"
+        """A ground task's name in the facts: a number (task/2 gives the term it stands for).
+        The term itself, repeated in every fact about the task, made the facts of large
+        problems several times longer to write and for clingo to parse (Childsnack p04:
+        22 MB, 4 s)."""
+        term = "t(" + ",".join([q(name)] + [self.val(a) for a in args]) + ")"
+        sym = self.task_ids.get(term)
+        if sym is None:
+            sym = self.task_ids[term] = str(len(self.task_ids) + 1)
+            self.task_terms[sym] = term
+        return sym
 
     def ground_args(self, st: Subtask, env) -> tuple:
         out = []
@@ -551,7 +562,7 @@ class Reifier:
         while self.pending:
             sym = self.pending.pop()
             gt = self.tasks[sym]
-            self.emit(f"task({sym}).")
+            self.emit(f"task({sym},{self.task_terms[sym]}).")
             if gt.primitive:
                 self.action(gt)
             else:
@@ -1003,7 +1014,8 @@ class Reifier:
                     args.append("_")
             if i > 0:
                 body.append(f"seqnext({rid},{ticks[i-1]},{ticks[i]})")
-            body.append(f"occurs({ticks[i]},t({','.join([q(st.action)] + args)}))")
+            # tasks are numbers in the facts: the pattern matches the term task/2 gives
+            body.append(f"occurs({ticks[i]},G{i}), task(G{i},t({','.join([q(st.action)] + args)}))")
         # the pattern's last action is at tick k: the rule belongs to part step(k)
         self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(body)}.")
 
