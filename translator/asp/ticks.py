@@ -118,8 +118,8 @@ def _suffix(c: int) -> str:
 
 
 class _Rename(ast.Transformer):
-    def __init__(self, split, part, need_mirror):
-        self.split, self.part, self.need_mirror = split, part, need_mirror
+    def __init__(self, split, part):
+        self.split, self.part = split, part
 
     def visit_SymbolicAtom(self, node):
         f = node.symbol
@@ -136,7 +136,6 @@ class _Rename(ast.Transformer):
         else:
             c = const_tick(t)
             if c is None:           # the tick is a variable here: read the mirror
-                self.need_mirror.add(sig)
                 return node.update(symbol=f.update(arguments=[self(a) for a in f.arguments]))
             name = f"{f.name}__t{c}"
         return node.update(symbol=f.update(name=name, arguments=rest))
@@ -200,13 +199,17 @@ def split_program(text: str, keep: set = frozenset()) -> SplitProgram:
                 else:
                     other_consts.setdefault(sig, set()).add((p, const_tick(args[split[sig]])))
 
+    # mirrored: what is shown or read by the driver, and what a rule outside step(k) reads
+    # (the driver grounds base and horizon(h) as written)
     need_mirror = {sig for sig in shown | DRIVER_READS if sig in split}
+    need_mirror |= {(name, n) for p, _, atoms in stmts if p != "step"
+                    for name, n, _, head in atoms if not head and (name, n) in split}
     out = {"base": [], "step": [], "horizon": []}
     for p, s, atoms in stmts:
         if not any((name, n) in split for name, n, _, _ in atoms):
             out[p].append(str(s))
             continue
-        out[p].append(str(_Rename(split, "step" if p == "step" else "other", need_mirror)(s)))
+        out[p].append(str(_Rename(split, "step" if p == "step" else "other")(s)))
 
     # mirrors: the written name of each atom of a predicate that is read under it
     for sig in sorted(need_mirror):
