@@ -114,6 +114,23 @@ def measure(n: int, with_planner: bool = True) -> tuple[collections.Counter, int
     return counts, seen[0], times
 
 
+def measure_in_a_fresh_process(n: int):
+    """measure(n) in a new interpreter. In the full suite the derandomized examples drawn
+    here came out different (fewer SELECTs and recursive methods: 57 and 64 of 200 against
+    86 and 74 alone, session 6): hypothesis state left by earlier tests changes what this
+    draws, so the distribution is measured where nothing ran before."""
+    import json
+    import subprocess
+    here = os.path.dirname(os.path.abspath(__file__))
+    code = ("import json, sys; sys.path[:0] = [%r, %r]; import conftest; "
+            "from test_strategies import measure; c, n, t = measure(%d); "
+            "print(json.dumps([dict(c), n, t]))" % (here, os.path.dirname(here), n))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=os.path.dirname(here))
+    counts, seen, times = json.loads(out.stdout.strip().splitlines()[-1])
+    return collections.Counter(counts), seen, times
+
+
 def test_the_distribution_is_not_trivial():
     """Minimum shares over 200 derandomized examples: about half of what 300 examples measure
     (`python tests/test_strategies.py 300`; the numbers are in the report of this work)."""
@@ -121,7 +138,7 @@ def test_the_distribution_is_not_trivial():
         import translator.procedural  # noqa: F401
     except ImportError:
         pytest.skip("the procedural planner is not there yet")
-    counts, n, times = measure(200)
+    counts, n, times = measure_in_a_fresh_process(200)
     share = {k: v / n for k, v in counts.items()}
     minimum = {
         "OK": 0.30, "NO_PLAN": 0.15, "QUESTION": 0.005,
