@@ -51,13 +51,14 @@ def test_the_tick_argument_is_dropped_from_the_name():
     step5 = sp.step_text(5)
     assert "h__t6(X) :- h__t5(X); not w__t5(X)." in step5
     assert "c__t5(N)" in step5 and "w__t5(a) :- h__t5(a); k > 1." in step5
-    # the base defines h at tick 1 under the new name, and mirrors it (shown)
-    assert "h__t1(X) :- init(X)." in sp.base and "h(X0,1) :- h__t1(X0)." in sp.base
     # h is shown: its mirror is derived where h is defined (at k+1), and only there
     assert "h(X0,k+1) :- h__t6(X0)." in step5 and "h(X0,k) :-" not in step5
-    # the external keeps its name; the horizon reads h under its written name
+    # the external keeps its name
     assert "#external stop((k+1))" in step5
-    assert "h(X,K)" in sp.horizon
+    # switching at tick 3: the atoms of ticks 2 (read at k-1: none here) to 3 under the
+    # written names are copied to the per-tick names
+    assert (sp.low, sp.high) == (0, 1)
+    assert "h__t3(X0) :- h(X0,3)." in sp.bridge(3) and "h__t2" not in sp.bridge(3)
 
 
 def test_a_predicate_with_a_variable_tick_somewhere_keeps_its_name():
@@ -68,27 +69,24 @@ def test_a_predicate_with_a_variable_tick_somewhere_keeps_its_name():
     assert ("c", 2) not in sp.split
 
 
-def _ground(program_parts, ticks):
-    ctl = clingo.Control(["-W", "none"])
-    for name, params, text in program_parts:
-        ctl.add(name, params, text)
-    ctl.ground([("base", [])])
-    return ctl
-
-
-def test_both_groundings_have_the_same_answer_set():
+@pytest.mark.parametrize("first", [1, 2, 3])
+def test_both_groundings_have_the_same_answer_set(first):
+    """As the driver grounds: base and horizon(h) as written, the ticks before `first` as
+    written, the ticks from `first` on with per-tick names (the first with the bridge)."""
     plain = clingo.Control(["-W", "none"])
     plain.add("base", [], PROGRAM)
     plain.ground([("base", [])])
     sp = split_program(PROGRAM)
     split = clingo.Control(["-W", "none"])
-    split.add("base", [], sp.base)
-    split.add("horizon", ["h"], sp.horizon)
+    split.add("base", [], PROGRAM)
     split.ground([("base", [])])
     for t in range(1, 5):
         plain.ground([("step", [clingo.Number(t)])])
-        split.add(f"step_{t}", ["k"], sp.step_text(t))
-        split.ground([(f"step_{t}", [clingo.Number(t)])])
+        if t < first:
+            split.ground([("step", [clingo.Number(t)])])
+        else:
+            split.add(f"step_{t}", ["k"], (sp.bridge(t) if t == first else "") + sp.step_text(t))
+            split.ground([(f"step_{t}", [clingo.Number(t)])])
     plain.ground([("horizon", [clingo.Number(4)])])
     split.ground([("horizon", [clingo.Number(4)])])
 

@@ -64,14 +64,14 @@ def split_encodings(facts: Facts) -> SplitProgram:
         try:
             with open(path) as fh:
                 d = json.load(fh)
-            sp = SplitProgram(d["base"], d["horizon"], d["step"],
-                              {(n, a): i for n, a, i in d["split"]}, d["low"], d["high"])
+            sp = SplitProgram(d["step"], {(n, a): i for n, a, i in d["split"]},
+                              d["low"], d["high"])
         except (OSError, ValueError, KeyError, TypeError):
             sp = split_program(text)
             try:
                 tmp = f"{path}.{os.getpid()}"
                 with open(tmp, "w") as fh:
-                    json.dump({"base": sp.base, "horizon": sp.horizon, "step": sp.step_template,
+                    json.dump({"step": sp.step_template,
                                "split": [[n, a, i] for (n, a), i in sp.split.items()],
                                "low": sp.low, "high": sp.high}, fh)
                 os.replace(tmp, path)

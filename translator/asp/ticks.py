@@ -34,16 +34,11 @@ _PLACEHOLDER = re.compile(r"__k(p\d+|m\d+)?\b")
 
 @dataclass
 class SplitProgram:
-    """The encodings rewritten: `base` and `horizon` texts as parts `base` and `horizon(h)`,
-    and `step_text(t)` the rules of tick t (part parameter k, to be bound to t).
-
-    The driver grounds the program as written up to some tick and switches to per-tick
-    names from tick t0 on: `bridge(t0)` copies the atoms that the ticks before t0 defined
-    under the written names (ticks t0 + lowest offset to t0 - 1 + highest head offset) to
-    the per-tick names; `base` and `horizon` are then not needed (the base is ground as
-    written, and the horizon reads the mirrors)."""
-    base: str
-    horizon: str
+    """`step_text(t)`: the rules of step(k) for tick t with per-tick names (a part with
+    parameter k, to be bound to t). The driver grounds base, horizon(h) and the ticks
+    before some tick t0 as written, and the ticks from t0 on with per-tick names:
+    `bridge(t0)` copies the atoms that the ticks before t0 defined under the written names
+    (ticks t0 + the lowest offset to t0 - 1 + the highest head offset) to the per-tick ones."""
     step_template: str
     split: dict = field(default_factory=dict)      # (name, arity) -> tick argument index
     low: int = -1                                  # lowest tick offset in step(k)
@@ -118,8 +113,10 @@ def _suffix(c: int) -> str:
 
 
 class _Rename(ast.Transformer):
-    def __init__(self, split, part):
-        self.split, self.part = split, part
+    """The atoms of a step(k) statement under their per-tick names (placeholders __k,
+    __kp1, __km1 for the offsets, which step_text fills in)."""
+    def __init__(self, split):
+        self.split = split
 
     def visit_SymbolicAtom(self, node):
         f = node.symbol
@@ -131,13 +128,7 @@ class _Rename(ast.Transformer):
             return node.update(symbol=f.update(arguments=[self(a) for a in f.arguments]))
         t = f.arguments[pos]
         rest = [self(a) for i, a in enumerate(f.arguments) if i != pos]
-        if self.part == "step":
-            name = f.name + _suffix(tick_offset(t))
-        else:
-            c = const_tick(t)
-            if c is None:           # the tick is a variable here: read the mirror
-                return node.update(symbol=f.update(arguments=[self(a) for a in f.arguments]))
-            name = f"{f.name}__t{c}"
+        name = f.name + _suffix(tick_offset(t))
         return node.update(symbol=f.update(name=name, arguments=rest))
 
     def visit_External(self, node):     # externals keep their names; their conditions not
@@ -145,8 +136,8 @@ class _Rename(ast.Transformer):
 
 
 def split_program(text: str, keep: set = frozenset()) -> SplitProgram:
-    """Rewrite `text` (parts base, step(k), horizon(h)). `keep`: predicates (name, arity)
-    that must keep one name."""
+    """The step(k) part of `text` (parts base, step(k), horizon(h)) with per-tick names.
+    `keep`: predicates (name, arity) that must keep one name."""
     stmts = []
     part = ["base"]
 
@@ -185,31 +176,25 @@ def split_program(text: str, keep: set = frozenset()) -> SplitProgram:
         if sig in split and const_tick(args[split[sig]]) is None:
             del split[sig]
 
-    # where an atom is defined: the step offsets of its heads, the ticks of heads elsewhere.
-    # A mirror is derived where its atom is, so that each mirrored atom is defined in one
-    # ground step only (clingo forbids redefining an atom after a solve)
+    # where an atom is defined: the offsets of its heads in step(k). A mirror is derived
+    # there, so that each mirrored atom is defined in one ground step only (clingo forbids
+    # redefining an atom after a solve)
     offsets: dict = {}
-    other_consts: dict = {}
     for p, s, atoms in stmts:
         for name, n, args, head in atoms:
-            sig = (name, n)
-            if head and sig in split:
-                if p == "step":
-                    offsets.setdefault(sig, set()).add(tick_offset(args[split[sig]]))
-                else:
-                    other_consts.setdefault(sig, set()).add((p, const_tick(args[split[sig]])))
+            if p == "step" and head and (name, n) in split:
+                offsets.setdefault((name, n), set()).add(tick_offset(args[split[(name, n)]]))
 
     # mirrored: what is shown or read by the driver, and what a rule outside step(k) reads
     # (the driver grounds base and horizon(h) as written)
     need_mirror = {sig for sig in shown | DRIVER_READS if sig in split}
     need_mirror |= {(name, n) for p, _, atoms in stmts if p != "step"
                     for name, n, _, head in atoms if not head and (name, n) in split}
-    out = {"base": [], "step": [], "horizon": []}
+    out = []
     for p, s, atoms in stmts:
-        if not any((name, n) in split for name, n, _, _ in atoms):
-            out[p].append(str(s))
-            continue
-        out[p].append(str(_Rename(split, "step" if p == "step" else "other")(s)))
+        if p == "step":
+            split_here = any((name, n) in split for name, n, _, _ in atoms)
+            out.append(str(_Rename(split)(s)) if split_here else str(s))
 
     # mirrors: the written name of each atom of a predicate that is read under it
     for sig in sorted(need_mirror):
@@ -220,15 +205,8 @@ def split_program(text: str, keep: set = frozenset()) -> SplitProgram:
         for c in sorted(offsets.get(sig, ())):
             args = list(xs)
             args.insert(pos, "k" if c == 0 else f"k{c:+d}")
-            out["step"].append(f"{name}({','.join(args)}) :- {name}{_suffix(c)}{inner}.")
-        for p, c in sorted(other_consts.get(sig, ())):
-            args = list(xs)
-            args.insert(pos, str(c))
-            out[p].append(f"{name}({','.join(args)}) :- {name}__t{c}{inner}.")
+            out.append(f"{name}({','.join(args)}) :- {name}{_suffix(c)}{inner}.")
     low = min([tick_offset(args[split[(name, n)]]) for p, _, atoms in stmts if p == "step"
                for name, n, args, _ in atoms if (name, n) in split] + [0])
     high = max([c for cs in offsets.values() for c in cs] + [0])
-    return SplitProgram(base="\n".join(out["base"]) + "\n",
-                        horizon="\n".join(out["horizon"]) + "\n",
-                        step_template="\n".join(out["step"]) + "\n", split=split,
-                        low=low, high=high)
+    return SplitProgram(step_template="\n".join(out) + "\n", split=split, low=low, high=high)
