@@ -122,22 +122,19 @@ class _Rename(ast.Transformer):
         f = node.symbol
         if f.ast_type != ast.ASTType.Function:
             return node
-        sig = (f.name, len(f.arguments))
-        pos = self.split.get(sig)
+        pos = self.split.get((f.name, len(f.arguments)))
         if pos is None:
-            return node.update(symbol=f.update(arguments=[self(a) for a in f.arguments]))
-        t = f.arguments[pos]
-        rest = [self(a) for i, a in enumerate(f.arguments) if i != pos]
-        name = f.name + _suffix(tick_offset(t))
+            return node
+        rest = [a for i, a in enumerate(f.arguments) if i != pos]     # terms hold no atoms
+        name = f.name + _suffix(tick_offset(f.arguments[pos]))
         return node.update(symbol=f.update(name=name, arguments=rest))
 
     def visit_External(self, node):     # externals keep their names; their conditions not
         return node.update(body=[self(b) for b in node.body])
 
 
-def split_program(text: str, keep: set = frozenset()) -> SplitProgram:
-    """The step(k) part of `text` (parts base, step(k), horizon(h)) with per-tick names.
-    `keep`: predicates (name, arity) that must keep one name."""
+def split_program(text: str) -> SplitProgram:
+    """The step(k) part of `text` (parts base, step(k), horizon(h)) with per-tick names."""
     stmts = []
     part = ["base"]
 
@@ -154,7 +151,7 @@ def split_program(text: str, keep: set = frozenset()) -> SplitProgram:
     # occurrence in step(k). Never split: externals (the driver assigns them by name), and
     # what a rule outside step(k) defines with a variable tick
     cand: dict = {}
-    fixed = set(keep)
+    fixed = set()
     shown = set()
     other_heads = []
     for p, s, atoms in stmts:
