@@ -1,0 +1,58 @@
+"""bench/tightness.py: the loop finder over positive dependencies, and its input errors."""
+
+import importlib.util
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+spec = importlib.util.spec_from_file_location("tightness", ROOT / "bench" / "tightness.py")
+tightness = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(tightness)
+
+
+def test_a_chain_has_no_loop():
+    assert tightness.loops({1: {2}, 2: {3}, 3: set()}) == []
+
+
+def test_loops_are_the_components_of_more_than_one_atom():
+    deps = {1: {2}, 2: {1, 3}, 3: {4}, 4: {5}, 5: {3}, 6: {6}, 7: {1}}
+    found = sorted(sorted(c) for c in tightness.loops(deps))
+    # 1 <-> 2 and 3 -> 4 -> 5 -> 3; a self-dependency (6) and a rule into a loop (7) are not
+    assert found == [[1, 2], [3, 4, 5]]
+
+
+def test_recorder_keeps_positive_body_atoms_only():
+    r = tightness.RuleRecorder()
+    r.rule(False, [1], [2, -3])
+    r.weight_rule(False, [4], 1, [(5, 1), (-6, 1)])
+    assert dict(r.deps) == {1: {2}, 4: {5}}
+
+
+def test_a_deep_chain_does_not_recurse(capsys):
+    n = 200_000
+    deps = {i: {i + 1} for i in range(n)}
+    deps[n] = {0}
+    found = tightness.loops(deps)
+    assert len(found) == 1 and len(found[0]) == n + 1
+
+
+def test_bad_input_is_an_error_line_and_exit_2(capsys, tmp_path):
+    assert tightness.main([str(tmp_path / "missing.hatp")]) == 2
+    assert ": error: " in capsys.readouterr().err
+
+
+HDDL = [Path("/work/shared/data/ipc2020-total-order/Transport") / f
+        for f in ("domain.hddl", "pfile01.hddl")]    # where tests/test_hddl.py reads them
+
+
+def test_without_belief_management_no_action_supports_its_own_preconditions():
+    # decomposition.lp derives the contexts of executed actions' preconditions for
+    # communication actions only (and with belief management): an executed action then no
+    # longer supports the evaluation of its own preconditions, so no loop holds occurs/2
+    import pytest
+    if not HDDL[0].exists():
+        pytest.skip("IPC data not present")
+    h, found = tightness.ground_loops([str(p) for p in HDDL], horizon=8)
+    assert h == 8
+    in_loops = {s.name for comp in found for s in comp if s is not None}
+    assert "occurs" not in in_loops and "execok" not in in_loops
+    assert "need" in in_loops      # the loops through shared condition nodes are still there
