@@ -8,8 +8,8 @@ every propagation, over every atom of every loop (clasp's statistic `ufs_nodes`)
 grounds the scenario as the ASP planner does, up to step(H+1) and horizon(H) (default: the
 translator's fewest ticks), records the ground rules through a clingo Observer and prints
 the strongly connected components of more than one atom: how many, their sizes, the
-predicates in them, and the atoms of the largest. Exit 0: tight; 1: loops; 2: bad input. --encodings grounds another encodings
-directory (a variant under study) with the same facts.
+predicates in them, and the atoms of the largest. Exit 0: tight; 1: loops; 2: bad input.
+--encodings grounds another encodings directory (a variant under study) with the same facts.
 
 Session 7 found the loops this way (docs/architecture.md, "Positive loops").
 """

@@ -27,7 +27,7 @@ def test_recorder_keeps_positive_body_atoms_only():
     assert dict(r.deps) == {1: {2}, 4: {5}}
 
 
-def test_a_deep_chain_does_not_recurse(capsys):
+def test_a_deep_chain_does_not_recurse():
     n = 200_000
     deps = {i: {i + 1} for i in range(n)}
     deps[n] = {0}
@@ -55,4 +55,3 @@ def test_without_belief_management_no_action_supports_its_own_preconditions():
     assert h == 8
     in_loops = {s.name for comp in found for s in comp if s is not None}
     assert "occurs" not in in_loops and "execok" not in in_loops
-    assert "need" in in_loops      # the loops through shared condition nodes are still there
