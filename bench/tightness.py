@@ -90,27 +90,22 @@ def ground_loops(paths, horizon=None, encodings=None):
     """Ground the scenario as the ASP planner does (no per-tick names) up to step(h+1) and
     horizon(h); the horizon h and the loops, each a list of clingo symbols (None for an
     auxiliary atom). HatpError for bad input."""
-    import clingo
     from translator.asp import solve as asp
     from translator.frontend import load_scenario
     from translator.options import PlanOptions
 
     domain, _ = load_scenario(tuple(paths))
-    recorder = RuleRecorder()
-    control, enc_dir = clingo.Control, asp.ENC_DIR
-
-    def observed(arguments, **kw):
-        ctl = control(arguments, **kw)
-        ctl.register_observer(recorder)
-        return ctl
-
-    asp.clingo.Control = observed
+    enc_dir = asp.ENC_DIR
     if encodings:
         asp.ENC_DIR = os.path.abspath(encodings)
     try:
         session = asp.AspSession(domain, PlanOptions(first=True, tick_names=0))
     finally:
-        asp.clingo.Control, asp.ENC_DIR = control, enc_dir
+        asp.ENC_DIR = enc_dir
+    # the observer sees the ticks, not `base` (ground by the session already): base atoms
+    # depend on no tick, so a loop through a tick never passes through them
+    recorder = RuleRecorder()
+    session.ctl.register_observer(recorder)
     h = horizon if horizon is not None else min(session.facts.min_ticks, session.facts.horizon)
     session._ground_to(h)
     names = {a.literal: a.symbol for a in session.ctl.symbolic_atoms}
