@@ -9,6 +9,7 @@ from __future__ import annotations
 # Each command imports what it needs when it runs (translator.validate, render, procedural,
 # hddl... are large): every process pays for its imports (issue 6, bench/startup.py).
 import functools
+import os
 import sys
 from typing import Callable, Optional
 
@@ -197,5 +198,27 @@ def _print(domain, result, fmt: str) -> None:
         click.echo(output.text(domain, result))
 
 
+def run_and_exit() -> None:
+    """Run the command line and end the process without freeing what it built. A large ground
+    program takes seconds to free (Childsnack p04: 1.9 s between the plan printed and the
+    process gone; measured in session 8), which the operating system does at once. Output is
+    flushed first; the exit code is click's."""
+    try:
+        main()
+        code = 0
+    except SystemExit as done:
+        if done.code is None or isinstance(done.code, int):
+            code = done.code or 0
+        else:                       # sys.exit("message"): printed, exit code 1
+            print(done.code, file=sys.stderr)
+            code = 1
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except BrokenPipeError:         # the reader went away (| head): nothing left to say
+        pass
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    main()
+    run_and_exit()

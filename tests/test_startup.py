@@ -12,10 +12,12 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_solve_imports_only_what_it_needs():
+    # cli.py's __main__ ends the process at once (run_and_exit): call its main() instead
     code = ("import runpy, sys\n"
             "sys.argv = ['cli.py', 'solve', 'scenarios/clean_table_6_1.hatp']\n"
+            "cli = runpy.run_path('cli.py', run_name='cli')\n"
             "try:\n"
-            "    runpy.run_path('cli.py', run_name='__main__')\n"
+            "    cli['main']()\n"
             "except SystemExit:\n"
             "    pass\n"
             "print(' '.join(sorted(m for m in sys.modules)), file=sys.stderr)\n")
