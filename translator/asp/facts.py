@@ -144,6 +144,7 @@ class Reifier:
         self.tasks: dict[str, GroundTask] = {}
         self.task_ids: dict[str, str] = {}      # term t(name, args...) -> its number
         self.task_terms: dict[str, str] = {}    # number -> term
+        self.plain_tasks: dict[tuple, str] = {}  # (name, object names) -> number (use_task)
         self.pending: list[str] = []
         self.partial_id = 0
         self.dls = {}
@@ -525,7 +526,18 @@ class Reifier:
         return tuple(out)
 
     def use_task(self, name: str, args: tuple, pos=NOPOS) -> str:
+        # a ground task named by object names only (every HDDL subtask) is looked up by its
+        # name and arguments before its term is written: Childsnack p04 asks for 230 k
+        # subtasks of 2.5 k distinct tasks. Only plain str arguments, since equal values of
+        # other types (StrVal "a" and object a, True and 1) are different arguments.
+        plain = all(type(a) is str for a in args)
+        if plain:
+            known = self.plain_tasks.get((name, args))
+            if known is not None:
+                return known
         sym = self.task_sym(name, args)
+        if plain:
+            self.plain_tasks[(name, args)] = sym
         if sym not in self.tasks:
             m = self.d.method(name)
             a = self.d.action(name)
