@@ -29,6 +29,7 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from .errors import HatpError
+from .persistence import MethodInfo, persistent_preconditions
 from .model import (AGENT, ATTRIBUTE, ENTITY, PRIMITIVE_TYPES, TRUE, Action, And, Assign,
                     AttrRef, Attribute, Binding, Compare, Cond, Decomposition, Domain, Effect,
                     EntityType, ForallEff, IfEff, InitialValue, Lit, Member, Method, Not, Obj,
@@ -900,7 +901,9 @@ class HddlReader:
     METHOD_KEYS = {":parameters": ":parameters", ":task": ":task", ":precondition": ":precondition",
                    ":constraints": ":constraints", **TN_KEYS}
 
-    def method(self, sec: SList) -> tuple[str, Decomposition]:
+    def method(self, sec: SList, extra: tuple = ()) -> tuple[str, Decomposition, MethodInfo]:
+        """The method's decomposition, and what persistence.py needs of it. `extra`: the
+        persistent preconditions of its subtasks (a second pass), checked like its own."""
         if len(sec) < 2:
             raise _err(sec, "expected (:method NAME :parameters (...) :task (...) ...)")
         mname = self.check_name(sec.items[1], "a method name")
@@ -1003,8 +1006,9 @@ class HddlReader:
                     impossible = True
         if impossible:
             pre_items.append(Or(()))
+        at_start = tuple(pre_items) + tuple(c for c, fv in conj if not fv)
         if self.lift and not impossible:
-            for c in self.lifted(subtasks):
+            for c in list(self.lifted(subtasks)) + list(extra):
                 if all(c != x for x, _ in conj):
                     conj.append((c, _cond_vars(c) & free_names))
         order = _binding_order([n for n, _, _ in free], conj)
@@ -1023,7 +1027,10 @@ class HddlReader:
                                  _flatten(And(tuple(filters[n]))),
                                  pos=next(a.pos for m, _, a in free if m == n)) for n in order)
         dec = Decomposition(_flatten(And(tuple(pre_items))), bindings, tuple(subtasks), mname.text, sec.pos)
-        return task.name, dec
+        types = {pnames[i]: task.params[i].type for i in range(len(pnames))}
+        types.update(btype)
+        info = MethodInfo(task.name, tuple(subtasks), at_start, types, frozenset(free_names), impossible)
+        return task.name, dec, info
 
     def sorted_types(self) -> list[str]:
         """Declaration order, except that a supertype comes before its subtypes."""
@@ -1109,8 +1116,17 @@ class HddlReader:
         actions = [self.action(sec) for sec in self._actions_raw]
         self.compiled_actions = {a.name: a for a in actions}
         alts: dict[str, list[Decomposition]] = {}
-        for sec in self._methods_raw:
-            tname, dec = self.method(sec)
+        drafts = [self.method(sec) for sec in self._methods_raw]
+        extra: list[list[Cond]] = [[] for _ in drafts]
+        if self.lift:
+            extra = persistent_preconditions(
+                [info for _, _, info in drafts], self.compiled_actions,
+                lambda name: [p.name for p in self.tasks[name.lower()].params], self.is_sub,
+                lambda name: self.objects[name.lower()].type if name.lower() in self.objects else None,
+                self.subst)
+        for sec, (tname, dec, _), more in zip(self._methods_raw, drafts, extra):
+            if more:          # read again, with its subtasks' persistent preconditions
+                tname, dec, _ = self.method(sec, tuple(more))
             alts.setdefault(tname, []).append(dec)
         methods = []
         for low in self.task_order:
