@@ -220,6 +220,10 @@ class AspSession:
             return False
         return (len(self.ctl.symbolic_atoms) - self.base_atoms) / (k - 1) >= 900
 
+    def _first_slice(self) -> float:
+        """Seconds a --first complete solve below the last horizon gets (solve())."""
+        return max(1.0, self.ground_s)
+
     def _set_mode(self, h: int, mode: str) -> None:
         for k in range(2, self.grounded + 2):
             self.ctl.assign_external(clingo.Function("stop", [clingo.Number(k)]), mode == "complete" and k == h + 1)
@@ -292,12 +296,15 @@ class AspSession:
         if deadline is not None or give_up is not None:
             # anytime: stop at the deadline, but not before a first model (if there is one)
             with self.ctl.solve(on_model=on_model, async_=True) as handle:
-                while not handle.wait(0.05 if deadline is None else max(0.0, min(0.05, deadline - time.perf_counter()))):
+                while True:
                     now = time.perf_counter()
                     if give_up is not None and now >= give_up:
                         handle.cancel()
                         best["gave_up"] = True
                         break
+                    if handle.wait(0.05 if deadline is None else max(0.0, min(0.05, deadline - now))):
+                        break
+                    now = time.perf_counter()
                     if deadline is not None and now >= deadline and ((complete and best["models"] > 0) or self._have_best):
                         handle.cancel()
                         best["finished"] = False
@@ -307,6 +314,8 @@ class AspSession:
             res = self.ctl.solve(on_model=on_model)
         best["exhausted"] = bool(res.exhausted)
         best["sat"] = bool(res.satisfiable)
+        if best["gave_up"] and (res.exhausted or best["models"]):
+            best["gave_up"] = False      # it had finished (or found its model) all the same
         return best
 
     def solve(self) -> PlanResult:
@@ -324,6 +333,7 @@ class AspSession:
         solve_s = 0.0
         horizons = []
         self._have_best = False
+        unsliced = None
         while True:
             if best is not None and deadline is not None and time.perf_counter() >= deadline:
                 optimal = False
@@ -335,7 +345,17 @@ class AspSession:
             horizons.append(h)
             self._set_mode(h, "complete")
             t0 = time.perf_counter()
-            run = self._solve_once(deadline, opts.time_limit is not None, start)
+            # --first below the last horizon: a horizon without a plan can take far longer to
+            # refute than a larger one takes to give a plan (Transport pfile05: 67 ticks
+            # refuted in 63 s, a plan at 100 ticks in 5 s), and every plan within h ticks is
+            # also one within more. So the complete solve gets a slice (the grounding time so
+            # far, at least 1 s); undecided, the horizon grows as if it had no plan, unless no
+            # branch runs past h: then it is solved again without a slice.
+            last = h >= H or (self.dead_after is not None and h >= self.dead_after)
+            sliced = opts.first and not last and h != unsliced
+            give_up = t0 + self._first_slice() if sliced else None
+            run = self._solve_once(deadline, opts.time_limit is not None, start, give_up=give_up)
+            undecided = run["gave_up"] and "symbols" not in run
             complete_s = time.perf_counter() - t0
             solve_s += complete_s
             models += run["models"]
@@ -383,6 +403,9 @@ class AspSession:
                 optimal = False
                 break
             if not tr["sat"]:
+                if undecided:
+                    unsliced = h
+                    continue
                 optimal = run["exhausted"] and (best is None or not opts.first)
                 break
             if best is not None and not is_question and not opts.first and _geq(tr["cost"], best["cost"]):
