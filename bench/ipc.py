@@ -9,8 +9,9 @@ table; `--csv FILE` writes one row per run.
 
 Horizon (`--max-steps`): with `--max-steps auto` (the default) the bound starts at a lower
 bound computed from the problem (the fewest actions each root task can decompose into, from
-the methods, ignoring preconditions) and doubles until a plan is found, the instance's time is
-used up, or `--max-horizon` is passed. `--slice half` gives an attempt below `--max-horizon`
+the methods, ignoring preconditions; for the ASP planner's first-plan runs at least the command
+line's default, 64, since that planner deepens its own horizon within the bound) and doubles
+until a plan is found, the instance's time is used up, or `--max-horizon` is passed. `--slice half` gives an attempt below `--max-horizon`
 half the time left (if it runs out, the next bound is tried): good for the procedural planner,
 for which failing to exhaust a too-small bound is the usual loss; `--slice all` gives every
 attempt all the time left: good for the ASP planner, whose grounding grows with the bound. With `--mode both`, the optimal run of an instance is
@@ -141,6 +142,9 @@ def run_cli(args: list[str], timeout: float, memory_mb: int) -> tuple[int, str, 
 
 # --------------------------------------------------------------------------- one instance
 
+ASP_FIRST_STEPS = 64     # cli.py's default --max-steps
+
+
 def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, limit: float,
                  max_steps: str, max_horizon: int, memory_mb: int, validate: bool,
                  max_depth: Optional[int] = None, slice_: str = "half") -> Run:
@@ -152,6 +156,11 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
         except Exception as e:  # a front-end error is reported as the run's error
             r.message = str(e)[:200]
             return r
+        if planner == "asp" and mode == "first":
+            # the ASP planner deepens its own horizon (ticks) within a bound, and a bound too
+            # small to hold a plan costs a whole grounding and its refutation: start at the
+            # command line's default bound unless the lower bound is larger
+            h = max(h, ASP_FIRST_STEPS)
         fixed = False
     else:
         h = int(max_steps)
