@@ -1122,8 +1122,8 @@ class HddlReader:
             extra = persistent_preconditions(
                 [info for _, _, info in drafts], self.compiled_actions,
                 lambda name: [p.name for p in self.tasks[name.lower()].params], self.is_sub,
-                lambda name: self.objects[name.lower()].type if name.lower() in self.objects else None,
-                self.subst)
+                lambda name: (o.type if (o := self.object(name)) is not None else None),
+                self.subst, _cond_vars)
         for sec, (tname, dec, _), more in zip(self._methods_raw, drafts, extra):
             if more:          # read again, with its subtasks' persistent preconditions
                 tname, dec, _ = self.method(sec, tuple(more))

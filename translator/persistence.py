@@ -47,9 +47,12 @@ def persistent_preconditions(infos: list[MethodInfo], actions: dict[str, Action]
                              task_params: Callable[[str], list[str]],
                              is_sub: Callable[[str, str], bool],
                              object_type: Callable[[str], Optional[str]],
-                             subst: Callable[[Cond, dict], Cond]) -> list[list[Cond]]:
+                             subst: Callable[[Cond, dict], Cond],
+                             cond_vars: Callable[[Cond], set[str]]) -> list[list[Cond]]:
     """For each method (in the order given), the literals its subtasks need that can be
-    checked when it is chosen: over its variables, in the subtasks' terms."""
+    checked when it is chosen: over its variables, in the subtasks' terms. The callbacks are
+    the reader's (hddl.py): task parameter names, subtyping, object types, substitution, the
+    free variables of a condition."""
     writes_of_action = {name: _writes(a) for name, a in actions.items()}
     children: dict[str, set[str]] = {}
     for info in infos:
@@ -100,7 +103,7 @@ def persistent_preconditions(infos: list[MethodInfo], actions: dict[str, Action]
             if info.impossible:
                 continue
             mine = frozenset(c for c in info.at_start if _literal(c)) | \
-                frozenset(c for c in h if not (_vars(c) & info.free))
+                frozenset(c for c in h if not (cond_vars(c) & info.free))
             new[info.task] = mine if new[info.task] is None else new[info.task] & mine
         fixed = {t: v or frozenset() for t, v in new.items()}
         if fixed == needs:
@@ -140,16 +143,6 @@ def _literal(c) -> bool:
     if isinstance(c, Member):
         return _simple_term(c.elem) and _simple_term(c.set_ref)
     return False
-
-
-def _vars(c) -> set[str]:
-    terms = (c.left, c.right) if isinstance(c, Compare) else (c.elem, c.set_ref)
-    out = set()
-    for t in terms:
-        b = t.base if isinstance(t, AttrRef) else t
-        if isinstance(b, Var):
-            out.add(b.name)
-    return out
 
 
 def _reads(c, types: dict[str, str], object_type) -> set:
