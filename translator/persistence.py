@@ -28,10 +28,6 @@ from typing import Callable, Optional
 from .model import (Action, And, Assign, AttrRef, Compare, Cond, ForallEff, IfEff, Lit, Member,
                     ObjRef, SetAdd, SetRemove, Subtask, Var)
 
-# (attribute, type of the entity whose attribute it is; None: any)
-Access = tuple[object, Optional[str]]
-
-
 @dataclass
 class MethodInfo:
     """What the analysis needs of one method (hddl.py's first pass)."""
