@@ -40,9 +40,10 @@ def _load(paths: tuple[str, ...], costs: Optional[str], task: Optional[str]):
     return domain
 
 
-def _options(max_steps, max_depth, time_limit, threads, first, no_rule) -> PlanOptions:
+def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry) -> PlanOptions:
     return PlanOptions(max_steps=max_steps, max_depth=max_depth, time_limit=time_limit,
-                       threads=threads, first=first, disabled_rules=frozenset(no_rule))
+                       threads=threads, first=first, disabled_rules=frozenset(no_rule),
+                       symmetry=not no_symmetry)
 
 
 def _planner(name: str):
@@ -65,6 +66,8 @@ plan_args = [
     click.option("--threads", default=1, show_default=True, help="clingo solver threads."),
     click.option("--first", is_flag=True, help="Stop at the first plan (no optimality proof)."),
     click.option("--no-rule", multiple=True, help="Switch a social rule off by name (repeatable)."),
+    click.option("--no-symmetry", is_flag=True,
+                 help="Try every renaming of interchangeable objects (HDDL; docs/hddl.md)."),
 ]
 
 
@@ -98,11 +101,11 @@ def check(paths, task, costs):
 @main.command()
 @_with(scenario_args + plan_args)
 @_fail_on_input_errors
-def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule):
+def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry):
     """Print the clingo program (facts and encodings) for a scenario."""
     from translator.asp.solve import program_text
     domain = _load(paths, costs, task)
-    click.echo(program_text(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule)))
+    click.echo(program_text(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry)))
 
 
 @main.command()
@@ -110,10 +113,10 @@ def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, fir
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
 @_fail_on_input_errors
-def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, planner, fmt):
+def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, planner, fmt):
     """Plan once. Exit 0 with a plan or a question, 1 with no plan."""
     domain = _load(paths, costs, task)
-    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
     _print(domain, result, fmt)
     sys.exit(0 if result.report in ("OK", "QUESTION") else 1)
 
@@ -125,12 +128,12 @@ def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, 
 @click.option("--interactive", is_flag=True, help="Answer questions at a prompt instead of from the world block.")
 @click.option("--max-rounds", default=10, show_default=True, help="Stop after this many planning rounds.")
 @_fail_on_input_errors
-def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, planner, fmt,
+def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, planner, fmt,
         interactive, max_rounds):
     """Plan, ask, re-plan until a complete plan or no plan; every round is reported."""
     from translator.driver import run_rounds
     domain = _load(paths, costs, task)
-    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule)
+    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry)
     result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
                         echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo)
     _print(domain, result, fmt)
@@ -142,7 +145,7 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
 @click.option("--plan", "plan_file", required=True, type=click.Path(exists=True, dir_okay=False),
               help="A plan as written by `solve --format json`.")
 @_fail_on_input_errors
-def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, plan_file):
+def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, plan_file):
     """Replay a JSON plan against the scenario; exit 0 if it is valid, 1 if not."""
     import json
     from translator.validate import result_from_json, validate as replay
@@ -153,7 +156,7 @@ def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, firs
     except json.JSONDecodeError as err:
         raise HatpError(Pos(plan_file, err.lineno, err.colno), f"not a JSON plan: {err.msg}")
     problems = replay(domain, result_from_json(domain, data),
-                      _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+                      _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
     for problem in problems:
         click.echo(problem)
     click.echo("valid" if not problems else f"{len(problems)} problem(s)")
@@ -163,11 +166,11 @@ def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, firs
 @main.command()
 @_with(scenario_args + plan_args)
 @_fail_on_input_errors
-def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule):
+def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry):
     """Run both planners on one scenario: plans, objectives, times, and whether they agree."""
     from translator.compare import compare_planners
     domain = _load(paths, costs, task)
-    text, agree = compare_planners(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+    text, agree = compare_planners(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
     click.echo(text)
     sys.exit(0 if agree else 1)
 
@@ -177,11 +180,11 @@ def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="plan.svg or plan.html")
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @_fail_on_input_errors
-def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, output, planner):
+def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, output, planner):
     """Draw the agents' streams on a time axis (SVG, or HTML with the decomposition tree)."""
     from translator.render import render_file
     domain = _load(paths, costs, task)
-    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule))
+    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
     render_file(domain, result, output)
     click.echo(f"wrote {output}")
 

@@ -72,7 +72,8 @@ qctx(R,k)  :- reach(k,P), alt(_,P,_,R).
 pass(k,P)  :- reach(k,P), alt(_,P,_,R), passed(R,k).
 askopt(k,R) :- reach(k,P), alt(_,P,_,R), question(R,k).
 % SELECT: every candidate whose filter holds is a branch; a question ends only its branch
-reach(k,Q) :- pass(k,P), bsel(P,Q,_).
+% (a candidate renaming interchangeable objects is one only in symmetry.lp's order)
+reach(k,Q) :- pass(k,P), bsel(P,Q,_), not gated(Q).
 qctx(R,k)  :- reach(k,Q), bsel(_,Q,R).
 pass(k,Q)  :- reach(k,Q), bsel(_,Q,R), passed(R,k).
 askopt(k,R) :- reach(k,Q), bsel(_,Q,R), question(R,k).

@@ -30,6 +30,7 @@ from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from .errors import HatpError
 from .persistence import MethodInfo, persistent_preconditions
+from .symmetry import with_classes
 from .model import (AGENT, ATTRIBUTE, ENTITY, PRIMITIVE_TYPES, TRUE, Action, And, Assign,
                     AttrRef, Attribute, Binding, Compare, Cond, Decomposition, Domain, Effect,
                     EntityType, ForallEff, IfEff, InitialValue, Lit, Member, Method, Not, Obj,
@@ -272,6 +273,7 @@ class HddlReader:
         self.domain_file = "<domain>"
         self.lift = True
         self.compiled_actions: dict[str, Action] = {}
+        self.composites: dict[str, tuple[str, tuple[str, ...]]] = {}   # tuple object -> (pred, components)
 
     # ------------------------------------------------------------------ helpers
 
@@ -1167,10 +1169,11 @@ class HddlReader:
             if p.arity >= 3:
                 types.append(EntityType(tuple_type(p.name), None, p.pos))
         objects += tuple_objs
-        return Domain(types=tuple(types), attributes=tuple(attributes), objects=tuple(objects),
-                      myself=None, initial=tuple(initial), methods=tuple(methods),
-                      actions=tuple(actions), problem=Problem(tuple(tasks), (), goal, ppos),
-                      source=self.domain_file, pos=Pos(self.domain_file, 1, 1))
+        domain = Domain(types=tuple(types), attributes=tuple(attributes), objects=tuple(objects),
+                        myself=None, initial=tuple(initial), methods=tuple(methods),
+                        actions=tuple(actions), problem=Problem(tuple(tasks), (), goal, ppos),
+                        source=self.domain_file, pos=Pos(self.domain_file, 1, 1))
+        return with_classes(domain, self.composites)
 
     def attributes(self) -> list[Attribute]:
         out = []
@@ -1259,6 +1262,7 @@ class HddlReader:
             for names, pos in combos:
                 oname = f"__{p.name}({','.join(names)})"
                 objs.append(Obj(oname, tt, pos))
+                self.composites[oname] = (p.name, tuple(names))
                 for i, n in enumerate(names):
                     values.append(InitialValue(oname, tuple_attr(i + 1), None, "=", n, pos))
                 if not p.static and names in trueset:

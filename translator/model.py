@@ -479,6 +479,9 @@ class Domain:
     `belief_management` maps "information" / "contradiction" / "question" to commAction names.
     `costs_module` is the path of the `--costs` file, if any (functions are called by the
     planners through translator.costs, with the values of their arguments).
+    `interchangeable`: classes of objects that every permutation maps to the same problem
+    (symmetry.py, HDDL only); a planner may keep only plans whose objects of a class first
+    appear in declaration order.
     """
     types: tuple[EntityType, ...]
     attributes: tuple[Attribute, ...]
@@ -491,6 +494,7 @@ class Domain:
     social_rules: tuple[SocialRule, ...] = ()
     problem: Optional[Problem] = None
     costs_module: Optional[str] = None
+    interchangeable: tuple[tuple[str, ...], ...] = ()   # symmetry.py: classes of objects
     source: str = "<none>"
     pos: Pos = field(default=NOPOS, compare=False)
 

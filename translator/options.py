@@ -14,6 +14,8 @@ class PlanOptions:
     threads: int = 1                    # clingo's parallel solving
     first: bool = False                 # the first plan, no optimality proof
     disabled_rules: frozenset[str] = field(default_factory=frozenset)  # --no-rule NAME
+    symmetry: bool = True               # keep one plan of each renaming of interchangeable
+                                        # objects (Domain.interchangeable; --no-symmetry)
     tick_names: Optional[int] = None    # ASP: the first tick ground with per-tick predicate
                                         # names (asp/ticks.py); 0: none; None: decided
                                         # while grounding (solve.py, _tick_names_from)

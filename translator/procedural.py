@@ -57,7 +57,8 @@ from typing import Any, Iterator, Optional, Union
 from .costs import CostEvaluator
 from .errors import HatpError
 from .model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
-                    BeliefLit, BinOp, Call, Compare, Domain, EffortBalancing, ForallEff, IfEff,
+                    BeliefLit, BinOp, Call, Compare, Decomposition, Domain, EffortBalancing,
+                    ForallEff, IfEff,
                     IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef, Or, Quant, SetAdd,
                     SetRemove, Size, Subtask, UndesirableSequence, UndesirableState, Value, Var,
                     WastedTime)
@@ -804,6 +805,11 @@ class Planner:
         self.min_actions = self._min_actions()
         self.min_cost = self._min_costs()
         self.questions_possible = self._questions_possible()
+        # interchangeable objects (Domain.interchangeable): each class member -> the one
+        # before it; a binding may give a subtask a member only once that one is named
+        self.before = ({c[i]: c[i - 1] for c in domain.interchangeable for i in range(1, len(c))}
+                       if options.symmetry else {})
+        self._subtask_vars: dict[int, frozenset] = {}
 
     # ----------------------------------------------------------------- helpers
 
@@ -1083,7 +1089,8 @@ class Planner:
                 continue
             event = ("C", t.uid, t.parent, t.name, t.args, i, alt.name)
             after = self.scorer.compound(prefix, event)
-            for env2 in self.bind(alt.bindings, env, state):
+            named = self.named(t, rest, prefix) if self.before and alt.bindings else None
+            for env2 in self.bind(alt.bindings, env, state, named, self.subtask_vars(alt)):
                 for order in self.linearize(alt.subtasks, env2, state):
                     key = tuple((s.task, args) for s, args in order)
                     if key in seen:
@@ -1094,21 +1101,44 @@ class Planner:
                                      for s, args in order)
                     self.search(children + rest, state, after)
 
-    def bind(self, bindings: tuple, env: dict, state: State) -> Iterator[dict]:
-        """S14.2: every way of binding the variables, in order."""
+    def named(self, t: Pending, rest: tuple, prefix: Prefix) -> frozenset:
+        """The objects named by a task put on the list so far on this branch: the tasks
+        still on it and those done (compound events and steps)."""
+        out = set(t.args)
+        for p in rest:
+            out.update(p.args)
+        for e in prefix.events:
+            out.update(e[4] if e[0] == "C" else prefix.steps[e[1]].args)
+        return frozenset(a for a in out if isinstance(a, str))
+
+    def subtask_vars(self, alt: Decomposition) -> frozenset:
+        r = self._subtask_vars.get(id(alt))
+        if r is None:
+            r = self._subtask_vars[id(alt)] = frozenset(
+                a.name for st in alt.subtasks for a in st.args if isinstance(a, Var))
+        return r
+
+    def bind(self, bindings: tuple, env: dict, state: State, named: Optional[frozenset] = None,
+             svars: frozenset = frozenset()) -> Iterator[dict]:
+        """S14.2: every way of binding the variables, in order. With `named` (interchangeable
+        objects): a SELECT giving a subtask a class member whose predecessor is not yet named
+        is no branch; a member it gives is named for the later bindings."""
         if not bindings:
             yield env
             return
         b, rest = bindings[0], bindings[1:]
         candidates = self.w.objects_of(b.type)
         if b.mode == "select":
+            gives = named is not None and b.var in svars
             for o in candidates:
+                if gives and o in self.before and self.before[o] not in named:
+                    continue
                 env2 = {**env, b.var: o}
                 r = self.ask(b.filter, env2, state)
                 if isinstance(r, Asked):
                     self.offer_question(state, r)       # ends only this candidate's branch
                 elif r is True:
-                    yield from self.bind(rest, env2, state)
+                    yield from self.bind(rest, env2, state, named | {o} if gives else named, svars)
             return
         if b.mode == "selectordered":
             if b.order_fn is None:
@@ -1127,7 +1157,7 @@ class Planner:
             if r is NO_KNOWER:
                 return
             if r:
-                yield from self.bind(rest, env2, state)
+                yield from self.bind(rest, env2, state, named, svars)
                 return
 
     def linearize(self, subtasks: tuple[Subtask, ...], env: dict, state: State

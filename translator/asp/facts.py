@@ -27,6 +27,9 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
   full(P). dlen(P,M). dsub(P,J,G). dafter(P,J,J2).  a full decomposition P: subtask J is G,
                                        J comes after J2 (the encoding chooses a linearization)
   dtotal(P).                           P's orderings admit only the written order (no dafter)
+  bneed(Q,O). tobj(G,O).               interchangeable objects (symmetry.lp): candidate Q gives a
+                                       subtask an object whose predecessor O must be named first;
+                                       ground task G names predecessor O
   dsym(P,J,J2). rsym(J,J2).            subtasks (root tasks) J < J2 are interchangeable: the same
                                        ground task under the same orderings (symmetry)
   rtask(J,G). rafter(J,J2). rootlen(M). the problem's tasks (S13)
@@ -60,6 +63,7 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
                      StrVal, Subtask, UndesirableSequence, UndesirableState, Var, WastedTime,
                      NOPOS)
 from ..options import PlanOptions
+from ..symmetry import predecessors
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
 
@@ -159,6 +163,15 @@ class Reifier:
         self.if_idx = 0
         self.asking = False
         self.static_values = self.static_state()   # for statically_false (None: not usable)
+        # interchangeable objects (symmetry.py): each class member -> the one before it
+        self.pred = predecessors(domain.interchangeable) if options.symmetry else {}
+        self.named_first = set(self.pred.values())
+        self._subtask_vars: dict[int, frozenset] = {}   # id(decomposition) -> variables
+        self.class_index = {o: j for c in (domain.interchangeable if options.symmetry else ())
+                            for j, o in enumerate(c)}
+        self.class_type = {o.name: o.type for o in domain.objects if o.name in self.class_index}
+        self._named_before: dict[tuple, float] = {}     # (ground task, type) -> bound
+        self._gives: Optional[dict[str, dict[str, float]]] = None
 
     # ------------------------------------------------------------------ the model, memoised
     # (the model's lookups scan its lists; a binding tree asks them once per candidate)
@@ -575,6 +588,8 @@ class Reifier:
             sym = self.pending.pop()
             gt = self.tasks[sym]
             self.emit(f"task({sym},{self.task_terms[sym]}).")
+            for o in self.named_first.intersection(a for a in gt.args if type(a) is str):
+                self.emit(f"tobj({sym},{self.val(o)}).")
             if gt.primitive:
                 self.action(gt)
             else:
@@ -731,6 +746,8 @@ class Reifier:
             keyed.sort(key=lambda t: t[0], reverse=(b.order_dir == ">"))
             cands = [o for _, o in keyed]
         for rank, o in enumerate(cands, 1):
+            if b.mode == "select" and o.name in self.class_index and self.too_late(gt, dec, bi, o):
+                continue        # never named in time (symmetry.lp): no candidate
             e2 = dict(env)
             e2[b.var] = o.name
             if b.mode == "select" and self.statically_false(b.filter, e2):
@@ -739,9 +756,123 @@ class Reifier:
             qn = self.new_partial()
             if b.mode == "select":
                 self.emit(f"bsel({p},{qn},{r}).")
+                before = self.pred.get(o.name)
+                if before is not None and self.names_first(gt, dec, bi, env, before):
+                    self.emit(f"bneed({qn},{self.val(before)}).")
             else:
                 self.emit(f"bonce({p},{qn},{rank},{r}).")
             self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all)
+
+    # ------------------------------------------------------------------ interchangeable objects
+    # The j-th member of a class (from 0) can be given to a subtask only once the j before it
+    # are named (symmetry.lp). How many objects of a type can be named before a ground task is
+    # decomposed has a bound that needs no state: each binding that gives a subtask names at
+    # most one object, a task's subtree has at most so many such bindings (gives), and the
+    # root tasks that can come before it have theirs. A candidate past the bound is never
+    # reachable, so its facts are not written (Childsnack p05: 59 k decompositions, 14 k kept).
+
+    def subtask_vars(self, dec) -> frozenset:
+        svars = self._subtask_vars.get(id(dec))
+        if svars is None:
+            svars = self._subtask_vars[id(dec)] = frozenset(
+                t.name for st in dec.subtasks for t in st.args if isinstance(t, Var))
+        return svars
+
+    def gives(self, type_name: str) -> dict[str, float]:
+        """Task name -> the most objects of the type its subtree can give subtasks (inf on a
+        cycle through methods)."""
+        if self._gives is None:
+            self._gives = {}
+        g = self._gives.get(type_name)
+        if g is not None:
+            return g
+        g = self._gives[type_name] = {}
+        INF = float("inf")
+        state: dict[str, int] = {}
+
+        def of(name: str) -> float:
+            if name in g:
+                return g[name]
+            m = self.d.method(name)
+            if m is None:
+                return 0
+            if state.get(name) == 1:
+                return INF
+            state[name] = 1
+            best = 0.0
+            for alt in m.alternatives:
+                svars = self.subtask_vars(alt)
+                n = sum(1 for b in alt.bindings
+                        if b.var in svars and self.d.is_subtype(type_name, b.type))
+                best = max(best, n + sum(of(st.task) for st in alt.subtasks))
+            state[name] = 2
+            g[name] = best
+            return best
+
+        for m in self.d.methods:
+            of(m.name)
+        return g
+
+    def named_before(self, gt, type_name: str) -> float:
+        """At most how many objects of the type are named before `gt` is decomposed."""
+        key = (gt.sym, type_name)
+        r = self._named_before.get(key)
+        if r is not None:
+            return r
+        g = self.gives(type_name)
+        roots = self.d.problem.tasks if self.d.problem else ()
+        if not hasattr(self, "_root_reach"):
+            below: dict[str, set] = {}
+            for m in self.d.methods:
+                below[m.name] = {st.task for alt in m.alternatives for st in alt.subtasks}
+            reach: dict[str, set] = {}
+            for m in self.d.methods:            # names strictly below each compound task
+                seen, todo = set(), list(below[m.name])
+                while todo:
+                    x = todo.pop()
+                    if x not in seen:
+                        seen.add(x)
+                        todo.extend(below.get(x, ()))
+                reach[m.name] = seen
+            after = {j: set(v) for j, v in self.root_after.items()}
+            changed = True
+            while changed:              # transitively: root j comes after every root in after[j]
+                changed = False
+                for j in after:
+                    more = set().union(*(after[a] for a in after[j])) - after[j] if after[j] else set()
+                    if more:
+                        after[j] |= more
+                        changed = True
+            self._root_reach, self._root_after_all = reach, after
+        r = 0.0
+        for i, rt in enumerate(roots):
+            others = sum(g.get(x.task, 0) for j, x in enumerate(roots)
+                         if j != i and i not in self._root_after_all.get(j, ()))
+            if self.root_syms[i] == gt.sym:
+                r = max(r, others)
+            if gt.name in self._root_reach.get(rt.task, ()):
+                r = max(r, others + g.get(rt.task, 0))
+        self._named_before[key] = r
+        return r
+
+    def too_late(self, gt, dec, bi, o) -> bool:
+        """Binding bi of `dec` cannot give a subtask the class member o in time."""
+        b = dec.bindings[bi]
+        svars = self.subtask_vars(dec)
+        if b.var not in svars:
+            return False
+        t = self.class_type[o.name]
+        earlier = sum(1 for x in dec.bindings[:bi] if x.var in svars and self.d.is_subtype(t, x.type))
+        return self.class_index[o.name] > self.named_before(gt, t) + earlier
+
+    def names_first(self, gt, dec, bi, env, before: str) -> bool:
+        """Binding bi gives a subtask an object whose class predecessor `before` is neither an
+        argument of the task nor given to a subtask by an earlier binding: then `before` must
+        have been named by a task on the list first (symmetry.py, symmetry.lp)."""
+        svars = self.subtask_vars(dec)
+        if dec.bindings[bi].var not in svars or before in gt.args:
+            return False
+        return not any(env.get(b.var) == before for b in dec.bindings[:bi] if b.var in svars)
 
     def action(self, gt: GroundTask) -> None:
         a = self.d.action(gt.name)

@@ -30,7 +30,7 @@ from .facts import Facts, reify, q
 from .ticks import SplitProgram, split_program
 
 ENC_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "encodings")
-ENCODINGS = ("conditions.lp", "state.lp", "decomposition.lp", "beliefs.lp", "questions.lp",
+ENCODINGS = ("conditions.lp", "state.lp", "decomposition.lp", "symmetry.lp", "beliefs.lp", "questions.lp",
              "schedule.lp", "social.lp", "objective.lp", "heuristic.lp", "show.lp")
 
 
