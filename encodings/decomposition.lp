@@ -33,10 +33,14 @@ dof(G,Q) :- dof(G,P), bonce(P,Q,_,_).
 
 #program step(k).
 % window/3 (translator): the ticks at which G can be the front at all
-% lfront(k,N,G): the front, at height N, is G
-lfront(k,N,G) :- llen(k,N), ltask(k,N,G).
-front(k,G)  :- lfront(k,_,G), window(G,E,L), E <= k, k <= L.
-:- lfront(k,_,G), not front(k,G).
+% lfront(k,N,G): the front, at height N, is G. Only an entry within its window can be the
+% front; any other at the top of the list cuts the branch. Most entries a branch can hold
+% are below the front, with windows that start later: deriving the front for them too made
+% as many lfront atoms as list entries (Rover p04: 1.8 k at tick 40, 110 in the window).
+lfront(k,N,G) :- llen(k,N), ltask(k,N,G), window(G,E,L), E <= k, k <= L.
+:- llen(k,N), ltask(k,N,G), window(G,E,_), k < E.
+:- llen(k,N), ltask(k,N,G), window(G,_,L), k > L.
+front(k,G)  :- lfront(k,_,G).
 frontc(k,G) :- front(k,G), comp(G).
 frontp(k,G) :- front(k,G), prim(G).
 
@@ -125,7 +129,8 @@ height(k,N)   :- lfront(k,N,_).
 llen(k+1,N+S) :- height(k,N), llen(k,N), shift(k,S).
 % below(k,B): height B is under the front at a tick that moves the list on; its entry stays.
 % It is still there at tick k+1, so reaches the front no earlier: past its window, the cut.
-below(k,B)     :- llen(k,N), shift(k,_), B = 1..N-1.
+below(k,N-1)   :- llen(k,N), shift(k,_), N > 1.
+below(k,B-1)   :- below(k,B), B > 1.
 ltask(k+1,B,G) :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 <= L.
 overdue(k+1)   :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 > L.
 :- overdue(k+1).

@@ -1,9 +1,11 @@
 % ============================================================================ interface
 % What solve.py reads back: the events of each tick, the question, and the reads and writes
-% of each action (for causal links, precedence and the schedule, S19-S21).
+% of each action (for causal links, precedence and the schedule, S19-S21). Reads the
+% translator found static (sread) are added by solve.py from the facts; they are ground
+% here only for the schedule (schedule.lp), which reads them in the solver.
 #program step(k).
 stepread(k,V)     :- occurs(k,G), pre(G,R), reads(R,V,k).
-stepread(k,V)     :- occurs(k,G), sread(G,V).
+stepread(k,V)     :- occurs(k,G), sread(G,V), sched.
 stepread(k,V)     :- occurs(k,G), eguard(G,_,R,_), reads(R,V,k).
 stepread(k,V)     :- occurs(k,G), eff(G,_,_,N,_,_,_), reads(N,V,k).
 stepread(k,V)     :- occurs(k,G), eff(G,_,_,_,_,_,N), reads(N,V,k).

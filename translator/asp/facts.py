@@ -112,6 +112,9 @@ class Facts:
     cost_floor: Optional[int] = None   # no plan costs less (None: no such bound)
     costs: dict[str, Any] = field(default_factory=dict)
     durations: dict[str, tuple] = field(default_factory=dict)
+    # sym -> the variables its preconditions read, when static (sread facts): the decoder adds
+    # them to the step's reads, so that stepread/2 need not be ground for them (show.lp)
+    static_reads: dict[str, tuple[str, ...]] = field(default_factory=dict)
     answerable: dict[tuple[str, str], str] = field(default_factory=dict)   # (E,a) -> var symbol
     ansvals: dict[tuple[str, str], dict[str, Any]] = field(default_factory=dict)  # (E,a) -> {value sym: value}
     myself: str = NOMYSELF
@@ -146,6 +149,7 @@ class Reifier:
         for o in domain.objects:
             self._object.setdefault(o.name, o)
         self.tasks: dict[str, GroundTask] = {}
+        self.sread_terms: dict[str, tuple[str, ...]] = {}   # sym -> sread terms (decode)
         self.task_ids: dict[str, str] = {}      # term t(name, args...) -> its number
         self.task_terms: dict[str, str] = {}    # number -> term
         self.plain_tasks: dict[tuple, str] = {}  # (name, object names) -> number (use_task)
@@ -886,6 +890,7 @@ class Reifier:
         sr = None if self.bm else self.static_reads(pre)
         if sr is not None:
             self.emit(f"sreads({sym}).")
+            self.sread_terms[sym] = tuple(sorted(sr))
             for v in sorted(sr):
                 self.emit(f"sread({sym},{v}).")
         seen = set()
@@ -1475,6 +1480,7 @@ class Reifier:
         f.step_rules = "\n".join(self.step_rules) + "\n"
         f.min_ticks = self.min_ticks()
         f.costs = self.costs
+        f.static_reads = self.sread_terms
         f.durations = self.durs
         f.answerable = self.answerable
         f.ansvals = self.ansvals

@@ -485,6 +485,10 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
         n, a = s.name, s.arguments
         if n == "occurs":
             occurs[a[0].number] = str(a[1])
+            static = facts.static_reads.get(str(a[1]))
+            if static:
+                reads.setdefault(a[0].number, set()).update(
+                    (None, clingo.parse_term(v)) for v in static)
         elif n == "choose":
             choose[a[0].number] = a[1].number
         elif n == "skip":
