@@ -543,6 +543,10 @@ class Domain:
         """Agent names in declaration order (myself included)."""
         return tuple(o.name for o in self.objects if o.type == AGENT)
 
+    def predecessors(self) -> dict[str, str]:
+        """Each member of an interchangeable class but the first -> the member before it."""
+        return {c[i]: c[i - 1] for c in self.interchangeable for i in range(1, len(c))}
+
     def comm_action(self, kind: str) -> Optional[str]:
         """The commAction name mapped to "information", "contradiction" or "question"."""
         return dict(self.belief_management).get(kind)

@@ -807,8 +807,7 @@ class Planner:
         self.questions_possible = self._questions_possible()
         # interchangeable objects (Domain.interchangeable): each class member -> the one
         # before it; a binding may give a subtask a member only once that one is named
-        self.before = ({c[i]: c[i - 1] for c in domain.interchangeable for i in range(1, len(c))}
-                       if options.symmetry else {})
+        self.before = domain.predecessors() if options.symmetry else {}
         self._subtask_vars: dict[int, frozenset] = {}
 
     # ----------------------------------------------------------------- helpers

@@ -29,7 +29,6 @@ plan is a plan with the same actions up to names and the same cost.
 from __future__ import annotations
 
 import dataclasses
-from typing import Iterable
 
 from .model import AGENT, Domain, InitialValue, ObjRef
 
@@ -109,11 +108,6 @@ def interchangeable_classes(domain: Domain, composites: dict[str, tuple[str, tup
     order = {o.name: i for i, o in enumerate(domain.objects)}
     return tuple(sorted((tuple(sorted(c, key=order.__getitem__)) for c in classes),
                         key=lambda c: order[c[0]]))
-
-
-def predecessors(classes: Iterable[tuple[str, ...]]) -> dict[str, str]:
-    """Each class member but the first -> the member before it."""
-    return {c[i]: c[i - 1] for c in classes for i in range(1, len(c))}
 
 
 def _applies(domain: Domain) -> bool:

@@ -63,7 +63,6 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
                      StrVal, Subtask, UndesirableSequence, UndesirableState, Var, WastedTime,
                      NOPOS)
 from ..options import PlanOptions
-from ..symmetry import predecessors
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
 
@@ -168,14 +167,15 @@ class Reifier:
         self.asking = False
         self.static_values = self.static_state()   # for statically_false (None: not usable)
         # interchangeable objects (symmetry.py): each class member -> the one before it
-        self.pred = predecessors(domain.interchangeable) if options.symmetry else {}
+        self.pred = domain.predecessors() if options.symmetry else {}
         self.named_first = set(self.pred.values())
         self._subtask_vars: dict[int, frozenset] = {}   # id(decomposition) -> variables
         self.class_index = {o: j for c in (domain.interchangeable if options.symmetry else ())
                             for j, o in enumerate(c)}
         self.class_type = {o.name: o.type for o in domain.objects if o.name in self.class_index}
         self._named_before: dict[tuple, float] = {}     # (ground task, type) -> bound
-        self._gives: Optional[dict[str, dict[str, float]]] = None
+        self._gives: dict[str, dict[str, float]] = {}   # type -> gives()
+        self._root_order: Optional[tuple[dict, dict]] = None   # root_order()
 
     # ------------------------------------------------------------------ the model, memoised
     # (the model's lookups scan its lists; a binding tree asks them once per candidate)
@@ -785,8 +785,6 @@ class Reifier:
     def gives(self, type_name: str) -> dict[str, float]:
         """Task name -> the most objects of the type its subtree can give subtasks (inf on a
         cycle through methods)."""
-        if self._gives is None:
-            self._gives = {}
         g = self._gives.get(type_name)
         if g is not None:
             return g
@@ -825,12 +823,26 @@ class Reifier:
             return r
         g = self.gives(type_name)
         roots = self.d.problem.tasks if self.d.problem else ()
-        if not hasattr(self, "_root_reach"):
-            below: dict[str, set] = {}
-            for m in self.d.methods:
-                below[m.name] = {st.task for alt in m.alternatives for st in alt.subtasks}
+        reach, after = self.root_order()
+        r = 0.0
+        for i, rt in enumerate(roots):
+            others = sum(g.get(x.task, 0) for j, x in enumerate(roots)
+                         if j != i and i not in after.get(j, ()))
+            if self.root_syms[i] == gt.sym:
+                r = max(r, others)
+            if gt.name in reach.get(rt.task, ()):
+                r = max(r, others + g.get(rt.task, 0))
+        self._named_before[key] = r
+        return r
+
+    def root_order(self) -> tuple[dict, dict]:
+        """(compound task name -> the task names strictly below it, root index j -> the roots
+        j comes after, transitively)."""
+        if self._root_order is None:
+            below = {m.name: {st.task for alt in m.alternatives for st in alt.subtasks}
+                     for m in self.d.methods}
             reach: dict[str, set] = {}
-            for m in self.d.methods:            # names strictly below each compound task
+            for m in self.d.methods:
                 seen, todo = set(), list(below[m.name])
                 while todo:
                     x = todo.pop()
@@ -840,24 +852,15 @@ class Reifier:
                 reach[m.name] = seen
             after = {j: set(v) for j, v in self.root_after.items()}
             changed = True
-            while changed:              # transitively: root j comes after every root in after[j]
+            while changed:
                 changed = False
                 for j in after:
-                    more = set().union(*(after[a] for a in after[j])) - after[j] if after[j] else set()
+                    more = set().union(*(after[a] for a in after[j])) - after[j]
                     if more:
                         after[j] |= more
                         changed = True
-            self._root_reach, self._root_after_all = reach, after
-        r = 0.0
-        for i, rt in enumerate(roots):
-            others = sum(g.get(x.task, 0) for j, x in enumerate(roots)
-                         if j != i and i not in self._root_after_all.get(j, ()))
-            if self.root_syms[i] == gt.sym:
-                r = max(r, others)
-            if gt.name in self._root_reach.get(rt.task, ()):
-                r = max(r, others + g.get(rt.task, 0))
-        self._named_before[key] = r
-        return r
+            self._root_order = (reach, after)
+        return self._root_order
 
     def too_late(self, gt, dec, bi, o) -> bool:
         """Binding bi of `dec` cannot give a subtask the class member o in time."""
