@@ -134,3 +134,27 @@ def test_childsnack_sandwiches_breads_contents_and_trays():
     assert kinds["tray"] == [len(d.objects_of("tray"))]
     assert len(kinds["bread-portion"]) == 2 and sum(kinds["bread-portion"]) == len(d.objects_of("bread-portion"))
     assert "child" not in kinds
+
+
+def test_the_encoding_evaluates_a_gated_candidate_only_once_its_predecessor_is_named():
+    # unordered roots: the static bound lets either pack take b4 (the other may come first),
+    # so the order is left to symmetry.lp: at tick 1 nothing is named yet, so no candidate
+    # that needs b3 named first is evaluated; by the second pack's tick it can be
+    from translator.asp.solve import AspSession
+    unordered = problem(boxes="b3 b4", init="").replace(
+        "(:htn :ordered-subtasks (and (pack i1) (pack i2) (pack i3)))",
+        "(:htn :subtasks (and (t1 (pack i1)) (t2 (pack i2))))").replace(
+        "(closed b1) (closed b2) ", "")
+    d = parse(DOMAIN, unordered)
+    assert d.interchangeable == (("b3", "b4"),)
+    s = AspSession(d, PlanOptions(max_steps=8, tick_names=0))
+    gated = {a.symbol.arguments[0] for a in s.ctl.symbolic_atoms.by_signature("bneed", 2)}
+    assert gated, "the translator should leave a candidate to the encoding"
+    s._ground_to(4)
+    reached = {}
+    for a in s.ctl.symbolic_atoms.by_signature("reach", 2):
+        reached.setdefault(a.symbol.arguments[0].number, set()).add(a.symbol.arguments[1])
+    assert not gated & reached.get(1, set())
+    assert gated & set().union(*(reached.get(k, set()) for k in (2, 3, 4)))
+    r = s.solve()
+    assert r.report == "OK" and [a[1] for n, a in r.steps() if n == "put"] == ["b3", "b4"]
