@@ -58,10 +58,9 @@ from .costs import CostEvaluator
 from .errors import HatpError
 from .model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
                     BeliefLit, BinOp, Call, Compare, Decomposition, Domain, EffortBalancing,
-                    ForallEff, IfEff,
-                    IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef, Or, Quant, SetAdd,
-                    SetRemove, Size, Subtask, UndesirableSequence, UndesirableState, Value, Var,
-                    WastedTime)
+                    ForallEff, IfEff, IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef,
+                    Or, Quant, SetAdd, SetRemove, Size, Subtask, UndesirableSequence,
+                    UndesirableState, Value, Var, WastedTime)
 from .options import PlanOptions
 from .plan import Compound, Link, PlanResult, Primitive, Question
 
