@@ -19,6 +19,7 @@ Runtime values (initial state, world, literals) are represented as:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from fractions import Fraction
 from typing import Optional, Union
 
@@ -367,6 +368,12 @@ class Decomposition:
     subtasks: tuple[Subtask, ...]
     name: Optional[str] = None
     pos: Pos = field(default=NOPOS, compare=False)
+
+    @cached_property
+    def subtask_vars(self) -> frozenset[str]:
+        """The variables some subtask takes as an argument (a binding outside them is only a
+        witness of the preconditions)."""
+        return frozenset(t.name for st in self.subtasks for t in st.args if isinstance(t, Var))
 
 
 @dataclass(frozen=True)

@@ -57,7 +57,7 @@ from typing import Any, Iterator, Optional, Union
 from .costs import CostEvaluator
 from .errors import HatpError
 from .model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
-                    BeliefLit, BinOp, Call, Compare, Decomposition, Domain, EffortBalancing,
+                    BeliefLit, BinOp, Call, Compare, Domain, EffortBalancing,
                     ForallEff, IfEff, IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef,
                     Or, Quant, SetAdd, SetRemove, Size, Subtask, UndesirableSequence,
                     UndesirableState, Value, Var, WastedTime)
@@ -807,7 +807,6 @@ class Planner:
         # interchangeable objects (Domain.interchangeable): each class member -> the one
         # before it; a binding may give a subtask a member only once that one is named
         self.before = domain.predecessors() if options.symmetry else {}
-        self._subtask_vars: dict[int, frozenset] = {}
 
     # ----------------------------------------------------------------- helpers
 
@@ -1088,7 +1087,7 @@ class Planner:
             event = ("C", t.uid, t.parent, t.name, t.args, i, alt.name)
             after = self.scorer.compound(prefix, event)
             named = self.named(t, rest, prefix) if self.before and alt.bindings else None
-            for env2 in self.bind(alt.bindings, env, state, named, self.subtask_vars(alt)):
+            for env2 in self.bind(alt.bindings, env, state, named, alt.subtask_vars):
                 for order in self.linearize(alt.subtasks, env2, state):
                     key = tuple((s.task, args) for s, args in order)
                     if key in seen:
@@ -1108,13 +1107,6 @@ class Planner:
         for e in prefix.events:
             out.update(e[4] if e[0] == "C" else prefix.steps[e[1]].args)
         return frozenset(a for a in out if isinstance(a, str))
-
-    def subtask_vars(self, alt: Decomposition) -> frozenset:
-        r = self._subtask_vars.get(id(alt))
-        if r is None:
-            r = self._subtask_vars[id(alt)] = frozenset(
-                a.name for st in alt.subtasks for a in st.args if isinstance(a, Var))
-        return r
 
     def bind(self, bindings: tuple, env: dict, state: State, named: Optional[frozenset] = None,
              svars: frozenset = frozenset()) -> Iterator[dict]:

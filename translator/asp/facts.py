@@ -169,12 +169,12 @@ class Reifier:
         # interchangeable objects (symmetry.py): each class member -> the one before it
         self.pred = domain.predecessors() if options.symmetry else {}
         self.named_first = set(self.pred.values())
-        self._subtask_vars: dict[int, frozenset] = {}   # id(decomposition) -> variables
         self.class_index = {o: j for c in (domain.interchangeable if options.symmetry else ())
                             for j, o in enumerate(c)}
         self.class_type = {o.name: o.type for o in domain.objects if o.name in self.class_index}
         self._named_before: dict[tuple, float] = {}     # (ground task, type) -> bound
         self._gives: dict[str, dict[str, float]] = {}   # type -> gives()
+        self._root_bounds: dict[str, list[tuple[float, float]]] = {}   # type -> root_bounds()
         self._root_order: Optional[tuple[dict, dict]] = None   # root_order()
 
     # ------------------------------------------------------------------ the model, memoised
@@ -775,13 +775,6 @@ class Reifier:
     # root tasks that can come before it have theirs. A candidate past the bound is never
     # reachable, so its facts are not written (Childsnack p05: 59 k decompositions, 14 k kept).
 
-    def subtask_vars(self, dec) -> frozenset:
-        svars = self._subtask_vars.get(id(dec))
-        if svars is None:
-            svars = self._subtask_vars[id(dec)] = frozenset(
-                t.name for st in dec.subtasks for t in st.args if isinstance(t, Var))
-        return svars
-
     def gives(self, type_name: str) -> dict[str, float]:
         """Task name -> the most objects of the type its subtree can give subtasks (inf on a
         cycle through methods)."""
@@ -803,7 +796,7 @@ class Reifier:
             state[name] = 1
             best = 0.0
             for alt in m.alternatives:
-                svars = self.subtask_vars(alt)
+                svars = alt.subtask_vars
                 n = sum(1 for b in alt.bindings
                         if b.var in svars and self.d.is_subtype(type_name, b.type))
                 best = max(best, n + sum(of(st.task) for st in alt.subtasks))
@@ -821,19 +814,33 @@ class Reifier:
         r = self._named_before.get(key)
         if r is not None:
             return r
-        g = self.gives(type_name)
         roots = self.d.problem.tasks if self.d.problem else ()
-        reach, after = self.root_order()
+        reach, _ = self.root_order()
         r = 0.0
-        for i, rt in enumerate(roots):
-            others = sum(g.get(x.task, 0) for j, x in enumerate(roots)
-                         if j != i and i not in after.get(j, ()))
+        for i, (rt, (as_root, inside)) in enumerate(zip(roots, self.root_bounds(type_name))):
             if self.root_syms[i] == gt.sym:
-                r = max(r, others)
+                r = max(r, as_root)
             if gt.name in reach.get(rt.task, ()):
-                r = max(r, others + g.get(rt.task, 0))
+                r = max(r, inside)
         self._named_before[key] = r
         return r
+
+    def root_bounds(self, type_name: str) -> list[tuple[float, float]]:
+        """Per root task: at most how many objects of the type are named before it is
+        decomposed (by the roots that need not come after it), and before any task in its
+        subtree is (those and its own subtree's)."""
+        b = self._root_bounds.get(type_name)
+        if b is None:
+            g = self.gives(type_name)
+            roots = self.d.problem.tasks if self.d.problem else ()
+            _, after = self.root_order()
+            b = []
+            for i, rt in enumerate(roots):
+                others = sum(g.get(x.task, 0) for j, x in enumerate(roots)
+                             if j != i and i not in after.get(j, ()))
+                b.append((others, others + g.get(rt.task, 0)))
+            self._root_bounds[type_name] = b
+        return b
 
     def root_order(self) -> tuple[dict, dict]:
         """(compound task name -> the task names strictly below it, root index j -> the roots
@@ -865,7 +872,7 @@ class Reifier:
     def too_late(self, gt, dec, bi, o) -> bool:
         """Binding bi of `dec` cannot give a subtask the class member o in time."""
         b = dec.bindings[bi]
-        svars = self.subtask_vars(dec)
+        svars = dec.subtask_vars
         if b.var not in svars:
             return False
         t = self.class_type[o.name]
@@ -876,7 +883,7 @@ class Reifier:
         """Binding bi gives a subtask an object whose class predecessor `before` is neither an
         argument of the task nor given to a subtask by an earlier binding: then `before` must
         have been named by a task on the list first (symmetry.py, symmetry.lp)."""
-        svars = self.subtask_vars(dec)
+        svars = dec.subtask_vars
         if dec.bindings[bi].var not in svars or before in gt.args:
             return False
         return not any(env.get(b.var) == before for b in dec.bindings[:bi] if b.var in svars)
