@@ -84,7 +84,7 @@ def persistent_preconditions(infos: list[MethodInfo], actions: dict[str, Action]
             callee = action_needs.get(s.task, needs.get(s.task, frozenset()))
             if callee:
                 mapping = dict(zip(task_params(s.task), s.args))
-                for c in callee:
+                for c in sorted(callee, key=_written_order):
                     c2 = subst(c, mapping)
                     if c2 not in out and not _conflicts(_reads(c2, info.var_types, object_type), written, is_sub):
                         out.append(c2)
@@ -109,6 +109,14 @@ def persistent_preconditions(infos: list[MethodInfo], actions: dict[str, Action]
 
 
 # --------------------------------------------------------------------------- helpers
+
+def _written_order(c) -> tuple:
+    """A condition's place in the files, for iterating a set of them in one fixed order: set
+    order follows hashes, and hash(None), in the conditions' fields, differs from process to
+    process before Python 3.12 (Depots p02 got its bindings in a different order per run)."""
+    pos = getattr(c, "pos", None)
+    return (pos.file, pos.line, pos.col, repr(c)) if pos is not None else ("", 0, 0, repr(c))
+
 
 def _conjuncts(c) -> tuple:
     return c.items if isinstance(c, And) else (c,)

@@ -592,7 +592,7 @@ class Reifier:
             sym = self.pending.pop()
             gt = self.tasks[sym]
             self.emit(f"task({sym},{self.task_terms[sym]}).")
-            for o in self.named_first.intersection(a for a in gt.args if type(a) is str):
+            for o in dict.fromkeys(a for a in gt.args if type(a) is str and a in self.named_first):
                 self.emit(f"tobj({sym},{self.val(o)}).")
             if gt.primitive:
                 self.action(gt)
