@@ -3,6 +3,8 @@
 import importlib.util
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
 spec = importlib.util.spec_from_file_location("tightness", ROOT / "bench" / "tightness.py")
 tightness = importlib.util.module_from_spec(spec)
@@ -55,3 +57,26 @@ def test_without_belief_management_no_action_supports_its_own_preconditions():
     assert h == 8
     in_loops = {s.name for comp in found for s in comp if s is not None}
     assert "occurs" not in in_loops and "execok" not in in_loops
+
+
+IPC = Path("/work/shared/data/ipc2020-total-order")
+
+
+@pytest.mark.parametrize("domain,problem,horizon", [
+    ("Transport", "pfile01.hddl", 12),          # SELECT filters after method preconditions
+    ("Satellite-GTOHP", "p01.hddl", 21),
+    ("Rover-GTOHP", "p01.hddl", 12),            # recursive navigation, bindings three deep
+    ("Blocksworld-GTOHP", "p01.hddl", 6),
+])
+def test_without_belief_management_the_program_is_tight(domain, problem, horizon):
+    # facts.py shares condition nodes within one stage only (a task's preconditions, its
+    # i-th binding's filters, an action's effects): the evaluation a later stage needs no
+    # longer supports a node an earlier stage rests on. With nodes shared across stages the
+    # first problem of every IPC domain had loops (Transport pfile01 to 18 ticks: 43 of
+    # 1,441 atoms; Rover p01 to 28 ticks: 24 of 11,286)
+    if not (IPC / domain / problem).exists():
+        pytest.skip("IPC data not present")
+    h, found = tightness.ground_loops([str(IPC / domain / "domain.hddl"), str(IPC / domain / problem)],
+                                      horizon=horizon)
+    assert h == horizon
+    assert found == [], f"{len(found)} loops, the largest {max(map(len, found))} atoms"

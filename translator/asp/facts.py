@@ -48,6 +48,7 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import itertools
 from dataclasses import dataclass, field
@@ -133,8 +134,9 @@ class Reifier:
         self.me = domain.myself or NOMYSELF
         self.bm = domain.myself is not None
         self.out: list[str] = []
-        self.nodes: dict[Any, int] = {}
-        self.node_keys: dict[int, Any] = {}       # the inverse of nodes
+        self.nodes: dict[Any, int] = {}           # (stage, key) -> node
+        self.node_keys: dict[int, Any] = {}       # node -> key (without its stage)
+        self.stage: Any = 0                       # of the conditions being reified (node())
         self.const_raw: dict[int, Any] = {}       # constant node -> its model value
         self.sreads_memo: dict[int, Optional[frozenset]] = {}
         self.next_id = 1
@@ -258,12 +260,24 @@ class Reifier:
         self.out.append(s)
 
     # ------------------------------------------------------------------ nodes (hash-consed)
+    # Without belief management (in_stage) nodes are shared between condition trees of one stage
+    # only (session 10). A tick evaluates its conditions in stages: a front task's goal, the
+    # preconditions of its alternatives or of the action (stage 0); the filters of its i-th
+    # binding (stage i), reached when a context of the stage before it passed; an executed
+    # action's effects ("e"). A node shared by two stages made the ground program non-tight: the
+    # passing of a context of one stage opens a branch whose context of a later stage needs the
+    # shared node, and that need supports the node's value, which the first context's truth
+    # rests on (reach -> qctx -> ctx -> need -> tval -> ctrue -> passed -> pass -> reach,
+    # docs/architecture.md "Positive loops"), so clasp checked unfounded sets over those atoms
+    # at every propagation. Nodes of one stage never support a context of the same or an earlier
+    # stage, so the program is tight (tests/test_bench_tightness.py).
     def node(self, key, facts) -> int:
-        n = self.nodes.get(key)
+        skey = (self.stage, key)
+        n = self.nodes.get(skey)
         if n is None:
             n = self.next_id
             self.next_id += 1
-            self.nodes[key] = n
+            self.nodes[skey] = n
             self.node_keys[n] = key
             for f in facts(n):
                 self.emit(f)
@@ -345,6 +359,25 @@ class Reifier:
         if v is None:
             return None
         raise HatpError(a.pos, f"{a.name} is not an attribute")
+
+    @contextlib.contextmanager
+    def in_stage(self, stage):
+        """Reify with the nodes of `stage` (node()). Only without belief management: there the
+        stages make the program tight; with it, loops through the reads that decide the
+        communication actions remain, and the stages only moved the search (the 16-tape
+        clean-table: 85 s of search to 102 s, session 10), so its nodes stay shared."""
+        old = self.stage
+        if not self.bm:
+            self.stage = stage
+        try:
+            yield
+        finally:
+            self.stage = old
+
+    def staged(self, stage, c, env) -> int:
+        """cond(c, env) with the nodes of `stage`."""
+        with self.in_stage(stage):
+            return self.cond(c, env)
 
     def cond(self, c, env) -> int:
         if isinstance(c, And):
@@ -756,7 +789,7 @@ class Reifier:
             e2[b.var] = o.name
             if b.mode == "select" and self.statically_false(b.filter, e2):
                 continue        # never a branch (SELECT only: SELECTONCE's ranks stay contiguous)
-            r = self.cond(b.filter, e2)
+            r = self.staged(bi + 1, b.filter, e2)
             qn = self.new_partial()
             if b.mode == "select":
                 self.emit(f"bsel({p},{qn},{r}).")
@@ -929,7 +962,8 @@ class Reifier:
         self.asking = not a.is_comm
         static = None if (self.bm or a.is_comm) else self.static_effects(sym, effs, env)
         if static is None:
-            self.effects(sym, effs, env, ())
+            with self.in_stage("e"):
+                self.effects(sym, effs, env, ())
         else:
             for f in static:
                 self.emit(f)
