@@ -42,6 +42,9 @@ is kept, as a tie would be) and prunes with lower bounds that only grow along a 
 so far plus the cost of the pending primitive tasks and a static minimum for the pending
 compound tasks, undesirable states and sequences so far, intricate links so far, wasted time
 so far (appending an action never moves an earlier one); effort balancing counts 0.
+Where no branch can end with a question, a node whose search found no plan and cut nothing by
+the bound is a dead end: the same state and task list (and named interchangeable objects)
+with no more actions left is not searched again (session 10; Planner.search).
 """
 
 from __future__ import annotations
@@ -168,13 +171,20 @@ class World:
 
 class State:
     """One value per state variable (E, a) per agent key (S1). Never mutated once built."""
-    __slots__ = ("maps",)
+    __slots__ = ("maps", "_key")
 
     def __init__(self, maps: dict[str, dict[tuple[str, str], Value]]):
         self.maps = maps
+        self._key = None
 
     def get(self, agent: str, entity: str, attr: str) -> Value:
         return self.maps[agent][(entity, attr)]
+
+    def key(self) -> tuple:
+        """The whole state as a hashable value (computed once: the state never changes)."""
+        if self._key is None:
+            self._key = tuple(sorted((k, frozenset(m.items())) for k, m in self.maps.items()))
+        return self._key
 
 
 class StateWriter:
@@ -766,6 +776,10 @@ class Pending:
     pos: Any = NOPOS
 
 
+# the dead ends remembered at most (Planner.search), about 1 GB at worst
+DEAD_ENDS_KEPT = 2_000_000
+
+
 class _Stop(Exception):
     """Ends the search: the time limit is reached, or `first` found a plan."""
 
@@ -807,6 +821,14 @@ class Planner:
         # interchangeable objects (Domain.interchangeable): each class member -> the one
         # before it; a binding may give a subtask a member only once that one is named
         self.before = domain.predecessors() if options.symmetry else {}
+        self.members = frozenset(self.before) | frozenset(self.before.values())
+        # dead ends: (state, task list, objects named) -> the most actions left (max_steps
+        # minus those done) with which its search found no plan and cut nothing by the bound
+        # (search()). Only where a branch's future depends on nothing else: without questions
+        self.dead: Optional[dict] = None if self.questions_possible else {}
+        self.dead_hits = 0
+        self.completions = 0      # complete() calls
+        self.bound_cuts = 0       # branches cut by the objective's bound (pruned())
 
     # ----------------------------------------------------------------- helpers
 
@@ -967,7 +989,8 @@ class Planner:
         finally:
             sys.setrecursionlimit(old_limit)
         optimal = not stopped
-        stats = {"solve_s": round(time.monotonic() - t0, 6), "nodes": self.nodes}
+        stats = {"solve_s": round(time.monotonic() - t0, 6), "nodes": self.nodes,
+                 "dead_ends_reused": self.dead_hits}
         if self.best is not None:
             return build_plan(self, self.best, optimal, stats)
         if self.best_question is not None:
@@ -980,6 +1003,29 @@ class Planner:
         self.tick()
         if self.pruned(tasks, prefix):
             return
+        if self.dead is None or not tasks:
+            self.expand(tasks, state, prefix)
+            return
+        # A dead end: what follows a node depends only on the state, the task list (with
+        # each task's depth, S17), the actions left under max_steps and, with interchangeable
+        # objects, which of them are named. A node whose search found no plan (none
+        # completed, none cut by the bound, so it was exhausted) has none with as many actions
+        # left or fewer: it is not searched again. Skipping a subtree without plans changes
+        # neither the first plan found nor the optimum, only the nodes visited.
+        key = (state.key(), tuple((t.name, t.args, t.depth) for t in tasks))
+        if self.before:
+            key += (self.named(tasks[0], tasks[1:], prefix) & self.members,)
+        left = self.options.max_steps - len(prefix.steps)
+        if self.dead.get(key, -1) >= left:
+            self.dead_hits += 1
+            return
+        marks = (self.completions, self.bound_cuts)
+        self.expand(tasks, state, prefix)
+        if (self.completions, self.bound_cuts) == marks and len(self.dead) < DEAD_ENDS_KEPT:
+            self.dead[key] = left
+
+    def expand(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> None:
+        """One node: the goal at the end, or the front task's decomposition or execution."""
         if not tasks:                                                          # S18
             goal = self.w.domain.problem.goal if self.w.domain.problem else None
             if self.holds(goal, {}, state):
@@ -1003,7 +1049,10 @@ class Planner:
             return True
         if self.best is None:
             return False
-        return self.scorer.bound(prefix, self.pending_cost(tasks)) >= self.best.objective
+        if self.scorer.bound(prefix, self.pending_cost(tasks)) >= self.best.objective:
+            self.bound_cuts += 1
+            return True
+        return False
 
     def pending_cost(self, tasks: tuple[Pending, ...]) -> Number:
         """A lower bound on the cost of the tasks still in the list: each primitive task will
@@ -1023,6 +1072,7 @@ class Planner:
         return total
 
     def complete(self, prefix: Prefix) -> None:
+        self.completions += 1
         objective, penalties = self.scorer.final(prefix)
         if self.best is None or objective < self.best.objective:
             self.best = _Best(objective, penalties, prefix)
