@@ -19,10 +19,12 @@ IPC = Path("/work/shared/data/ipc2020-total-order")
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
 
-def plan(domain, options, dead_ends: bool):
+def plan(domain, options, dead_ends: bool, bounded: bool = True):
     p = Planner(domain, options)
     if not dead_ends:
         p.dead = None
+    if not bounded:
+        p.additive = False          # only nodes without any plan are remembered
     return p.run()
 
 
@@ -46,6 +48,18 @@ def test_transport_same_plans_fewer_nodes(first):
     assert with_.objective == without.objective
     assert with_.stats["dead_ends_reused"] > 0
     assert with_.stats["nodes"] < without.stats["nodes"]
+
+
+def test_bounded_dead_ends_in_the_optimal_search():
+    # the objective is the actions' cost: a node searched at cost c is also skipped when
+    # reached again at a cost no lower, although plans were found or cut below it
+    d = ipc("Transport", "pfile02.hddl")
+    opts = PlanOptions(max_steps=64)
+    bounded, plain, without = plan(d, opts, True), plan(d, opts, True, False), plan(d, opts, False)
+    assert bounded.objective == plain.objective == without.objective == [(1, 19)]
+    assert bounded.steps() == plain.steps() == without.steps()
+    assert bounded.optimal and plain.optimal and without.optimal
+    assert bounded.stats["nodes"] < plain.stats["nodes"] < without.stats["nodes"]
 
 
 def test_optimum_with_social_rules_unchanged():

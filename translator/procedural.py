@@ -180,10 +180,14 @@ class State:
     def get(self, agent: str, entity: str, attr: str) -> Value:
         return self.maps[agent][(entity, attr)]
 
-    def key(self) -> tuple:
-        """The whole state as a hashable value (computed once: the state never changes)."""
+    def key(self, sizes: dict[str, int]) -> tuple:
+        """The whole state as a hashable value, computed once (the state never changes). The
+        values alone, in the order of the variables: every map holds the variables of the
+        initial state (`sizes`: how many) in its order, since a state only replaces values;
+        a map with more (none so far) is keyed by its items."""
         if self._key is None:
-            self._key = tuple(sorted((k, frozenset(m.items())) for k, m in self.maps.items()))
+            self._key = tuple(tuple(m.values()) if len(m) == sizes.get(a) else
+                              (a, frozenset(m.items())) for a, m in self.maps.items())
         return self._key
 
 
@@ -774,10 +778,16 @@ class Pending:
     args: tuple[Value, ...]
     depth: int
     pos: Any = NOPOS
+    key: tuple = field(init=False, repr=False, compare=False)   # what the search depends on
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "key", (self.name, self.args, self.depth))
 
 
-# the dead ends remembered at most (Planner.search), about 1 GB at worst
-DEAD_ENDS_KEPT = 2_000_000
+# the dead ends remembered at most (Planner.search): 1 to 2 kB each (Satellite p04: 82 state
+# variables, lists of about 60 tasks)
+DEAD_ENDS_KEPT = 1_000_000
+INF = float("inf")
 
 
 class _Stop(Exception):
@@ -822,10 +832,12 @@ class Planner:
         # before it; a binding may give a subtask a member only once that one is named
         self.before = domain.predecessors() if options.symmetry else {}
         self.members = frozenset(self.before) | frozenset(self.before.values())
-        # dead ends: (state, task list, objects named) -> the most actions left (max_steps
-        # minus those done) with which its search found no plan and cut nothing by the bound
-        # (search()). Only where a branch's future depends on nothing else: without questions
+        # dead ends: (state, task list, objects named) -> (actions left, cost so far) of a
+        # search of the node that found nothing better than the best plan (search()). Only
+        # where a branch's future depends on nothing else: without questions
         self.dead: Optional[dict] = None if self.questions_possible else {}
+        self.additive = not self.scorer.rules     # the objective: the actions' cost alone
+        self.state_sizes = {a: len(m) for a, m in initial_state(self.w).maps.items()}
         self.dead_hits = 0
         self.completions = 0      # complete() calls
         self.bound_cuts = 0       # branches cut by the objective's bound (pruned())
@@ -990,7 +1002,7 @@ class Planner:
             sys.setrecursionlimit(old_limit)
         optimal = not stopped
         stats = {"solve_s": round(time.monotonic() - t0, 6), "nodes": self.nodes,
-                 "dead_ends_reused": self.dead_hits}
+                 "dead_ends_kept": len(self.dead or ()), "dead_ends_reused": self.dead_hits}
         if self.best is not None:
             return build_plan(self, self.best, optimal, stats)
         if self.best_question is not None:
@@ -1010,19 +1022,31 @@ class Planner:
         # each task's depth, S17), the actions left under max_steps and, with interchangeable
         # objects, which of them are named. A node whose search found no plan (none
         # completed, none cut by the bound, so it was exhausted) has none with as many actions
-        # left or fewer: it is not searched again. Skipping a subtree without plans changes
-        # neither the first plan found nor the optimum, only the nodes visited.
-        key = (state.key(), tuple((t.name, t.args, t.depth) for t in tasks))
+        # left or fewer: it is not searched again. Where the objective is the actions' cost
+        # alone, a node searched at cost c also bounds what follows it: every completion
+        # was found or cut against a best plan no better than the best B now, so it costs at
+        # least B - c; reached again at a cost c' >= c, nothing after it beats B. Skipping
+        # such a subtree changes neither the first plan found nor the optimum (complete()
+        # keeps the first of equal plans), only the nodes visited.
+        key = (state.key(self.state_sizes), tuple(t.key for t in tasks))
         if self.before:
             key += (self.named(tasks[0], tasks[1:], prefix) & self.members,)
         left = self.options.max_steps - len(prefix.steps)
-        if self.dead.get(key, -1) >= left:
+        seen = self.dead.get(key)
+        if seen is not None and seen[0] >= left and prefix.cost >= seen[1]:
             self.dead_hits += 1
             return
         marks = (self.completions, self.bound_cuts)
         self.expand(tasks, state, prefix)
-        if (self.completions, self.bound_cuts) == marks and len(self.dead) < DEAD_ENDS_KEPT:
-            self.dead[key] = left
+        if (self.completions, self.bound_cuts) == marks:
+            entry = (left, -INF)
+        elif self.additive:
+            entry = (left, prefix.cost)
+        else:
+            return
+        if seen is None or (entry[0] >= seen[0] and entry[1] <= seen[1]):
+            if seen is not None or len(self.dead) < DEAD_ENDS_KEPT:
+                self.dead[key] = entry
 
     def expand(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> None:
         """One node: the goal at the end, or the front task's decomposition or execution."""
