@@ -50,6 +50,7 @@ with no more actions left is not searched again (session 10; Planner.search).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import sys
 import time
@@ -778,10 +779,11 @@ class Pending:
     args: tuple[Value, ...]
     depth: int
     pos: Any = NOPOS
-    key: tuple = field(init=False, repr=False, compare=False)   # what the search depends on
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "key", (self.name, self.args, self.depth))
+    @functools.cached_property
+    def key(self) -> tuple:
+        """What the search below depends on (Planner.dead_key), made once."""
+        return (self.name, self.args, self.depth)
 
 
 # the dead ends remembered at most (Planner.search): 1 to 2 kB each (Satellite p04: 82 state
@@ -1028,14 +1030,16 @@ class Planner:
         # least B - c; reached again at a cost c' >= c, nothing after it beats B. Skipping
         # such a subtree changes neither the first plan found nor the optimum (complete()
         # keeps the first of equal plans), only the nodes visited.
-        key = (state.key(self.state_sizes), tuple(t.key for t in tasks))
-        if self.before:
-            key += (self.named(tasks[0], tasks[1:], prefix) & self.members,)
+        # (the key is made only when there is something to look up or to keep: with social
+        # rules nearly every node cuts by the bound, and then none is ever kept)
         left = self.options.max_steps - len(prefix.steps)
-        seen = self.dead.get(key)
-        if seen is not None and seen[0] >= left and prefix.cost >= seen[1]:
-            self.dead_hits += 1
-            return
+        key = None
+        if self.dead:
+            key = self.dead_key(tasks, state, prefix)
+            seen = self.dead.get(key)
+            if seen is not None and seen[0] >= left and prefix.cost >= seen[1]:
+                self.dead_hits += 1
+                return
         marks = (self.completions, self.bound_cuts)
         self.expand(tasks, state, prefix)
         if (self.completions, self.bound_cuts) == marks:
@@ -1044,9 +1048,19 @@ class Planner:
             entry = (left, prefix.cost)
         else:
             return
-        if seen is None or (entry[0] >= seen[0] and entry[1] <= seen[1]):
-            if seen is not None or len(self.dead) < DEAD_ENDS_KEPT:
-                self.dead[key] = entry
+        if key is None:
+            key = self.dead_key(tasks, state, prefix)
+        seen = self.dead.get(key)
+        if seen is None and len(self.dead) < DEAD_ENDS_KEPT or \
+                seen is not None and entry[0] >= seen[0] and entry[1] <= seen[1]:
+            self.dead[key] = entry
+
+    def dead_key(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> tuple:
+        """What the search below a node depends on (search())."""
+        key = (state.key(self.state_sizes), tuple(t.key for t in tasks))
+        if self.before:
+            key += (self.named(tasks[0], tasks[1:], prefix) & self.members,)
+        return key
 
     def expand(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> None:
         """One node: the goal at the end, or the front task's decomposition or execution."""
