@@ -44,7 +44,9 @@ compound tasks, undesirable states and sequences so far, intricate links so far,
 so far (appending an action never moves an earlier one); effort balancing counts 0.
 Where no branch can end with a question, a node whose search found no plan and cut nothing by
 the bound is a dead end: the same state and task list (and named interchangeable objects)
-with no more actions left is not searched again (session 10; Planner.search).
+with no more actions left is not searched again; where the objective is the actions' cost
+alone, neither is one searched at a cost no higher (session 10; Planner.search,
+docs/architecture.md).
 """
 
 from __future__ import annotations
