@@ -841,7 +841,7 @@ class Planner:
         # where a branch's future depends on nothing else: without questions
         self.dead: Optional[dict] = None if self.questions_possible else {}
         self.additive = not self.scorer.rules     # the objective: the actions' cost alone
-        self.state_sizes = {a: len(m) for a, m in initial_state(self.w).maps.items()}
+        self.state_sizes: dict[str, int] = {}     # variables per agent key (run(), State.key)
         self.dead_hits = 0
         self.completions = 0      # complete() calls
         self.bound_cuts = 0       # branches cut by the objective's bound (pruned())
@@ -992,6 +992,7 @@ class Planner:
         problem = w.domain.problem
         tasks = problem.tasks if problem is not None else ()
         state = initial_state(w)
+        self.state_sizes = {a: len(m) for a, m in state.maps.items()}
         old_limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(old_limit, 20000))
         stopped = False
