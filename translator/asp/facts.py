@@ -374,11 +374,6 @@ class Reifier:
         finally:
             self.stage = old
 
-    def staged(self, stage, c, env) -> int:
-        """cond(c, env) with the nodes of `stage`."""
-        with self.in_stage(stage):
-            return self.cond(c, env)
-
     def cond(self, c, env) -> int:
         if isinstance(c, And):
             kids = tuple(self.cond(x, env) for x in c.items)
@@ -789,7 +784,8 @@ class Reifier:
             e2[b.var] = o.name
             if b.mode == "select" and self.statically_false(b.filter, e2):
                 continue        # never a branch (SELECT only: SELECTONCE's ranks stay contiguous)
-            r = self.staged(bi + 1, b.filter, e2)
+            with self.in_stage(bi + 1):
+                r = self.cond(b.filter, e2)
             qn = self.new_partial()
             if b.mode == "select":
                 self.emit(f"bsel({p},{qn},{r}).")
