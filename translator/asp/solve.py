@@ -142,9 +142,10 @@ class AspSession:
         self.facts: Facts = reify(domain, options, self.variants)
         self.translate_s = time.perf_counter() - t0
         # --no-init-moms: clasp otherwise gives every variable an initial score from its
-        # binary implications (MOMS). Side by side (session 11): the 16-tape clean-table's search 72 s to 33 s and 66 s to 31 s in
-        # two runs, Rover p04's preparation at 102 ticks 16.5 s to 12.9 s, the IPC first-plan
-        # coverage unchanged (32 of 45 both), ct5u 32.0 s against 34.5 s
+        # binary implications (MOMS). Side by side (session 11): the 16-tape clean-table's
+        # search 72 s to 33 s and 66 s to 31 s in two runs, Rover p04's preparation at 102
+        # ticks 16.5 s to 12.9 s, the IPC coverage unchanged (32 of 45 both), ct5u 32.0 s
+        # against 34.5 s
         args = ["--opt-mode=opt", "--heuristic=Domain", "--no-init-moms", "-W", "none"]
         if options.threads and options.threads > 1:
             args += ["-t", str(options.threads)]
