@@ -1,5 +1,5 @@
 """SELECT candidates whose filter is false on static attributes are never branches, so the ASP
-translator leaves them out (translator/asp/facts.py, statically_false). This matters for HDDL,
+translator leaves them out (translator/asp/facts.py, static_value). This matters for HDDL,
 whose method parameters become SELECTs over every object (Childsnack p01: 55,280 candidates,
 20,860 of them ruled out by static predicates). Only without belief management: with myself
 the agents' beliefs of a static attribute can differ, and a question can answer it."""
@@ -72,3 +72,86 @@ def test_the_plan_is_the_one_of_the_procedural_planner(agent_line):
     assert [p.name for p in asp.primitives] == ["Put", "Put"]
     put = {tuple(str(x) for x in p.parameters[1:]) for p in asp.primitives}
     assert {i for i, _ in put} == {"I1", "I3"}
+
+
+# Conditions decided by static attributes alone, beyond SELECT filters (facts.py, static_value):
+# an EXIST over static relation objects (HDDL's k-ary static predicates take this form) and a
+# static conjunct are folded to one node; a SELECT candidate or an alternative whose
+# decomposition holds an action that can never be executed is not a branch.
+ROADS = """
+factdatabase {
+  define entityType Spot; define entityType Road; define entityType Cart;
+  define entityAttributes Road { static atom Spot src; static atom Spot dst; }
+  define entityAttributes Cart { dynamic atom Spot isAt; static atom bool fast; }
+  %s
+  A = new Spot; B = new Spot; C = new Spot;
+  R1 = new Road; R2 = new Road;
+  R1.src = A; R1.dst = B; R2.src = B; R2.dst = C;
+  K = new Cart; K.isAt = A; K.fast = true;
+}
+HTN {
+  method Go(Agent Ag, Cart K, Spot T) {
+    goal { K.isAt == T; };
+    { preconditions { K.fast == false; }; subtasks { 1: Crawl(Ag, K, T); }; }
+    { preconditions { };
+      subtasks {
+        F = SELECT(Spot, { K.isAt == F; });
+        M = SELECT(Spot, { });
+        1: Drive(Ag, K, F, M);
+        2: Go(Ag, K, T) > 1;
+      }; }
+  }
+  action Drive(Agent Ag, Cart K, Spot F, Spot M) {
+    preconditions { EXIST(Road R, { R.src == F; R.dst == M; }, { }); K.fast == true; K.isAt == F; };
+    effects { K.isAt = M; };
+    cost { 1 };
+  }
+  action Crawl(Agent Ag, Cart K, Spot T) {
+    preconditions { };
+    effects { K.isAt = T; };
+    cost { 5 };
+  }
+}
+problem { tasks { 1: Go(R, K, C); }; }
+"""
+
+
+def roads_facts(agent_line: str) -> str:
+    return domain_facts(parse_hatp(ROADS % agent_line, "roads.hatp"), PlanOptions(max_steps=4))
+
+
+def test_static_relations_and_conjuncts_are_folded_without_belief_management():
+    facts = roads_facts(NO_MYSELF)
+    # no tree reads the static attributes: the EXIST and K.fast are decided per binding
+    def read(attr):
+        return re.search(rf'^tattr\(\d+,\d+,"{attr}"\)\.', facts, re.M) is not None
+    assert not any(read(attr) for attr in ("src", "dst", "fast"))
+    assert read("isAt")
+    # with myself they are read in the solver, as before
+    facts = roads_facts(WITH_MYSELF)
+    assert all(read(attr) for attr in ("src", "dst", "fast"))
+
+
+def test_decompositions_with_an_action_that_never_runs_are_left_out():
+    facts = roads_facts(NO_MYSELF)
+    # the Crawl alternative's precondition is false (K is fast): one alternative per Go
+    assert len(re.findall(r"^alt\(", facts, re.M)) == 1
+    # M per F: only the road's end (A -> B, B -> C; none from C), so 3 + 2 candidates
+    assert len(re.findall(r"^bsel\(", facts, re.M)) == 3 + 2
+    assert len(re.findall(r"^full\(", facts, re.M)) == 2
+    facts = roads_facts(WITH_MYSELF)
+    assert len(re.findall(r"^alt\(", facts, re.M)) == 2
+    assert len(re.findall(r"^bsel\(", facts, re.M)) == 3 + 3 * 3
+
+
+@pytest.mark.parametrize("agent_line", [NO_MYSELF, WITH_MYSELF], ids=["no-myself", "myself"])
+def test_the_folded_program_plans_like_the_procedural_planner(agent_line):
+    domain = parse_hatp(ROADS % agent_line, "roads.hatp")
+    opts = PlanOptions(max_steps=4)
+    asp, proc = asp_solve(domain, opts), procedural_solve(domain, opts)
+    assert asp.report == proc.report == "OK"
+    assert asp.objective == proc.objective == [(1, 2)]
+    assert asp.optimal and proc.optimal
+    assert [tuple(str(x) for x in p.parameters[2:]) for p in asp.primitives] == [("A", "B"), ("B", "C")]
+    assert [(ln.source, ln.target, ln.variables) for ln in asp.links] == \
+        [(ln.source, ln.target, ln.variables) for ln in proc.links]

@@ -66,6 +66,21 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
 from ..options import PlanOptions
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
+_UNDECIDED = object()    # static_term: the value depends on the state
+
+
+def _and3(vals) -> Optional[bool]:
+    """Three-valued AND of decided (True/False) and undecided (None) values."""
+    return False if False in vals else (True if all(v is True for v in vals) else None)
+
+
+def _or3(vals) -> Optional[bool]:
+    return True if True in vals else (False if all(v is False for v in vals) else None)
+
+
+def _plain(x) -> bool:
+    """NULL, a boolean or an object name: the values static_value compares (structurally)."""
+    return x is None or type(x) is bool or type(x) is str
 
 
 def q(s: str) -> str:
@@ -167,7 +182,9 @@ class Reifier:
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
         self.if_idx = 0
         self.asking = False
-        self.static_values = self.static_state()   # for statically_false (None: not usable)
+        self.static_values = self.static_state()   # for static_value (None: not usable)
+        self._static_memo: dict = {}
+        self._dead: dict[tuple, bool] = {}
         # interchangeable objects (symmetry.py): each class member -> the one before it
         self.pred = domain.predecessors() if options.symmetry else {}
         self.named_first = set(self.pred.values())
@@ -375,6 +392,12 @@ class Reifier:
             self.stage = old
 
     def cond(self, c, env) -> int:
+        # a condition (or part) decided in every state is one node without children: no tree
+        # to evaluate at every tick (Rover's can_traverse, an EXIST over the tuples of a static
+        # predicate, was a tree of 30 nodes per navigate precondition)
+        v = self.static_value(c, env)
+        if v is not None:
+            return self.truth(v)
         if isinstance(c, And):
             kids = tuple(self.cond(x, env) for x in c.items)
             if len(kids) == 1:
@@ -635,6 +658,9 @@ class Reifier:
             self.emit(f"goal({gt.sym},{self.cond(m.goal, env)}).")
         kids_all: list[list[str]] = []
         for ai, dec in enumerate(m.alternatives):
+            if self.static_value(dec.preconditions, env) is False or (
+                    not dec.bindings and self.dead_decomposition(dec, env)):
+                continue        # never a branch: its preconditions or an action never hold
             p0 = self.new_partial()
             self.emit(f"alt({gt.sym},{p0},{ai},{self.cond(dec.preconditions, env)}).")
             self.bindings(gt, ai, dec, 0, p0, env, kids_all)
@@ -687,47 +713,111 @@ class Reifier:
             del values[key]
         return values or None
 
-    def statically_false(self, cond, env) -> bool:
-        """True when a conjunct of `cond` reads only static attributes and is false in the
-        initial state (S5, S6), so that it is false in every state: a SELECT candidate with
-        such a filter is never a branch. Only the plain forms HDDL preconditions take are
-        decided (`x.a == lit`, `x.a != lit`, `y in x.a`, `y not in x.a`); anything else is left
-        to the solver."""
-        values = self.static_values
-        if values is None:
-            return False
-        items = cond.items if isinstance(cond, And) else (cond,)
-
-        def name(term):
-            if isinstance(term, Var):
-                v = env.get(term.name)
-                return v if isinstance(v, str) and not isinstance(v, AttrName) else None
-            if isinstance(term, ObjRef):
-                return term.name
+    def static_value(self, c, env) -> Optional[bool]:
+        """The truth of condition c in every state, when it reads only static attributes
+        (static_state) and takes only the plain forms decided here; None when the solver has
+        to decide it. `==`/`!=` between NULL, booleans and object names (structural, S5), `in`
+        and `not in` a set of objects (S6), AND, OR, NOT, and FORALL/EXIST expanded over the
+        objects like cond() does (S7). A term that may be undefined (a NULL base, an entity
+        without the attribute) is left to the solver. Memoised on (c, env): the same
+        precondition is asked for under every binding of a method."""
+        if self.static_values is None:
             return None
+        try:
+            key = (id(c), frozenset(env.items()))
+        except TypeError:
+            key = None
+        hit = self._static_memo.get(key) if key is not None else None
+        if hit is not None:
+            return hit[1]
+        v = self._static_value(c, env)
+        if key is not None:
+            self._static_memo[key] = (c, v)     # c kept alive, so that its id is not reused
+        return v
 
-        def plain(x):        # NULL, a bool or an object name: compared structurally (S5)
-            return x is None or isinstance(x, (bool, str)) and not isinstance(x, (StrVal, AttrName))
+    def _static_value(self, c, env) -> Optional[bool]:
+        if isinstance(c, And):
+            return _and3([self.static_value(x, env) for x in c.items])
+        if isinstance(c, Or):
+            return _or3([self.static_value(x, env) for x in c.items])
+        if isinstance(c, Not):
+            v = self.static_value(c.item, env)
+            return None if v is None else not v
+        if isinstance(c, Compare):
+            if c.op not in ("==", "!="):
+                return None
+            l, r = self.static_term(c.left, env), self.static_term(c.right, env)
+            if not (_plain(l) and _plain(r)):
+                return None
+            eq = type(l) is type(r) and l == r
+            return eq if c.op == "==" else not eq
+        if isinstance(c, Member):
+            x, st = self.static_term(c.elem, env), self.static_term(c.set_ref, env)
+            if type(x) is not str or not isinstance(st, frozenset):
+                return None
+            return (x in st) != c.negated
+        if isinstance(c, Quant):
+            # FORALL: every object's filter -> body; EXIST: some object's filter and body
+            parts = []
+            for o in self.objects_of(c.type):
+                e2 = dict(env)
+                e2[c.var] = o.name
+                f = self.static_value(c.filter, e2)
+                if c.kind == "forall":
+                    part = True if f is False else _or3([None if f is None else False,
+                                                         self.static_value(c.body, e2)])
+                    if part is False:
+                        return False
+                else:
+                    part = False if f is False else _and3([f, self.static_value(c.body, e2)])
+                    if part is True:
+                        return True
+                parts.append(part)
+            return _and3(parts) if c.kind == "forall" else _or3(parts)
+        return None
 
-        for c in items:
-            if isinstance(c, Compare) and c.op in ("==", "!=") and isinstance(c.right, Lit) \
-                    and isinstance(c.left, AttrRef) and c.left.agent is None and isinstance(c.left.attr, str):
-                e = name(c.left.base)
-                key = (e, c.left.attr)
-                lit = c.right.value
-                if e is None or key not in values or not plain(values[key]) or not plain(lit):
-                    continue
-                v = values[key]
-                if (type(v) is type(lit) and v == lit) != (c.op == "=="):
-                    return True
-            elif isinstance(c, Member) and c.set_ref.agent is None and isinstance(c.set_ref.attr, str):
-                e = name(c.set_ref.base)
-                x = name(c.elem)
-                key = (e, c.set_ref.attr)
-                if e is None or x is None or key not in values or not isinstance(values[key], frozenset):
-                    continue
-                if (x in values[key]) == c.negated:
-                    return True
+    def static_term(self, t, env):
+        """A term's value in every state (see static_value), or _UNDECIDED."""
+        if isinstance(t, Lit):
+            return t.value
+        if isinstance(t, ObjRef):
+            return t.name
+        if isinstance(t, Var):
+            return env.get(t.name, _UNDECIDED)
+        if isinstance(t, AttrRef) and t.agent is None and isinstance(t.attr, str):
+            e = self.static_term(t.base, env)
+            if type(e) is not str or self.object(e) is None:
+                return _UNDECIDED
+            return self.static_values.get((e, t.attr), _UNDECIDED)
+        return _UNDECIDED
+
+    def truth(self, v: bool) -> int:
+        """The node of a condition decided by static_value: an empty AND (true) or OR (false)."""
+        if v:
+            return self.node(("and", ()), lambda n: [f"cand({n})."])
+        return self.node(("or", ()), lambda n: [f"cor({n})."])
+
+    def dead_action(self, name: str, args: tuple) -> bool:
+        """A primitive task whose preconditions are false in every state (static_value): a
+        decomposition holding it never completes, since only a question ends a branch before
+        its list is done, and there are none without belief management."""
+        key = (name, args)
+        r = self._dead.get(key)
+        if r is None:
+            a = self.d.action(name)
+            r = False
+            if a is not None and not a.is_comm and len(a.params) == len(args):
+                r = self.static_value(a.preconditions, {p.name: v for p, v in zip(a.params, args)}) is False
+            self._dead[key] = r
+        return r
+
+    def dead_decomposition(self, dec, env) -> bool:
+        """Whether the decomposition, bound by env, holds a dead action (dead_action)."""
+        if self.static_values is None:
+            return False
+        for st in dec.subtasks:
+            if self.d.action(st.task) is not None and self.dead_action(st.task, self.ground_args(st, env)):
+                return True
         return False
 
     def new_partial(self) -> int:
@@ -782,7 +872,8 @@ class Reifier:
                 continue        # never named in time (symmetry.lp): no candidate
             e2 = dict(env)
             e2[b.var] = o.name
-            if b.mode == "select" and self.statically_false(b.filter, e2):
+            if b.mode == "select" and (self.static_value(b.filter, e2) is False or (
+                    bi + 1 == len(dec.bindings) and self.dead_decomposition(dec, e2))):
                 continue        # never a branch (SELECT only: SELECTONCE's ranks stay contiguous)
             with self.in_stage(bi + 1):
                 r = self.cond(b.filter, e2)
