@@ -127,6 +127,11 @@ def test_static_relations_and_conjuncts_are_folded_without_belief_management():
         return re.search(rf'^tattr\(\d+,\d+,"{attr}"\)\.', facts, re.M) is not None
     assert not any(read(attr) for attr in ("src", "dst", "fast"))
     assert read("isAt")
+    # and the decided conjuncts are left out of the rest: each Drive's precondition is the
+    # comparison K.isAt == F itself, not a conjunction with true parts
+    drives = re.findall(r'^task\((\d+),t\("Drive"', facts, re.M)
+    pres = dict(re.findall(r"^pre\((\d+),(\d+)\)\.", facts, re.M))
+    assert drives and all(re.search(rf"^ccmp\({pres[g]},eq,", facts, re.M) for g in drives)
     # with myself they are read in the solver, as before
     facts = roads_facts(WITH_MYSELF)
     assert all(read(attr) for attr in ("src", "dst", "fast"))

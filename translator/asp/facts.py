@@ -398,13 +398,15 @@ class Reifier:
         v = self.static_value(c, env)
         if v is not None:
             return self.truth(v)
+        # ... and its decided parts are left out of the undecided rest: true conjuncts, false
+        # disjuncts, the objects of a FORALL or EXIST whose part is decided
         if isinstance(c, And):
-            kids = tuple(self.cond(x, env) for x in c.items)
+            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env) is not True)
             if len(kids) == 1:
                 return kids[0]
             return self.node(("and", kids), lambda n: [f"cand({n})."] + [f"edge({n},{k})." for k in kids])
         if isinstance(c, Or):
-            kids = tuple(self.cond(x, env) for x in c.items)
+            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env) is not False)
             return self.node(("or", kids), lambda n: [f"cor({n})."] + [f"edge({n},{k})." for k in kids])
         if isinstance(c, Not):
             k = self.cond(c.item, env)
@@ -426,6 +428,16 @@ class Reifier:
             for o in self.objects_of(c.type):
                 e2 = dict(env)
                 e2[c.var] = o.name
+                fv, bv = self.static_value(c.filter, e2), self.static_value(c.body, e2)
+                if (c.kind == "forall" and (fv is False or bv is True)) or \
+                        (c.kind != "forall" and False in (fv, bv)):
+                    continue        # this object's part is true (FORALL) or false (EXIST)
+                if fv is True:      # its part is its body
+                    parts.append(self.cond(c.body, e2))
+                    continue
+                if c.kind != "forall" and bv is True:      # its part is its filter
+                    parts.append(self.cond(c.filter, e2))
+                    continue
                 f = self.cond(c.filter, e2)
                 b = self.cond(c.body, e2)
                 if c.kind == "forall":
