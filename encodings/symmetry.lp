@@ -10,12 +10,15 @@
 
 #program base.
 gated(Q) :- bneed(Q,_).
-used(1,O) :- ltask(1,_,G), tobj(G,O).
+used(1,O) :- ltask(1,B,G), tobj(G,O).
 
 #program step(k).
 % used(k,O): a task on the list before tick k names O, or did at an earlier tick (the atoms
-% of tick k+1 are defined here, where ltask(k+1,_,_) is: each atom in one step only)
-used(k+1,O) :- ltask(k+1,_,G), tobj(G,O).
+% of tick k+1 are defined here, where ltask(k+1,_,_) is: each atom in one step only).
+% The height is a named variable, not `_`: gringo projects an anonymous one out of ltask/3
+% first, one rule per list entry even where no tobj fact joins (and auxiliary atoms carried
+% from step to step): Rover p04, no classes, 40 ticks: 286 k ground rules, 199 k without.
+used(k+1,O) :- ltask(k+1,B,G), tobj(G,O).
 used(k+1,O) :- used(k,O).
 % a gated candidate (one predecessor: it binds one object) is evaluated only once its
 % predecessor is named; decomposition.lp evaluates the others
