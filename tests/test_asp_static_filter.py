@@ -160,3 +160,50 @@ def test_the_folded_program_plans_like_the_procedural_planner(agent_line):
     assert [tuple(str(x) for x in p.parameters[2:]) for p in asp.primitives] == [("A", "B"), ("B", "C")]
     assert [(ln.source, ln.target, ln.variables) for ln in asp.links] == \
         [(ln.source, ln.target, ln.variables) for ln in proc.links]
+
+
+# A condition is reified as its truth only when everything it reads is static: the reads of a
+# condition are every ground E.a of every branch and of every object of a FORALL/EXIST (S8),
+# and a read of a written variable can order the schedule (S20). Here the EXIST over roads has
+# a static filter and a dynamic body: Drive reads every road's `open`, so the Fix of another
+# road, by another agent and written before it, precedes it.
+OPEN_ROADS = """
+factdatabase {
+  define entityType Spot; define entityType Road; define entityType Cart;
+  define entityAttributes Road { static atom Spot src; static atom Spot dst; dynamic atom bool open; }
+  define entityAttributes Cart { dynamic atom Spot isAt; }
+  R = new Agent; H = new Agent;
+  A = new Spot; B = new Spot; C = new Spot;
+  R1 = new Road; R2 = new Road;
+  R1.src = A; R1.dst = B; R1.open = true; R2.src = B; R2.dst = C; R2.open = false;
+  K = new Cart; K.isAt = A;
+}
+HTN {
+  action Drive(Agent Ag, Cart K, Spot F, Spot M) {
+    preconditions { K.isAt == F; EXIST(Road X, { X.src == F; X.dst == M; }, { X.open == true; }); };
+    effects { K.isAt = M; };
+    cost { 1 };
+  }
+  action Fix(Agent Ag, Road X) {
+    preconditions { };
+    effects { X.open = true; };
+    cost { 1 };
+  }
+}
+problem { tasks { 1: Fix(H, R2); 2: Drive(R, K, A, B) > 1; }; }
+"""
+
+
+def test_a_dynamic_read_of_an_object_the_filter_rules_out_still_orders_the_schedule():
+    from translator.validate import validate
+    domain = parse_hatp(OPEN_ROADS, "open_roads.hatp")
+    opts = PlanOptions(max_steps=4)
+    asp, proc = asp_solve(domain, opts), procedural_solve(domain, opts)
+    assert asp.report == proc.report == "OK"
+    assert [p.name for p in asp.primitives] == ["Fix", "Drive"]
+    drive = asp.primitives[1]
+    assert (drive.begin, drive.end) == (1, 2)
+    assert [(p.begin, p.end) for p in asp.primitives] == [(p.begin, p.end) for p in proc.primitives]
+    assert [(ln.source, ln.target, ln.variables) for ln in asp.links] == \
+        [(ln.source, ln.target, ln.variables) for ln in proc.links]
+    assert validate(domain, asp, opts) == []

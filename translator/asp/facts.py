@@ -395,18 +395,18 @@ class Reifier:
         # a condition (or part) decided in every state is one node without children: no tree
         # to evaluate at every tick (Rover's can_traverse, an EXIST over the tuples of a static
         # predicate, was a tree of 30 nodes per navigate precondition)
-        v = self.static_value(c, env)
+        v = self.static_value(c, env, strict=True)
         if v is not None:
             return self.truth(v)
         # ... and its decided parts are left out of the undecided rest: true conjuncts, false
         # disjuncts, the objects of a FORALL or EXIST whose part is decided
         if isinstance(c, And):
-            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env) is not True)
+            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env, True) is not True)
             if len(kids) == 1:
                 return kids[0]
             return self.node(("and", kids), lambda n: [f"cand({n})."] + [f"edge({n},{k})." for k in kids])
         if isinstance(c, Or):
-            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env) is not False)
+            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env, True) is not False)
             return self.node(("or", kids), lambda n: [f"cor({n})."] + [f"edge({n},{k})." for k in kids])
         if isinstance(c, Not):
             k = self.cond(c.item, env)
@@ -428,9 +428,9 @@ class Reifier:
             for o in self.objects_of(c.type):
                 e2 = dict(env)
                 e2[c.var] = o.name
-                fv, bv = self.static_value(c.filter, e2), self.static_value(c.body, e2)
-                if (c.kind == "forall" and (fv is False or bv is True)) or \
-                        (c.kind != "forall" and False in (fv, bv)):
+                fv, bv = self.static_value(c.filter, e2, True), self.static_value(c.body, e2, True)
+                if fv is not None and bv is not None and \
+                        ((not fv) or bv if c.kind == "forall" else not (fv and bv)):
                     continue        # this object's part is true (FORALL) or false (EXIST)
                 if fv is True:      # its part is its body
                     parts.append(self.cond(c.body, e2))
@@ -725,36 +725,40 @@ class Reifier:
             del values[key]
         return values or None
 
-    def static_value(self, c, env) -> Optional[bool]:
-        """The truth of condition c in every state, when it reads only static attributes
-        (static_state) and takes only the plain forms decided here; None when the solver has
-        to decide it. `==`/`!=` between NULL, booleans and object names (structural, S5), `in`
-        and `not in` a set of objects (S6), AND, OR, NOT, and FORALL/EXIST expanded over the
-        objects like cond() does (S7). A term that may be undefined (a NULL base, an entity
-        without the attribute) is left to the solver. Memoised on (c, env): the same
-        precondition is asked for under every binding of a method."""
+    def static_value(self, c, env, strict: bool = False) -> Optional[bool]:
+        """The truth of condition c in every state, when what decides it reads only static
+        attributes (static_state) and takes only the plain forms decided here; None when the
+        solver has to decide it. `==`/`!=` between NULL, booleans and object names
+        (structural, S5), `in` and `not in` a set of objects (S6), AND, OR, NOT, and
+        FORALL/EXIST expanded over the objects like cond() does (S7). A term that may be
+        undefined (a NULL base, an entity without the attribute) is left to the solver.
+        strict: decided only when every variable c reads is static (all branches, every
+        object of a FORALL/EXIST: S8), so that reifying c as its truth loses no read that a
+        causal link or the precedence of the schedule could rest on (S19-S20); otherwise a
+        false conjunct decides a conjunction whatever else it reads, which is what pruning
+        needs. Memoised on (c, env): a precondition is asked for under every binding."""
         if self.static_values is None:
             return None
         try:
-            key = (id(c), frozenset(env.items()))
+            key = (id(c), strict, frozenset(env.items()))
         except TypeError:
             key = None
         hit = self._static_memo.get(key) if key is not None else None
         if hit is not None:
             return hit[1]
-        v = self._static_value(c, env)
+        v = self._static_value(c, env, strict)
         if key is not None:
             self._static_memo[key] = (c, v)     # c kept alive, so that its id is not reused
         return v
 
-    def _static_value(self, c, env) -> Optional[bool]:
-        if isinstance(c, And):
-            return _and3([self.static_value(x, env) for x in c.items])
-        if isinstance(c, Or):
-            return _or3([self.static_value(x, env) for x in c.items])
-        if isinstance(c, Not):
-            v = self.static_value(c.item, env)
-            return None if v is None else not v
+    def _static_value(self, c, env, strict: bool) -> Optional[bool]:
+        if isinstance(c, (And, Or, Not)):
+            vals = [self.static_value(x, env, strict) for x in (c.items if not isinstance(c, Not) else (c.item,))]
+            if strict and None in vals:
+                return None
+            if isinstance(c, Not):
+                return None if vals[0] is None else not vals[0]
+            return _and3(vals) if isinstance(c, And) else _or3(vals)
         if isinstance(c, Compare):
             if c.op not in ("==", "!="):
                 return None
@@ -774,17 +778,23 @@ class Reifier:
             for o in self.objects_of(c.type):
                 e2 = dict(env)
                 e2[c.var] = o.name
-                f = self.static_value(c.filter, e2)
-                if c.kind == "forall":
+                f = self.static_value(c.filter, e2, strict)
+                if strict:
+                    b = self.static_value(c.body, e2, strict)
+                    if f is None or b is None:
+                        return None
+                    parts.append((not f) or b if c.kind == "forall" else f and b)
+                elif c.kind == "forall":
                     part = True if f is False else _or3([None if f is None else False,
                                                          self.static_value(c.body, e2)])
                     if part is False:
                         return False
+                    parts.append(part)
                 else:
                     part = False if f is False else _and3([f, self.static_value(c.body, e2)])
                     if part is True:
                         return True
-                parts.append(part)
+                    parts.append(part)
             return _and3(parts) if c.kind == "forall" else _or3(parts)
         return None
 
