@@ -5,8 +5,8 @@
 % (Table 1 of the paper). The first inconsistency gives one communication action.
 #program step(k).
 % gread(k,G,P,V): G's preconditions read V, P is a participant of G; cread drops the action
-gread(k,G,P,V) :- checkc(k,G), pre(G,R), participant(G,P,_), not myself(P), bm, reads(R,V,k).
-cread(k,P,V) :- gread(k,_,P,V).
+gread(k,G,P,V) :- checkc(k,G), pre(G,R), participant(G,P,I), not myself(P), bm, reads(R,V,k).
+cread(k,P,V) :- gread(k,G,P,V).
 incons(k,P,V,information)   :- cread(k,P,V), believes(P,V,unknown,k).
 incons(k,P,V,contradiction) :- cread(k,P,V), believes(P,V,X,k), holds(V,Y,k), X != Y, not special(X).
 % two defined sets differ in a member
@@ -16,13 +16,13 @@ incons(k,P,V,contradiction) :- cread(k,P,V), V = var(E,A), hasattr(E,A,set), bel
                                holds(V,elems,k), hmember(V,X,k), not bmember(P,V,X,k).
 % the first one: participants first, then variables
 % (through gread, so one rule per read of each candidate action, not per pair of them)
-irank(k,P,V,I*nvars+O) :- gread(k,G,P,V), incons(k,P,V,_), participant(G,P,I), varord(V,O).
-anyinc(k) :- irank(k,_,_,_).
+irank(k,P,V,I*nvars+O) :- gread(k,G,P,V), incons(k,P,V,X), participant(G,P,I), varord(V,O).
+anyinc(k) :- irank(k,P,V,Rk).
 firstrank(k,N) :- anyinc(k), N = #min{ Rk : irank(k,_,_,Rk) }.
 firstinc(k,P,V,T) :- firstrank(k,N), irank(k,P,V,N), incons(k,P,V,T).
 % information about an entity every attribute of which is unknown to P: T = NULL
-notallunk(k,P,E) :- firstinc(k,P,var(E,_),information), hasattr(E,A,_), not believes(P,var(E,A),unknown,k).
-commneed(k,information,P,E,null)      :- firstinc(k,P,var(E,_),information), not notallunk(k,P,E).
+notallunk(k,P,E) :- firstinc(k,P,var(E,A2),information), hasattr(E,A,Kind), not believes(P,var(E,A),unknown,k).
+commneed(k,information,P,E,null)      :- firstinc(k,P,var(E,A),information), not notallunk(k,P,E).
 commneed(k,information,P,E,attr(A))   :- firstinc(k,P,var(E,A),information), notallunk(k,P,E).
 commneed(k,contradiction,P,E,attr(A)) :- firstinc(k,P,var(E,A),contradiction).
 commtick(k) :- anyinc(k).
@@ -30,5 +30,5 @@ commtick(k) :- anyinc(k).
 % action; its preconditions must hold (decomposition.lp); its implicit effect
 % E(P).T = E(myself).T and its own effects are its leaf effects (state.lp)
 occurs(k,C) :- commneed(k,T,P,E,A), commact(T,P,E,A,C).
-commok(k) :- commneed(k,T,P,E,A), commact(T,P,E,A,_).
+commok(k) :- commneed(k,T,P,E,A), commact(T,P,E,A,G).
 :- commtick(k), not commok(k).

@@ -16,9 +16,9 @@ need(C,k) :- need(N,k), edge(N,C).
 % translator found them static (sreads/sread: no belief management, constant bases).
 rneed(R,k) :- qctx(R,k), bm.
 rneed(R,k) :- occurs(k,G), pre(G,R), not sreads(G).
-rneed(R,k) :- occurs(k,G), eguard(G,_,R,_).
-rneed(N,k) :- occurs(k,G), eff(G,_,_,N,_,_,_).
-rneed(N,k) :- occurs(k,G), eff(G,_,_,_,_,_,N).
+rneed(R,k) :- occurs(k,G), eguard(G,I,R,Pol).
+rneed(N,k) :- occurs(k,G), eff(G,I,Op,N,Tgt,A,VN).
+rneed(N,k) :- occurs(k,G), eff(G,I,Op,TB,Tgt,A,N).
 rneed(C,k) :- rneed(N,k), edge(N,C).
 
 % myself's state, and myself's set members (state.lp keeps believes/4 for every agent)
@@ -29,23 +29,23 @@ hmember(V,X,k) :- bmember(M,V,X,k), myself(M).
 % tval(N,X,k): term N has value X at tick k; no tval atom means undefined (bottom).
 tval(N,X,k) :- need(N,k), tconst(N,X).
 % base.a: base must evaluate to an entity that has attribute a; (E,a) is read (S8)
-tval(N,X,k) :- need(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,_), holds(var(E,A),X,k).
+tval(N,X,k) :- need(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,Kind), holds(var(E,A),X,k).
 tmem(N,X,k) :- need(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,set), hmember(var(E,A),X,k).
-reads(N,var(E,A),k) :- rneed(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,_).
+reads(N,var(E,A),k) :- rneed(N,k), tattr(N,B,A), tval(B,E,k), hasattr(E,A,Kind).
 % base(X).a with X myself is base.a
-tval(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,_), holds(var(E,A),X,k).
+tval(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,Kind), holds(var(E,A),X,k).
 tmem(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,set), hmember(var(E,A),X,k).
-reads(N,var(E,A),k) :- rneed(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,_).
+reads(N,var(E,A),k) :- rneed(N,k), tbel(N,B,G,A), tval(G,M,k), myself(M), tval(B,E,k), hasattr(E,A,Kind).
 % base(X).a with X another agent: X's belief (may be unknown/known); a belief read, not a read (S4)
-tval(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,_), not myself(Ag), tval(B,E,k),
-               hasattr(E,A,_), believes(Ag,var(E,A),X,k).
-tmem(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,_), not myself(Ag), tval(B,E,k),
+tval(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,I), not myself(Ag), tval(B,E,k),
+               hasattr(E,A,Kind), believes(Ag,var(E,A),X,k).
+tmem(N,X,k) :- need(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,I), not myself(Ag), tval(B,E,k),
                hasattr(E,A,set), bmember(Ag,var(E,A),X,k).
-breads(N,Ag,var(E,A),k) :- rneed(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,_), not myself(Ag),
-               tval(B,E,k), hasattr(E,A,_).
+breads(N,Ag,var(E,A),k) :- rneed(N,k), tbel(N,B,G,A), tval(G,Ag,k), agent(Ag,I), not myself(Ag),
+               tval(B,E,k), hasattr(E,A,Kind).
 % size(ref): the number of members of a defined set (scaled like every number, S23)
 tval(N,num(C*ns),k) :- need(N,k), tsize(N,S), tval(S,elems,k), C = #count{ X : tmem(S,X,k) }.
-tdef(N,k) :- tval(N,_,k).
+tdef(N,k) :- tval(N,X,k).
 
 % reads of a node: its own and every descendant's, all branches, no short-circuit (S8)
 reads(N,V,k) :- rneed(N,k), edge(N,C), reads(C,V,k).
@@ -85,8 +85,8 @@ ctrue(N,k) :- need(N,k), cimp(N,F,B), ctrue(B,k).
 % decomposition or of a non-communication action, binding filter).
 ctx(R,k) :- qctx(R,k).
 unk(R,V,k) :- qctx(R,k), bm, reads(R,V,k), holds(V,unknown,k).
-hasunk(R,k) :- unk(R,_,k).
-someoneknows(V,k) :- unk(_,V,k), believes(Ag,V,known,k), not myself(Ag).
+hasunk(R,k) :- unk(R,V,k).
+someoneknows(V,k) :- unk(R,V,k), believes(Ag,V,known,k), not myself(Ag).
 % a variable nobody knows: the branch has no plan
 blocked(R,k) :- unk(R,V,k), not someoneknows(V,k).
 question(R,k) :- hasunk(R,k), not blocked(R,k).

@@ -14,7 +14,7 @@
 % one linearization of the problem's tasks consistent with their orderings:
 % rlin(J,I): root task J is at position I; interchangeable tasks (rsym: the same task under
 % the same orderings, facts.py) keep their order (symmetry)
-1 { rlin(J,I) : I = 1..M } 1 :- rootlen(M), rtask(J,_).
+1 { rlin(J,I) : I = 1..M } 1 :- rootlen(M), rtask(J,G).
 1 { rlin(J,I) : rtask(J,_) } 1 :- rootlen(M), I = 1..M.
 :- rlin(J,I), rlin(J2,I2), rafter(J,J2), I < I2.
 :- rlin(J,I), rlin(J2,I2), rsym(J,J2), I > I2.
@@ -25,11 +25,11 @@ ldep(1,M-I+1,1)  :- rootlen(M), rlin(J,I), usedepth.
 nsteps(1,0).
 nonempty(1) :- llen(1,N), N > 0.
 final(1) :- not nonempty(1).
-hasgoal(G) :- goal(G,_).
+hasgoal(G) :- goal(G,R).
 % dof(G,P): partial decomposition P is one of compound task G's
-dof(G,P) :- alt(G,P,_,_).
-dof(G,Q) :- dof(G,P), bsel(P,Q,_).
-dof(G,Q) :- dof(G,P), bonce(P,Q,_,_).
+dof(G,P) :- alt(G,P,Alt,R).
+dof(G,Q) :- dof(G,P), bsel(P,Q,R).
+dof(G,Q) :- dof(G,P), bonce(P,Q,Rank,R).
 
 #program step(k).
 % window/3 (translator): the ticks at which G can be the front at all
@@ -38,17 +38,17 @@ dof(G,Q) :- dof(G,P), bonce(P,Q,_,_).
 % are below the front, with windows that start later: deriving the front for them too made
 % as many lfront atoms as list entries (Rover p04: 1.8 k at tick 40, 110 in the window).
 lfront(k,N,G) :- llen(k,N), ltask(k,N,G), window(G,E,L), E <= k, k <= L.
-:- llen(k,N), ltask(k,N,G), window(G,E,_), k < E.
-:- llen(k,N), ltask(k,N,G), window(G,_,L), k > L.
-front(k,G)  :- lfront(k,_,G).
+:- llen(k,N), ltask(k,N,G), window(G,E,L), k < E.
+:- llen(k,N), ltask(k,N,G), window(G,E,L), k > L.
+front(k,G)  :- lfront(k,N,G).
 frontc(k,G) :- front(k,G), comp(G).
 frontp(k,G) :- front(k,G), prim(G).
 
 % ---------------------------------------------------------------------------- bounds (S17)
 % a compound task decomposed deeper than maxdepth fails; at most maxsteps actions
-:- frontc(k,_), llen(k,N), ldep(k,N,D), D > maxdepth.
+:- frontc(k,G), llen(k,N), ldep(k,N,D), D > maxdepth.
 % (the translator emits usedepth only when the depth bound can bite before the horizon)
-act(k) :- occurs(k,_).
+act(k) :- occurs(k,G).
 nsteps(k+1,N+1) :- nsteps(k,N), act(k).
 nsteps(k+1,N)   :- nsteps(k,N), not act(k).
 :- nsteps(k,N), act(k), N >= maxsteps.
@@ -66,28 +66,28 @@ expand(k) :- frontc(k,G), not hasgoal(G).
 expand(k) :- frontc(k,G), goal(G,R), failed(R,k).
 askopt(k,R) :- frontc(k,G), goal(G,R), question(R,k).
 branching(k) :- expand(k).
-branching(k) :- askopt(k,_).
-:- frontc(k,_), not skip(k), not branching(k).
+branching(k) :- askopt(k,R).
+:- frontc(k,G), not skip(k), not branching(k).
 
 % 2. each alternative in order is a branch: its preconditions, then its bindings.
 %    reach(k,P): partial decomposition P is evaluated at k; pass(k,P): it holds so far.
-reach(k,P) :- expand(k), front(k,G), alt(G,P,_,_).
-qctx(R,k)  :- reach(k,P), alt(_,P,_,R).
-pass(k,P)  :- reach(k,P), alt(_,P,_,R), passed(R,k).
-askopt(k,R) :- reach(k,P), alt(_,P,_,R), question(R,k).
+reach(k,P) :- expand(k), front(k,G), alt(G,P,Alt,R).
+qctx(R,k)  :- reach(k,P), alt(G,P,Alt,R).
+pass(k,P)  :- reach(k,P), alt(G,P,Alt,R), passed(R,k).
+askopt(k,R) :- reach(k,P), alt(G,P,Alt,R), question(R,k).
 % SELECT: every candidate whose filter holds is a branch; a question ends only its branch
 % (a candidate renaming interchangeable objects is one only in symmetry.lp's order)
-reach(k,Q) :- pass(k,P), bsel(P,Q,_), not gated(Q).
-qctx(R,k)  :- reach(k,Q), bsel(_,Q,R).
-pass(k,Q)  :- reach(k,Q), bsel(_,Q,R), passed(R,k).
-askopt(k,R) :- reach(k,Q), bsel(_,Q,R), question(R,k).
+reach(k,Q) :- pass(k,P), bsel(P,Q,R), not gated(Q).
+qctx(R,k)  :- reach(k,Q), bsel(P,Q,R).
+pass(k,Q)  :- reach(k,Q), bsel(P,Q,R), passed(R,k).
+askopt(k,R) :- reach(k,Q), bsel(P,Q,R), question(R,k).
 % SELECTONCE / SELECTORDERED: candidates in rank order until the first whose filter holds;
 % a question (or a variable nobody knows) on the way ends the alternative's branch
-reach(k,Q) :- pass(k,P), bonce(P,Q,1,_).
-reach(k,Q) :- reach(k,Q0), bonce(P,Q0,N,R0), failed(R0,k), bonce(P,Q,N+1,_).
-qctx(R,k)  :- reach(k,Q), bonce(_,Q,_,R).
-pass(k,Q)  :- reach(k,Q), bonce(_,Q,_,R), passed(R,k).
-askopt(k,R) :- reach(k,Q), bonce(_,Q,_,R), question(R,k).
+reach(k,Q) :- pass(k,P), bonce(P,Q,1,R).
+reach(k,Q) :- reach(k,Q0), bonce(P,Q0,N,R0), failed(R0,k), bonce(P,Q,N+1,R).
+qctx(R,k)  :- reach(k,Q), bonce(P,Q,Rank,R).
+pass(k,Q)  :- reach(k,Q), bonce(P,Q,Rank,R), passed(R,k).
+askopt(k,R) :- reach(k,Q), bonce(P,Q,Rank,R), question(R,k).
 
 % 3. one branch: a full decomposition, or a question
 1 { choose(k,P) : pass(k,P), full(P) ; askc(k,R) : askopt(k,R) } 1 :- branching(k).
@@ -99,7 +99,7 @@ askopt(k,R) :- reach(k,Q), bonce(_,Q,_,R), question(R,k).
 chlen(k,M) :- choose(k,P), dlen(P,M).
 tot(k) :- choose(k,P), dtotal(P).
 lin(k,J,J) :- tot(k), chlen(k,M), J = 1..M.
-1 { lin(k,J,I) : I = 1..M } 1 :- choose(k,P), not dtotal(P), dlen(P,M), dsub(P,J,_).
+1 { lin(k,J,I) : I = 1..M } 1 :- choose(k,P), not dtotal(P), dlen(P,M), dsub(P,J,H).
 1 { lin(k,J,I) : dsub(P,J,_) } 1 :- choose(k,P), not dtotal(P), dlen(P,M), I = 1..M.
 :- choose(k,P), dafter(P,J,J2), lin(k,J,I), lin(k,J2,I2), I < I2.
 :- choose(k,P), dsym(P,J,J2), lin(k,J,I), lin(k,J2,I2), I > I2.
@@ -112,11 +112,11 @@ lin(k,J,J) :- tot(k), chlen(k,M), J = 1..M.
 % window's end no branch gets there (the translator's bound), so it is not put on the list:
 % the branch is cut instead (overdue), which keeps the grounding to the bands of the windows
 ltask(k+1,N+M-I,H) :- choose(k,P), not dtotal(P), dof(G,P), lfront(k,N,G), dlen(P,M),
-                      lin(k,J,I), dsub(P,J,H), window(H,_,L), k+I <= L.
-overdue(k+1)       :- choose(k,P), not dtotal(P), lin(k,J,I), dsub(P,J,H), window(H,_,L), k+I > L.
+                      lin(k,J,I), dsub(P,J,H), window(H,E,L), k+I <= L.
+overdue(k+1)       :- choose(k,P), not dtotal(P), lin(k,J,I), dsub(P,J,H), window(H,E,L), k+I > L.
 ltask(k+1,N+M-J,H) :- choose(k,P), dtotal(P), dof(G,P), lfront(k,N,G), dlen(P,M),
-                      dsub(P,J,H), window(H,_,L), k+J <= L.
-overdue(k+1)       :- choose(k,P), dtotal(P), dsub(P,J,H), window(H,_,L), k+J > L.
+                      dsub(P,J,H), window(H,E,L), k+J <= L.
+overdue(k+1)       :- choose(k,P), dtotal(P), dsub(P,J,H), window(H,E,L), k+J > L.
 ldep(k+1,N+M-I,D+1) :- chlen(k,M), I = 1..M, llen(k,N), ldep(k,N,D), usedepth.
 % the length after the tick: the front's height plus the tick's shift; only from heights some
 % task can be the front at, so the ground lengths stay those a branch can have
@@ -125,21 +125,21 @@ pop(k) :- frontp(k,G), occurs(k,G).
 shift(k,M-1) :- chlen(k,M).
 shift(k,-1)  :- pop(k).
 shift(k,0)   :- commtick(k).
-height(k,N)   :- lfront(k,N,_).
+height(k,N)   :- lfront(k,N,G).
 llen(k+1,N+S) :- height(k,N), llen(k,N), shift(k,S).
 % below(k,B): height B is under the front at a tick that moves the list on; its entry stays.
 % It is still there at tick k+1, so reaches the front no earlier: past its window, the cut.
-below(k,N-1)   :- llen(k,N), shift(k,_), N > 1.
+below(k,N-1)   :- llen(k,N), shift(k,S), N > 1.
 below(k,B-1)   :- below(k,B), B > 1.
-ltask(k+1,B,G) :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 <= L.
-overdue(k+1)   :- ltask(k,B,G), below(k,B), window(G,_,L), k+1 > L.
+ltask(k+1,B,G) :- ltask(k,B,G), below(k,B), window(G,E,L), k+1 <= L.
+overdue(k+1)   :- ltask(k,B,G), below(k,B), window(G,E,L), k+1 > L.
 :- overdue(k+1).
 % an entry at height B reaches the front after the N-B entries above it, at tick k+N-B at the
 % earliest: past its window's end, the same cut. lgt(k,M): before tick k the list is longer
 % than M (a chain over the lengths, so one constraint per entry, not one per length)
 lgt(k,N-1) :- llen(k,N), N > 0.
 lgt(k,M-1) :- lgt(k,M), M > 0.
-:- ltask(k,B,G), window(G,_,L), lgt(k,L-k+B).
+:- ltask(k,B,G), window(G,E,L), lgt(k,L-k+B).
 ldep(k+1,B,D)  :- ldep(k,B,D), below(k,B).
 ltask(k+1,N,G) :- commtick(k), lfront(k,N,G).
 ldep(k+1,N,D)  :- commtick(k), llen(k,N), ldep(k,N,D).
@@ -163,14 +163,14 @@ occurs(k,G) :- execok(k,G), not ifasks(k).
 % actions close such loops anyway and leaving it out sent the 16-tape clean-table search
 % down a slower path (61 s to 142 s); without, leaving it out made Transport pfile04's
 % first plan come at 38 s instead of 63 s.
-occurs(k,G) :- frontp(k,G), comm(G,_).
+occurs(k,G) :- frontp(k,G), comm(G,T).
 ctx(R,k) :- occurs(k,G), pre(G,R), bm.
-ctx(R,k) :- occurs(k,G), comm(G,_), pre(G,R), not bm.
-:- occurs(k,G), comm(G,_), pre(G,R), not ctrue(R,k).
+ctx(R,k) :- occurs(k,G), comm(G,T), pre(G,R), not bm.
+:- occurs(k,G), comm(G,T), pre(G,R), not ctrue(R,k).
 
 % ---------------------------------------------------------------------------- end (S18)
 % the first tick with an empty list; the problem goal must hold there
-askev(k) :- ask(k,_).
+askev(k) :- ask(k,R).
 final(k+1) :- nonempty(k), not nonempty(k+1), not askev(k).
 ctx(R,k) :- final(k), pgoal(R).
 :- final(k), pgoal(R), not ctrue(R,k).
@@ -189,5 +189,5 @@ ctx(R,k) :- final(k), pgoal(R).
 % of the list before tick K still takes at least its fewest ticks (fewest/2, the translator's
 % bound), and ticks K..h are all there is. The sum cuts a branch as soon as its list outgrows
 % the horizon, not when it reaches it; a question ends a branch early (anyask(h) exempts it).
-anyask(h) :- ask(K,_), K <= h.
+anyask(h) :- ask(K,R), K <= h.
 :- cur(h), not anyask(h), K = 1..h, #sum{ M,P,G : ltask(K,P,G), fewest(G,M) } > h + 1 - K.

@@ -5,12 +5,12 @@
 % an IF inside the effects of a non-communication action is evaluated by myself when it is
 % executed (S10, S16): in walk order, the first active IF that reads a variable myself does not
 % know asks (or, when nobody knows it, the branch has no plan); the action is then not executed
-qctx(R,k)  :- execok(k,G), ifcond(G,_,R).
-ctx(R,k)   :- execok(k,G), ifguard(G,_,R,_).
+qctx(R,k)  :- execok(k,G), ifcond(G,J,R).
+ctx(R,k)   :- execok(k,G), ifguard(G,J,R,Pol).
 ifoff(k,J) :- execok(k,G), ifguard(G,J,R,pos), not ctrue(R,k).
 ifoff(k,J) :- execok(k,G), ifguard(G,J,R,neg), ctrue(R,k).
 ifunk(k,J) :- execok(k,G), ifcond(G,J,R), not ifoff(k,J), hasunk(R,k).
-ifasks(k)  :- ifunk(k,_).
+ifasks(k)  :- ifunk(k,J).
 firstif(k,R) :- ifasks(k), J = #min{ J2 : ifunk(k,J2) }, execok(k,G), ifcond(G,J,R).
 :- firstif(k,R), blocked(R,k).
 askif(k,R) :- firstif(k,R), not blocked(R,k).
@@ -23,15 +23,15 @@ qv(k,V) :- ask(k,R), qvar(R,V,k).
 knows(k,Q,V) :- qv(k,V), believes(Q,V,known,k), not myself(Q).
 % the agent asked: for an action, its first participant who knows, else the first agent in
 % declaration order who knows
-actask(k) :- askp(k,_).
-actask(k) :- askif(k,_).
+actask(k) :- askp(k,R).
+actask(k) :- askif(k,R).
 pknows(k,Q,I) :- actask(k), nca(k,G), qv(k,V), participant(G,Q,I), knows(k,Q,V).
-haspk(k) :- pknows(k,_,_).
+haspk(k) :- pknows(k,Q,V).
 qagent(k,Q) :- pknows(k,Q,I), I = #min{ J : pknows(k,_,J) }.
-qagent(k,Q) :- ask(k,_), not haspk(k), knows(k,Q,_), agent(Q,I), I = #min{ J : knows(k,Q2,_), agent(Q2,J) }.
+qagent(k,Q) :- ask(k,R), not haspk(k), knows(k,Q,V), agent(Q,I), I = #min{ J : knows(k,Q2,_), agent(Q2,J) }.
 % the question action (myself, Q, E, a): it must be mapped and its preconditions must hold
 qaction(k,G) :- qagent(k,Q), qv(k,V), qact(Q,V,G).
-qok(k) :- qaction(k,_).
-:- ask(k,_), not qok(k).
+qok(k) :- qaction(k,G).
+:- ask(k,R), not qok(k).
 ctx(R,k) :- qaction(k,G), pre(G,R).
 :- qaction(k,G), pre(G,R), not ctrue(R,k).

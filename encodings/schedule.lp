@@ -7,7 +7,7 @@ rd(k,s(V))    :- sched, stepread(k,V).
 rd(k,b(Ag,V)) :- sched, stepbread(k,Ag,V).
 wr(k,s(V))    :- sched, written(k,M,V), myself(M).
 wr(k,b(Ag,V)) :- sched, written(k,Ag,V), not myself(Ag).
-part(k,P)     :- sched, occurs(k,G), participant(G,P,_).
+part(k,P)     :- sched, occurs(k,G), participant(G,P,I).
 % lw(X,I,k): the last writer of X before tick k is the action at tick I (only for
 % intricateLinks, fact needlinks: the fluent is ground per key, writer and tick)
 lw(X,k,k+1) :- needlinks, wr(k,X).
@@ -43,7 +43,7 @@ seen(A,k+1) :- seen(A,k).
 :~ wasted(N,A,W,Pri), part(k,A), occurs(k,G), tdur(G,D). [-W*D@Pri, N, A, k]
 
 #program base.
-hasactor(G) :- actor(G,_).
+hasactor(G) :- actor(G,A).
 
 #program horizon(h).
 % the stream's last action within the horizon (monotone: a later action only adds idle time,

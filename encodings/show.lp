@@ -6,13 +6,13 @@
 #program step(k).
 stepread(k,V)     :- occurs(k,G), pre(G,R), reads(R,V,k).
 stepread(k,V)     :- occurs(k,G), sread(G,V), sched.
-stepread(k,V)     :- occurs(k,G), eguard(G,_,R,_), reads(R,V,k).
-stepread(k,V)     :- occurs(k,G), eff(G,_,_,N,_,_,_), reads(N,V,k).
-stepread(k,V)     :- occurs(k,G), eff(G,_,_,_,_,_,N), reads(N,V,k).
+stepread(k,V)     :- occurs(k,G), eguard(G,I,R,Pol), reads(R,V,k).
+stepread(k,V)     :- occurs(k,G), eff(G,I,Op,N,Tgt,A,VN), reads(N,V,k).
+stepread(k,V)     :- occurs(k,G), eff(G,I,Op,TB,Tgt,A,N), reads(N,V,k).
 stepbread(k,Ag,V) :- occurs(k,G), pre(G,R), breads(R,Ag,V,k).
-stepbread(k,Ag,V) :- occurs(k,G), eguard(G,_,R,_), breads(R,Ag,V,k).
-stepbread(k,Ag,V) :- occurs(k,G), eff(G,_,_,_,_,_,N), breads(N,Ag,V,k).
-stepbread(k,P,V)  :- occurs(k,G), not comm(G,_), pre(G,R), reads(R,V,k), participant(G,P,_), not myself(P), bm.
+stepbread(k,Ag,V) :- occurs(k,G), eguard(G,I,R,Pol), breads(R,Ag,V,k).
+stepbread(k,Ag,V) :- occurs(k,G), eff(G,I,Op,TB,Tgt,A,N), breads(N,Ag,V,k).
+stepbread(k,P,V)  :- occurs(k,G), not comm(G,_), pre(G,R), reads(R,V,k), participant(G,P,I), not myself(P), bm.
 % the grounding loop of solve.py stops when no task list is possible after tick k
 alive(k+1) :- nonempty(k+1).
 #program base.

@@ -9,7 +9,7 @@
 % and nothing here is ground.
 
 #program base.
-gated(Q) :- bneed(Q,_).
+gated(Q) :- bneed(Q,O).
 used(1,O) :- ltask(1,B,G), tobj(G,O).
 
 #program step(k).
@@ -22,4 +22,4 @@ used(k+1,O) :- ltask(k+1,B,G), tobj(G,O).
 used(k+1,O) :- used(k,O).
 % a gated candidate (one predecessor: it binds one object) is evaluated only once its
 % predecessor is named; decomposition.lp evaluates the others
-reach(k,Q) :- pass(k,P), bsel(P,Q,_), bneed(Q,O), used(k,O).
+reach(k,Q) :- pass(k,P), bsel(P,Q,R), bneed(Q,O), used(k,O).
