@@ -61,14 +61,20 @@ def test_statically_false_candidates_are_left_out_without_belief_management():
     assert candidates(WITH_MYSELF) == 3 + 3 * 2
 
 
-@pytest.mark.parametrize("agent_line", [NO_MYSELF, WITH_MYSELF], ids=["no-myself", "myself"])
-def test_the_plan_is_the_one_of_the_procedural_planner(agent_line):
-    domain = parse_hatp(TEXT % agent_line, "static.hatp")
+def solve_both(text: str, name: str):
+    """Both planners' plans, which must agree on the optimum."""
+    domain = parse_hatp(text, name)
     opts = PlanOptions(max_steps=4)
     asp, proc = asp_solve(domain, opts), procedural_solve(domain, opts)
     assert asp.report == proc.report == "OK"
     assert asp.objective == proc.objective
     assert asp.optimal and proc.optimal
+    return domain, opts, asp, proc
+
+
+@pytest.mark.parametrize("agent_line", [NO_MYSELF, WITH_MYSELF], ids=["no-myself", "myself"])
+def test_the_plan_is_the_one_of_the_procedural_planner(agent_line):
+    _, _, asp, proc = solve_both(TEXT % agent_line, "static.hatp")
     assert [p.name for p in asp.primitives] == ["Put", "Put"]
     put = {tuple(str(x) for x in p.parameters[1:]) for p in asp.primitives}
     assert {i for i, _ in put} == {"I1", "I3"}
@@ -151,12 +157,8 @@ def test_decompositions_with_an_action_that_never_runs_are_left_out():
 
 @pytest.mark.parametrize("agent_line", [NO_MYSELF, WITH_MYSELF], ids=["no-myself", "myself"])
 def test_the_folded_program_plans_like_the_procedural_planner(agent_line):
-    domain = parse_hatp(ROADS % agent_line, "roads.hatp")
-    opts = PlanOptions(max_steps=4)
-    asp, proc = asp_solve(domain, opts), procedural_solve(domain, opts)
-    assert asp.report == proc.report == "OK"
-    assert asp.objective == proc.objective == [(1, 2)]
-    assert asp.optimal and proc.optimal
+    _, _, asp, proc = solve_both(ROADS % agent_line, "roads.hatp")
+    assert asp.objective == [(1, 2)]
     assert [tuple(str(x) for x in p.parameters[2:]) for p in asp.primitives] == [("A", "B"), ("B", "C")]
     assert [(ln.source, ln.target, ln.variables) for ln in asp.links] == \
         [(ln.source, ln.target, ln.variables) for ln in proc.links]
@@ -196,10 +198,7 @@ problem { tasks { 1: Fix(H, R2); 2: Drive(R, K, A, B) > 1; }; }
 
 def test_a_dynamic_read_of_an_object_the_filter_rules_out_still_orders_the_schedule():
     from translator.validate import validate
-    domain = parse_hatp(OPEN_ROADS, "open_roads.hatp")
-    opts = PlanOptions(max_steps=4)
-    asp, proc = asp_solve(domain, opts), procedural_solve(domain, opts)
-    assert asp.report == proc.report == "OK"
+    domain, opts, asp, proc = solve_both(OPEN_ROADS, "open_roads.hatp")
     assert [p.name for p in asp.primitives] == ["Fix", "Drive"]
     drive = asp.primitives[1]
     assert (drive.begin, drive.end) == (1, 2)
