@@ -162,6 +162,7 @@ class Reifier:
         self._attributes_of: dict[str, tuple] = {}
         self._object: dict[str, Any] = {}
         self._orderings: dict[int, tuple] = {}    # id(decomposition) -> orderings()
+        self._actions: dict[str, Any] = {}         # action_of()
         for o in domain.objects:
             self._object.setdefault(o.name, o)
         self.tasks: dict[str, GroundTask] = {}
@@ -206,6 +207,12 @@ class Reifier:
 
     def object(self, name: str):
         return self._object.get(name)
+
+    def action_of(self, name: str):
+        """The action named `name`, or None (a method, or no such task)."""
+        if name not in self._actions:
+            self._actions[name] = self.d.action(name)
+        return self._actions[name]
 
     def attributes_of(self, type_name: str) -> tuple:
         r = self._attributes_of.get(type_name)
@@ -826,7 +833,7 @@ class Reifier:
         key = (name, args)
         r = self._dead.get(key)
         if r is None:
-            a = self.d.action(name)
+            a = self.action_of(name)
             r = False
             if a is not None and not a.is_comm and len(a.params) == len(args):
                 r = self.static_value(a.preconditions, {p.name: v for p, v in zip(a.params, args)}) is False
@@ -838,7 +845,7 @@ class Reifier:
         if self.static_values is None:
             return False
         for st in dec.subtasks:
-            if self.d.action(st.task) is not None and self.dead_action(st.task, self.ground_args(st, env)):
+            if self.action_of(st.task) is not None and self.dead_action(st.task, self.ground_args(st, env)):
                 return True
         return False
 
