@@ -786,22 +786,18 @@ class Reifier:
                 e2 = dict(env)
                 e2[c.var] = o.name
                 f = self.static_value(c.filter, e2, strict)
-                if strict:
-                    b = self.static_value(c.body, e2, strict)
-                    if f is None or b is None:
-                        return None
-                    parts.append((not f) or b if c.kind == "forall" else f and b)
-                elif c.kind == "forall":
-                    part = True if f is False else _or3([None if f is None else False,
-                                                         self.static_value(c.body, e2)])
-                    if part is False:
-                        return False
-                    parts.append(part)
+                # a false filter decides the object's part, except where its body's reads count
+                b = None if f is False and not strict else self.static_value(c.body, e2, strict)
+                if strict and (f is None or b is None):
+                    return None
+                if c.kind == "forall":
+                    part = _or3([None if f is None else not f, b])
                 else:
-                    part = False if f is False else _and3([f, self.static_value(c.body, e2)])
-                    if part is True:
-                        return True
-                    parts.append(part)
+                    part = _and3([f, b])
+                decisive = c.kind != "forall"     # a false part decides FORALL, a true one EXIST
+                if not strict and part is decisive:
+                    return part
+                parts.append(part)
             return _and3(parts) if c.kind == "forall" else _or3(parts)
         return None
 
