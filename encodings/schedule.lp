@@ -25,9 +25,14 @@ prec(I,k) :- wr(k,X), wr(I,X), I < k.
 % action begins at T or later", endge(k,T) "ends at T or later" (T >= 1). Begin is the latest
 % end of a predecessor; end = begin + hi duration. (A #max aggregate here would be ground
 % once per possible value; thresholds are ground once per predecessor and value.)
+% lasts(k,D): the tick's action lasts D quanta. The ends are derived from it rather than from
+% occurs/2, whose actions at a tick are many and whose durations few (clean-table: two): from
+% occurs/2 every threshold was ground once per action that can be at the tick (session 13:
+% 88 k of the 8-tape clean-table's 720 k ground rules).
+lasts(k,D) :- sched, occurs(k,G), tdur(G,D).
 begge(k,T) :- prec(I,k), endge(I,T).
-endge(k,T) :- sched, occurs(k,G), tdur(G,D), T = 1..D.
-endge(k,T+D) :- begge(k,T), occurs(k,G), tdur(G,D).
+endge(k,T) :- lasts(k,D), T = 1..D.
+endge(k,T+D) :- begge(k,T), lasts(k,D).
 actorof(k,A) :- sched, occurs(k,G), actor(G,A).
 actorof(k,none) :- sched, occurs(k,G), not hasactor(G).
 % first action of an agent's stream; seen(A,k): A took part in an action before tick k
@@ -40,7 +45,7 @@ seen(A,k+1) :- seen(A,k).
 % wastedTime (S22): end of the last - begin of the first - the durations of the stream,
 % as a sum of terms; the end of the last is known once the horizon is
 :~ wasted(N,A,W,Pri), firstp(A,k), begge(k,T). [-W@Pri, N, A, first, T]
-:~ wasted(N,A,W,Pri), part(k,A), occurs(k,G), tdur(G,D). [-W*D@Pri, N, A, k]
+:~ wasted(N,A,W,Pri), part(k,A), lasts(k,D). [-W*D@Pri, N, A, k]
 
 #program base.
 hasactor(G) :- actor(G,A).
