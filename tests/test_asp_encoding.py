@@ -352,6 +352,23 @@ def test_undesirable_sequence():
     assert r2.penalties == {"any": 4} and r2.objective == [(1, 7)]
 
 
+def test_undesirable_sequence_binds_shared_variables_across_steps():
+    """The generated rule joins its steps only on the variables they share (X here; O and P
+    are each step's own): the same agent dropping and then picking is penalised, two
+    different agents are not. A rule that lost the join would penalise every Drop followed
+    by a Pick (4), one that kept O and P would match nothing (0 for R, R too)."""
+    rule = "undesirableSequence again { Drop(X, O, C); Pick(X, P); } penalty 4;"
+    d = dom(BASE, TWO, "1: Put(T1, B1); 2: Put(T2, B1) > 1;", social=rule)
+    r = solve(d, OPTS)
+    assert [s[1] for s in steps(r)] in (["R", "R", "H", "H"], ["H", "H", "R", "R"])
+    assert r.penalties == {"again": 0} and r.objective == [(1, 6)]
+    # only H reaches B2, so both Puts into B2 are H's: Drop(H, T1, B2) then Pick(H, T2)
+    d2 = dom(BASE, TWO, "1: Put(T1, B2); 2: Put(T2, B2) > 1;", social=rule)
+    r2 = solve(d2, OPTS)
+    assert [s[1] for s in steps(r2)] == ["H", "H", "H", "H"]
+    assert r2.penalties == {"again": 4} and r2.objective == [(1, 10)]
+
+
 def test_effort_balancing_with_priority():
     d = dom(BASE, TWO, "1: Put(T1, B1); 2: Put(T2, B1);",
             social="effortBalancing { agents R, H; weight 2; priority 2; }")

@@ -1294,20 +1294,33 @@ class Reifier:
         # Generated per rule (grounding demands it): the pattern's variables must bind
         # consistently across its steps, which a fixed rule over reified patterns cannot
         # express without enumerating every ground match in Python.
+        # One rule per step, seqat(Rule,I,k,v(...)): the action at tick k matches step I,
+        # with the values of the variables that other steps share (the rest are only
+        # matched); seqmatch/3 joins the steps on those over consecutive visible actions.
+        # Joining the actions themselves grounded a match for every pair of actions at every
+        # pair of ticks: the clean-table giveBack pattern (the objects are its own to each
+        # step) grew as N^4 with the tapes (session 13: 10.6 k rules at 8 tapes).
         names = {s.action for s in r.pattern}
         with_comm = any(self.d.action(n) is not None and self.d.action(n).is_comm for n in names)
         rid = q(r.name)
         self.emit(f"useq({rid},{self.w(r.penalty)},{r.priority},{'all' if with_comm else 'plain'}).")
-        body = []
-        vars_ = {}
+        steps_of: dict[str, set[int]] = {}
+        for i, st in enumerate(r.pattern):
+            for t in st.args:
+                if isinstance(t, Var):
+                    steps_of.setdefault(t.name, set()).add(i)
+        vars_: dict[str, str] = {}
         m = len(r.pattern)
         ticks = [f"K{i}" for i in range(m - 1)] + ["k"]
+        body = []
         for i, st in enumerate(r.pattern):
-            args = []
-            for t in st.args:
+            args, shared = [], []
+            for j, t in enumerate(st.args):
                 if isinstance(t, Var):
                     v = vars_.setdefault(t.name, f"V{len(vars_)}")
                     args.append(v)
+                    if len(steps_of[t.name]) > 1 and v not in shared:
+                        shared.append(v)
                 elif isinstance(t, ObjRef):
                     args.append(q(t.name))
                 elif isinstance(t, Myself):
@@ -1315,11 +1328,14 @@ class Reifier:
                 elif isinstance(t, Lit):
                     args.append(self.val(t.value))
                 else:
-                    args.append("_")
+                    args.append(f"W{i}_{j}")
+            key = f"v({','.join(shared)})"
+            # tasks are numbers in the facts: the step matches the term task/2 gives
+            self.step_rules.append(f"seqat({rid},{i},k,{key}) :- occurs(k,G), "
+                                   f"task(G,t({','.join([q(st.action)] + args)})).")
             if i > 0:
                 body.append(f"seqnext({rid},{ticks[i-1]},{ticks[i]})")
-            # tasks are numbers in the facts: the pattern matches the term task/2 gives
-            body.append(f"occurs({ticks[i]},G{i}), task(G{i},t({','.join([q(st.action)] + args)}))")
+            body.append(f"seqat({rid},{i},{ticks[i]},{key})")
         # the pattern's last action is at tick k: the rule belongs to part step(k)
         self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(body)}.")
 
