@@ -12,10 +12,11 @@
 #program base.
 % ---------------------------------------------------------------------------- root (S13)
 % one linearization of the problem's tasks consistent with their orderings:
-% rlin(J,I): root task J is at position I; interchangeable tasks (rsym: the same task under
-% the same orderings, facts.py) keep their order (symmetry)
-1 { rlin(J,I) : I = 1..M } 1 :- rootlen(M), rtask(J,G).
-1 { rlin(J,I) : rtask(J,_) } 1 :- rootlen(M), I = 1..M.
+% rlin(J,I): root task J is at position I, within the positions its orderings leave it
+% (rrange/3, the translator's); interchangeable tasks (rsym: the same task under the same
+% orderings, facts.py) keep their order (symmetry)
+1 { rlin(J,I) : I = Lo..Hi } 1 :- rtask(J,G), rrange(J,Lo,Hi).
+1 { rlin(J,I) : rtask(J,G), rrange(J,Lo,Hi), Lo <= I, I <= Hi } 1 :- rootlen(M), I = 1..M.
 :- rlin(J,I), rlin(J2,I2), rafter(J,J2), I < I2.
 :- rlin(J,I), rlin(J2,I2), rsym(J,J2), I > I2.
 llen(1,M) :- rootlen(M).

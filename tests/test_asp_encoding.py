@@ -352,6 +352,35 @@ def test_undesirable_sequence():
     assert r2.penalties == {"any": 4} and r2.objective == [(1, 7)]
 
 
+@pytest.mark.parametrize("tasks, heights", [
+    # a total order leaves each root task one position, so one height on the list
+    ("1: Put(T1, B1); 2: Put(T2, B1) > 1; 3: Put(T1, B2) > 2;", {1: {3}, 2: {2}, 3: {1}}),
+    # 3 after 1, 2 free: 1 is in the first two positions, 3 in the last two
+    ("1: Put(T1, B1); 2: Put(T2, B1); 3: Put(T1, B2) > 1;", {1: {3, 2}, 2: {3, 2, 1}, 3: {2, 1}}),
+])
+def test_root_tasks_are_ground_only_at_the_heights_their_orderings_leave(tasks, heights):
+    """rrange/3: the list before the first tick holds each root task only where its
+    orderings let it be (the first position is the top, height M). Without the ranges
+    every root task was ground at every height."""
+    d = dom(BASE, TWO, tasks)
+    s = AspSession(d, OPTS)
+    s._ground_to(1)
+    facts = reify(d, OPTS)
+    root_of = {}
+    for line in facts.text.split("."):
+        line = line.strip()
+        if line.startswith("rtask("):
+            j, g = line[len("rtask("):-1].split(",")
+            root_of[g] = int(j)
+    got: dict[int, set[int]] = {}
+    for a in s.ctl.symbolic_atoms.by_signature("ltask", 3):
+        k, b, g = a.symbol.arguments
+        if k.number == 1:
+            got.setdefault(root_of[str(g)], set()).add(b.number)
+    assert got == heights
+    assert solve(d, OPTS).report == "OK"
+
+
 def test_undesirable_sequence_binds_shared_variables_across_steps():
     """The generated rule joins its steps only on the variables they share (X here; O and P
     are each step's own): the same agent dropping and then picking is penalised, two

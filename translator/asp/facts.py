@@ -33,6 +33,7 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
   dsym(P,J,J2). rsym(J,J2).            subtasks (root tasks) J < J2 are interchangeable: the same
                                        ground task under the same orderings (symmetry)
   rtask(J,G). rafter(J,J2). rootlen(M). the problem's tasks (S13)
+  rrange(J,Lo,Hi).                     the positions root task J can take under the orderings
   pre(G,R). participant(G,P,I). actor(G,P). cost(G,C). comm(G,Type).
   sreads(G). sread(G,V).               the variables G's preconditions read, when static
   commact(Type,P,E,T,G).               communication action G of Type to P about E.T (T null: all)
@@ -651,8 +652,20 @@ class Reifier:
             self.emit(f"rtask({j},{sym}).")
             for a in self.root_after[j - 1]:
                 self.emit(f"rafter({j},{a + 1}).")
+        before = {j: set(a) for j, a in self.root_after.items()}
         for j, j2 in interchangeable(self.root_after, self.root_syms):
             self.emit(f"rsym({j + 1},{j2 + 1}).")
+            before[j2].add(j)
+        # rrange(J,Lo,Hi): the positions root task J can take, after every task that must
+        # precede it (orderings and the interchangeable tasks' order, transitively) and
+        # before every one that must follow. Without it every root task's position was a
+        # choice over all M, so each root, and every subtask under it, was ground at every
+        # height of the list, though a total order leaves one (clean-table with 8 ordered
+        # tapes: each PickObject at 8 heights).
+        preds = transitive(before)
+        succs = {j: {i for i in before if j in preds[i]} for j in before}
+        for j in before:
+            self.emit(f"rrange({j + 1},{len(preds[j]) + 1},{len(tasks) - len(succs[j])}).")
         self.emit(f"rootlen({len(tasks)}).")
         if p and p.goal is not None:
             self.emit(f"pgoal({self.cond(p.goal, {})}).")
@@ -1694,6 +1707,24 @@ def written_order_forced(after: dict[int, list[int]]) -> bool:
                 todo.extend(after.get(i, ()))
         return seen
     return all(j - 1 in before(j) for j in range(1, len(after)))
+
+
+def transitive(before: dict[int, set[int]]) -> dict[int, set[int]]:
+    """Every j's predecessors, direct or through others (before[j]: j's direct ones)."""
+    out: dict[int, set[int]] = {}
+
+    def walk(j, seen):
+        if j in out:
+            return out[j]
+        acc: set[int] = set()
+        for i in before.get(j, ()):
+            if i not in seen:
+                acc |= {i} | walk(i, seen | {i})
+        out[j] = acc
+        return acc
+    for j in before:
+        walk(j, {j})
+    return out
 
 
 def reify(domain: Domain, options: PlanOptions, variants: tuple = ()) -> Facts:
