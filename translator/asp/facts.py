@@ -662,7 +662,7 @@ class Reifier:
         # choice over all M, so each root, and every subtask under it, was ground at every
         # height of the list, though a total order leaves one (clean-table with 8 ordered
         # tapes: each PickObject at 8 heights).
-        preds = transitive(before)
+        preds = {j: predecessors(before, j) for j in before}
         succs = {j: {i for i in before if j in preds[i]} for j in before}
         for j in before:
             self.emit(f"rrange({j + 1},{len(preds[j]) + 1},{len(tasks) - len(succs[j])}).")
@@ -1698,33 +1698,18 @@ def written_order_forced(after: dict[int, list[int]]) -> bool:
     """Whether the orderings of a decomposition's subtasks (after[j]: the subtasks j comes
     after, 0-based) admit only the written order: every subtask comes, directly or through
     others, after the one written before it. (Every HDDL method with ordered subtasks.)"""
-    def before(j: int) -> set[int]:
-        seen, todo = set(), list(after.get(j, ()))
-        while todo:
-            i = todo.pop()
-            if i not in seen:
-                seen.add(i)
-                todo.extend(after.get(i, ()))
-        return seen
-    return all(j - 1 in before(j) for j in range(1, len(after)))
+    return all(j - 1 in predecessors(after, j) for j in range(1, len(after)))
 
 
-def transitive(before: dict[int, set[int]]) -> dict[int, set[int]]:
-    """Every j's predecessors, direct or through others (before[j]: j's direct ones)."""
-    out: dict[int, set[int]] = {}
-
-    def walk(j, seen):
-        if j in out:
-            return out[j]
-        acc: set[int] = set()
-        for i in before.get(j, ()):
-            if i not in seen:
-                acc |= {i} | walk(i, seen | {i})
-        out[j] = acc
-        return acc
-    for j in before:
-        walk(j, {j})
-    return out
+def predecessors(after, j: int) -> set[int]:
+    """Everything j comes after, directly or through others (after[j]: j's direct ones)."""
+    seen, todo = set(), list(after.get(j, ()))
+    while todo:
+        i = todo.pop()
+        if i not in seen:
+            seen.add(i)
+            todo.extend(after.get(i, ()))
+    return seen
 
 
 def reify(domain: Domain, options: PlanOptions, variants: tuple = ()) -> Facts:
