@@ -180,6 +180,7 @@ class Reifier:
         self._fewacts: Optional[dict[str, int]] = None            # fewest_actions, once computed
         self.questions = 0    # qact facts: question actions that can be inserted
         self.dec_children: dict[str, list] = {}
+        self.writes_of: dict[str, Optional[frozenset]] = {}   # action -> variables it writes (None: not static)
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
         self.if_idx = 0
@@ -1087,9 +1088,12 @@ class Reifier:
         self.asking = not a.is_comm
         static = None if (self.bm or a.is_comm) else self.static_effects(sym, effs, env)
         if static is None:
+            self.writes_of[sym] = None
             with self.in_stage("e"):
                 self.effects(sym, effs, env, ())
         else:
+            self.writes_of[sym] = frozenset(f[len(f"swrite({sym},"):-2] for f in static
+                                            if f.startswith(f"swrite({sym},"))
             for f in static:
                 self.emit(f)
         others = [p for p in parts if p != self.me]
@@ -1302,6 +1306,86 @@ class Reifier:
                     self.emit(f"wasted({q(r.name)},{q(a)},{self.wt(r.weight)},{r.priority}).")
             elif isinstance(r, IntricateLinks):
                 self.emit(f"intricate({q(r.name)},{self.w(r.weight)},{r.priority}).")
+
+    # ------------------------------------------------------------------ nested repeats
+    NEST_DEPTH = 4     # expansions from a task to a repeat of it on its leftmost path
+    NEST_WINDOW = 8    # entries at or above a repeat's height that encodings/nesting.lp follows
+
+    def nests(self) -> None:
+        """Facts for encodings/nesting.lp: the compound tasks that can repeat on their own
+        leftmost path (nestable(G,D): within at most D expansions, with no action between),
+        and the variables their subtrees can write (gmod(G,V)).
+
+        Why: a left recursion such as Transport's `get_to -> get_to, drive` with a free
+        location lets a branch drive round a cycle (city_loc_0 -> 2 -> 0) inside one task, and
+        the solver, which sees the waste only when the horizon runs out, spends its time on
+        such branches. A task G done again, from the same state, inside G itself, ending in
+        the state G ends in, adds nothing: giving the outer G the inner one's decomposition
+        is a plan with fewer ticks and no more actions (docs/semantics.md, "Nested repeats").
+        The cut keeps that plan and is sound only where no plan is better for doing more:
+        without belief management (nothing else happens between the ticks, no question), no
+        social rule (a sequence or a schedule could cost less with more actions) and no
+        negative action cost. Tasks whose subtrees hold an action with effects that are not
+        static (their written variables depend on the state) are left out."""
+        if self.bm or self.kept_rules or self.questions or any(Fraction(c) < 0 for c in self.costs.values()):
+            return
+        firsts: dict[str, set[str]] = {}
+        for g, decs in self.dec_children.items():
+            out = firsts.setdefault(g, set())
+            for subs, after in decs:
+                if not subs:
+                    continue
+                if after is None:
+                    cands = [subs[0]]
+                else:
+                    cands = [s for j, s in enumerate(subs) if not after[j]]
+                out.update(c for c in cands if c in self.dec_children)
+        for g, d in self.repeats(firsts).items():
+            mods = self.subtree_writes(g)
+            if mods is None:
+                continue
+            self.emit(f"nestable({g},{d}).")
+            for v in sorted(mods):
+                self.emit(f"gmod({g},{v}).")
+
+    def repeats(self, firsts: dict[str, set[str]]) -> dict[str, int]:
+        """Compound task -> the most expansions (at most NEST_DEPTH) after which it can be
+        on its own leftmost path again. Only tasks on a cycle of the leftmost-subtask graph
+        can, so the search runs within its strongly connected components."""
+        comp = strongly_connected(firsts)
+        found: dict[str, int] = {}
+        for g in firsts:
+            c = comp[g]
+            layer = {g}
+            for d in range(1, self.NEST_DEPTH + 1):
+                layer = {h for x in layer for h in firsts.get(x, ()) if comp[h] == c}
+                if not layer:
+                    break
+                if g in layer:
+                    found[g] = d
+        return found
+
+    def subtree_writes(self, g: str) -> Optional[frozenset]:
+        """The variables any action under compound task g can write, or None when one of
+        them writes variables the state chooses."""
+        seen = {g}
+        stack = [g]
+        mods: set[str] = set()
+        while stack:
+            x = stack.pop()
+            for subs, _ in self.dec_children.get(x, ()):
+                for s in subs:
+                    if s in seen:
+                        continue
+                    seen.add(s)
+                    if s in self.dec_children:
+                        stack.append(s)
+                    elif s in self.writes_of:
+                        w = self.writes_of[s]
+                        if w is None:
+                            return None
+                        mods |= w
+        return frozenset(mods)
 
     def sequence_rule(self, r: UndesirableSequence) -> None:
         # Generated per rule (grounding demands it): the pattern's variables must bind
@@ -1638,6 +1722,7 @@ class Reifier:
             lo, hi = self.durs[sym]
             self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
         self.social()
+        self.nests()
         self.h = self.horizon()
         import sys
         old = sys.getrecursionlimit()
@@ -1649,6 +1734,7 @@ class Reifier:
         self.emit(f"#const horizon={self.h}.")
         self.emit(f"#const maxlist={self.list_bound()}.")
         self.emit(f"#const maxsteps={self.o.max_steps}.")
+        self.emit(f"#const nestwin={self.NEST_WINDOW}.")
         self.emit(f"#const maxdepth={self.o.depth_bound}.")
         if self.o.depth_bound < min(self.h, self.max_tree_depth()) and not self.depth_bound_redundant():
             self.emit("usedepth.")
@@ -1673,6 +1759,48 @@ class Reifier:
         f.rules = self.kept_rules
         f.variant_externals = self.variant_externals
         return f
+
+
+def strongly_connected(graph: dict[str, set[str]]) -> dict[str, int]:
+    """Node -> the number of its strongly connected component (Tarjan's, iterative)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    comp: dict[str, int] = {}
+    on: set[str] = set()
+    stack: list[str] = []
+    counter = 0
+    ncomp = 0
+    for root in graph:
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph.get(root, ()))))]
+        index[root] = low[root] = counter; counter += 1
+        stack.append(root); on.add(root)
+        while work:
+            v, it = work[-1]
+            advanced = False
+            for w in it:
+                if w not in index:
+                    index[w] = low[w] = counter; counter += 1
+                    stack.append(w); on.add(w)
+                    work.append((w, iter(sorted(graph.get(w, ())))))
+                    advanced = True
+                    break
+                if w in on:
+                    low[v] = min(low[v], index[w])
+            if advanced:
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[v])
+            if low[v] == index[v]:
+                while True:
+                    w = stack.pop(); on.discard(w)
+                    comp[w] = ncomp
+                    if w == v:
+                        break
+                ncomp += 1
+    return comp
 
 
 def same_orderings(after: dict[int, list[int]], n: int) -> list[tuple[int, int]]:

@@ -31,7 +31,7 @@ from .ticks import SplitProgram, split_program
 
 ENC_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "encodings")
 ENCODINGS = ("conditions.lp", "state.lp", "decomposition.lp", "symmetry.lp", "beliefs.lp", "questions.lp",
-             "schedule.lp", "social.lp", "objective.lp", "heuristic.lp", "show.lp")
+             "schedule.lp", "social.lp", "objective.lp", "heuristic.lp", "nesting.lp", "show.lp")
 
 
 def encodings_text() -> str:
