@@ -6,8 +6,8 @@
 % recursion with a free parameter (Transport's `get_to -> get_to, drive`) produces when it
 % drives round a cycle, and what the solver otherwise finds out only at the horizon.
 % The translator emits nestable(G,D) (G can be on its own leftmost path again after at most
-% D expansions) and gmod(G,V) (the variables G's subtree can write) only where the cut keeps
-% an optimal plan: no belief management, no social rule, no negative cost.
+% D expansions) only where the cut keeps an optimal plan: no belief management, no social
+% rule, no negative cost. Only the variables written between the two ends are compared.
 %
 % The list is a stack (decomposition.lp), so an entry is tracked by how many entries are at
 % or above its height: an expansion into M subtasks adds M-1, a pop takes one, and the
@@ -33,20 +33,29 @@ iop(k+1,I+S,Q,G) :- iop(k,I,Q,G), shift(k,S), I+S > 0, I+S <= nestwin.
 iend(k+1,Q,G)    :- iop(k,I,Q,G), shift(k,S), I+S = 0.
 % an inner G done together with the outer one (Q = 0) ends where it does
 :- iend(k,0,G).
-% oop(k,O,Q,G): the outer G still runs before tick k, O entries at or above its height;
-% oend(k,Q,G): it is done before tick k
-oop(k+1,Q+S,Q,G) :- iend(k,Q,G), Q > 0, shift(k,S), Q+S > 0, Q+S <= nestwin.
-oend(k+1,Q,G)    :- iend(k,Q,G), Q > 0, shift(k,S), Q+S = 0.
-oop(k+1,O+S,Q,G) :- oop(k,O,Q,G), shift(k,S), O+S > 0, O+S <= nestwin.
-oend(k+1,Q,G)    :- oop(k,O,Q,G), shift(k,S), O+S = 0.
-% the state of G's variables when the inner G is done, carried while the outer one runs
-refv(k+1,Q,Q,V,X) :- iend(k+1,Q,G), Q > 0, gmod(G,V), believes(M,V,X,k+1), myself(M).
-refm(k+1,Q,Q,V,X) :- iend(k+1,Q,G), Q > 0, gmod(G,V), bmember(M,V,X,k+1), myself(M).
-refv(k+1,O+S,Q,V,X) :- refv(k,O,Q,V,X), O > 0, shift(k,S), O+S >= 0, O+S <= nestwin.
-refm(k+1,O+S,Q,V,X) :- refm(k,O,Q,V,X), O > 0, shift(k,S), O+S >= 0, O+S <= nestwin.
-% when the outer G is done: the branch is cut unless some variable of G differs
-differs(k,Q) :- oend(k,Q,G), gmod(G,V), believes(M,V,X,k), myself(M), not refv(k,0,Q,V,X).
-differs(k,Q) :- oend(k,Q,G), refv(k,0,Q,V,X), myself(M), not believes(M,V,X,k).
-differs(k,Q) :- oend(k,Q,G), gmod(G,V), bmember(M,V,X,k), myself(M), not refm(k,0,Q,V,X).
-differs(k,Q) :- oend(k,Q,G), refm(k,0,Q,V,X), myself(M), not bmember(M,V,X,k).
-:- oend(k,Q,G), not differs(k,Q).
+% orun(k,O,G): the outer G still runs before tick k, O entries at or above its height, and
+% is followed since its first inner G was done (a later inner one is not followed: fewer
+% cuts, and one record per outer entry); oend(k,G): the outer G is done before tick k
+ocar(k+1,O+S,G) :- orun(k,O,G), shift(k,S), O+S > 0, O+S <= nestwin.
+orun(k,O,G) :- ocar(k,O,G).
+orun(k,Q,G) :- iend(k,Q,G), Q > 0, not ocar(k,Q,G).
+oend(k+1,G) :- orun(k,O,G), shift(k,S), O+S = 0.
+% what changed since: dirty(k,O,V) variable V was written while the outer ran; its value
+% when the inner G was done is the one before its first write (oldv for an atom, oldm for a
+% set's members: without belief management a set's status is always elems; myself's). All
+% three are carried only while the outer is followed, so a record never outlives it.
+first(k,O,V)  :- orun(k,O,G), written(k,M,V), myself(M), not dirty(k,O,V).
+dirty(k+1,O+S,V) :- orun(k,O,G), written(k,M,V), myself(M), shift(k,S), O+S >= 0.
+dirty(k+1,O+S,V) :- dirty(k,O,V), orun(k,O,G), shift(k,S), O+S >= 0.
+oldv(k+1,O+S,var(E,A),X) :- first(k,O,var(E,A)), hasattr(E,A,atom), believes(M,var(E,A),X,k), myself(M),
+                            shift(k,S), O+S >= 0.
+oldm(k+1,O+S,V,X) :- first(k,O,V), bmember(M,V,X,k), myself(M), shift(k,S), O+S >= 0.
+oldv(k+1,O+S,V,X) :- oldv(k,O,V,X), orun(k,O,G), shift(k,S), O+S >= 0.
+oldm(k+1,O+S,V,X) :- oldm(k,O,V,X), orun(k,O,G), shift(k,S), O+S >= 0.
+% when the outer G is done: the branch is cut unless a variable written since differs
+differs(k) :- oend(k,G), dirty(k,0,var(E,A)), hasattr(E,A,atom), believes(M,var(E,A),X,k), myself(M),
+              not oldv(k,0,var(E,A),X).
+differs(k) :- oend(k,G), oldv(k,0,V,X), myself(M), not believes(M,V,X,k).
+differs(k) :- oend(k,G), dirty(k,0,V), bmember(M,V,X,k), myself(M), not oldm(k,0,V,X).
+differs(k) :- oend(k,G), oldm(k,0,V,X), myself(M), not bmember(M,V,X,k).
+:- oend(k,G), not differs(k).

@@ -75,14 +75,12 @@ def test_the_cut_removes_only_plans_a_kept_plan_shortens(monkeypatch):
 
 
 @needs_ipc
-def test_left_recursive_tasks_are_marked_with_what_they_write():
+def test_left_recursive_tasks_are_marked():
     d, _ = load_scenario([f"{TRANSPORT}/domain.hddl", f"{TRANSPORT}/pfile01.hddl"])
     f = F.reify(d, PlanOptions())
     nestable = {line.split("(")[1].split(",")[0] for line in f.text.splitlines() if line.startswith("nestable(")}
     names = {f.tasks[g].name for g in nestable}
     assert names == {"get_to"}
-    gmod = {line for line in f.text.splitlines() if line.startswith("gmod(")}
-    assert gmod and all('"at")' in line for line in gmod)
 
 
 def test_no_cut_with_belief_management():

@@ -180,7 +180,6 @@ class Reifier:
         self._fewacts: Optional[dict[str, int]] = None            # fewest_actions, once computed
         self.questions = 0    # qact facts: question actions that can be inserted
         self.dec_children: dict[str, list] = {}
-        self.writes_of: dict[str, Optional[frozenset]] = {}   # action -> variables it writes (None: not static)
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
         self.if_idx = 0
@@ -1088,12 +1087,9 @@ class Reifier:
         self.asking = not a.is_comm
         static = None if (self.bm or a.is_comm) else self.static_effects(sym, effs, env)
         if static is None:
-            self.writes_of[sym] = None
             with self.in_stage("e"):
                 self.effects(sym, effs, env, ())
         else:
-            self.writes_of[sym] = frozenset(f[len(f"swrite({sym},"):-2] for f in static
-                                            if f.startswith(f"swrite({sym},"))
             for f in static:
                 self.emit(f)
         others = [p for p in parts if p != self.me]
@@ -1309,12 +1305,11 @@ class Reifier:
 
     # ------------------------------------------------------------------ nested repeats
     NEST_DEPTH = 4     # expansions from a task to a repeat of it on its leftmost path
-    NEST_WINDOW = 8    # entries at or above a repeat's height that encodings/nesting.lp follows
+    NEST_WINDOW = 4    # entries at or above a repeat's height that encodings/nesting.lp follows
 
     def nests(self) -> None:
         """Facts for encodings/nesting.lp: the compound tasks that can repeat on their own
-        leftmost path (nestable(G,D): within at most D expansions, with no action between),
-        and the variables their subtrees can write (gmod(G,V)).
+        leftmost path (nestable(G,D): within at most D expansions, with no action between).
 
         Why: a left recursion such as Transport's `get_to -> get_to, drive` with a free
         location lets a branch drive round a cycle (city_loc_0 -> 2 -> 0) inside one task, and
@@ -1325,8 +1320,7 @@ class Reifier:
         The cut keeps that plan and is sound only where no plan is better for doing more:
         without belief management (nothing else happens between the ticks, no question), no
         social rule (a sequence or a schedule could cost less with more actions) and no
-        negative action cost. Tasks whose subtrees hold an action with effects that are not
-        static (their written variables depend on the state) are left out."""
+        negative action cost."""
         if self.bm or self.kept_rules or self.questions or any(Fraction(c) < 0 for c in self.costs.values()):
             return
         firsts: dict[str, set[str]] = {}
@@ -1341,12 +1335,7 @@ class Reifier:
                     cands = [s for j, s in enumerate(subs) if not after[j]]
                 out.update(c for c in cands if c in self.dec_children)
         for g, d in self.repeats(firsts).items():
-            mods = self.subtree_writes(g)
-            if mods is None:
-                continue
             self.emit(f"nestable({g},{d}).")
-            for v in sorted(mods):
-                self.emit(f"gmod({g},{v}).")
 
     def repeats(self, firsts: dict[str, set[str]]) -> dict[str, int]:
         """Compound task -> the most expansions (at most NEST_DEPTH) after which it can be
@@ -1364,28 +1353,6 @@ class Reifier:
                 if g in layer:
                     found[g] = d
         return found
-
-    def subtree_writes(self, g: str) -> Optional[frozenset]:
-        """The variables any action under compound task g can write, or None when one of
-        them writes variables the state chooses."""
-        seen = {g}
-        stack = [g]
-        mods: set[str] = set()
-        while stack:
-            x = stack.pop()
-            for subs, _ in self.dec_children.get(x, ()):
-                for s in subs:
-                    if s in seen:
-                        continue
-                    seen.add(s)
-                    if s in self.dec_children:
-                        stack.append(s)
-                    elif s in self.writes_of:
-                        w = self.writes_of[s]
-                        if w is None:
-                            return None
-                        mods |= w
-        return frozenset(mods)
 
     def sequence_rule(self, r: UndesirableSequence) -> None:
         # Generated per rule (grounding demands it): the pattern's variables must bind
