@@ -180,6 +180,7 @@ class Reifier:
         self._fewacts: Optional[dict[str, int]] = None            # fewest_actions, once computed
         self.questions = 0    # qact facts: question actions that can be inserted
         self.dec_children: dict[str, list] = {}
+        self.free_decs: dict[str, list] = {}     # dec_children whose conditions are static truths
         self.prim_comm_bound: dict[str, int] = {}
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
         self.if_idx = 0
@@ -695,7 +696,8 @@ class Reifier:
                 continue        # never a branch: its preconditions or an action never hold
             p0 = self.new_partial()
             self.emit(f"alt({gt.sym},{p0},{ai},{self.cond(dec.preconditions, env)}).")
-            self.bindings(gt, ai, dec, 0, p0, env, kids_all)
+            free = self.static_value(dec.preconditions, env) is True
+            self.bindings(gt, ai, dec, 0, p0, env, kids_all, free)
         self.task_children[gt.sym] = kids_all
 
     # ------------------------------------------------------------------ static filters
@@ -874,7 +876,9 @@ class Reifier:
             r = self._orderings[id(dec)] = (after, total, [] if total else same_orderings(after, len(ids)))
         return r
 
-    def bindings(self, gt, ai, dec, bi, p, env, kids_all) -> None:
+    def bindings(self, gt, ai, dec, bi, p, env, kids_all, free: bool = False) -> None:
+        # free: every condition on the way to this decomposition holds in every state, so
+        # whether it is a branch does not depend on the state (nests())
         if bi == len(dec.bindings):
             self.emit(f"full({p}).")
             subs = [self.use_task(s.task, self.ground_args(s, env), s.pos) for s in dec.subtasks]
@@ -894,6 +898,8 @@ class Reifier:
                     self.emit(f"dsym({p},{j + 1},{j2 + 1}).")
             kids_all.append(list(subs))
             self.dec_children.setdefault(gt.sym, []).append((tuple(subs), None if total else after))
+            if free:
+                self.free_decs.setdefault(gt.sym, []).append((tuple(subs), None if total else after))
             return
         b: Binding = dec.bindings[bi]
         cands = list(self.objects_of(b.type))
@@ -923,7 +929,8 @@ class Reifier:
                     self.emit(f"bneed({qn},{self.val(before)}).")
             else:
                 self.emit(f"bonce({p},{qn},{rank},{r}).")
-            self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all)
+            self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all,
+                          free and self.static_value(b.filter, e2) is True)
 
     # ------------------------------------------------------------------ interchangeable objects
     # The j-th member of a class (from 0) can be given to a subtask only once the j before it
@@ -1320,11 +1327,18 @@ class Reifier:
         The cut keeps that plan and is sound only where no plan is better for doing more:
         without belief management (nothing else happens between the ticks, no question), no
         social rule (a sequence or a schedule could cost less with more actions) and no
-        negative action cost."""
+        negative action cost.
+
+        Only decompositions whose conditions hold in every state count as a way back to G:
+        where a condition on the state picks the next task, the same pick again from the
+        same state is rarely possible (Blocksworld's do_clear clears whatever is on the block:
+        never), and following such tasks only cost atoms (21 % more at 60 ticks of
+        Blocksworld p02, which then lost its first plan). Fewer tasks followed means fewer
+        cuts, never a wrong one."""
         if self.bm or self.kept_rules or self.questions or any(Fraction(c) < 0 for c in self.costs.values()):
             return
-        firsts: dict[str, set[str]] = {}
-        for g, decs in self.dec_children.items():
+        firsts: dict[str, set[str]] = {g: set() for g in self.dec_children}
+        for g, decs in self.free_decs.items():
             out = firsts.setdefault(g, set())
             for subs, after in decs:
                 if not subs:
