@@ -27,6 +27,60 @@ LOOP = """(define (problem loop) (:domain domain_htn)
  (:init (capacity_predecessor c0 c1) (road l1 l1) (road l1 l2) (road l2 l1)
         (at p l1) (at t l1) (capacity t c1)))"""
 
+# HATP, an atom variable (JIDO.at) instead of a set. Wander(R) is done with no children, or
+# by wandering first and then moving one step: a left recursion whose end state depends on
+# the moves, so the cut must compare the states. A has a self-loop: a Wander inside a
+# Wander that moves A -> A ends where its inner Wander ended (cut); the outermost Wander,
+# which moves A -> B after its inner one, does not (kept: Arrive needs JIDO at B).
+# Not in tests/cases: every branch that only decomposes costs nothing, so without a small
+# max_steps the optimality proof runs to the horizon's cap.
+WANDER = """factdatabase {
+  define entityType Spot;
+  define entityAttributes Spot {
+    static set Spot next;
+  }
+  define entityAttributes Agent {
+    dynamic atom Spot at;
+  }
+  JIDO = new Agent;
+  A = new Spot;
+  B = new Spot;
+  A.next <<= A;
+  A.next <<= B;
+  B.next <<= A;
+  JIDO.at = A;
+}
+HTN {
+  method Wander(Agent R) {
+    { preconditions { }; subtasks { }; }
+    {
+      preconditions { };
+      subtasks {
+        X = SELECT(Spot, { });
+        Y = SELECT(Spot, { Y in X.next; });
+        1: Wander(R);
+        2: Move(R, X, Y) > 1;
+      };
+    }
+  }
+  action Move(Agent R, Spot F, Spot T) {
+    preconditions { R.at == F; T in F.next; };
+    effects { R.at = T; };
+    cost { 1 };
+    duration { 1 };
+  }
+  action Arrive(Agent R, Spot S) {
+    preconditions { R.at == S; };
+    effects { };
+    cost { 0 };
+    duration { 1 };
+  }
+}
+problem {
+  tasks { 1: Wander(JIDO); 2: Arrive(JIDO, B) > 1; };
+}
+"""
+
 needs_ipc = pytest.mark.skipif(not os.path.isdir(TRANSPORT), reason="IPC data not present")
 
 
@@ -35,9 +89,9 @@ def transport(problem: str):
         return parse_hddl(fh.read(), "domain.hddl", problem, "loop.hddl")
 
 
-def all_plans(domain, h: int) -> set[tuple[str, ...]]:
+def all_plans(domain, h: int, max_steps: int = 12) -> set[tuple[str, ...]]:
     """Every action sequence of a branch that ends within h ticks."""
-    s = AspSession(domain, PlanOptions(max_steps=12, tick_names=0))
+    s = AspSession(domain, PlanOptions(max_steps=max_steps, tick_names=0))
     s._ground_to(h)
     s._set_mode(h, "complete")
     conf = s.ctl.configuration.solve
@@ -81,6 +135,20 @@ def test_left_recursive_tasks_are_marked():
     nestable = {line.split("(")[1].split(",")[0] for line in f.text.splitlines() if line.startswith("nestable(")}
     names = {f.tasks[g].name for g in nestable}
     assert names == {"get_to"}
+
+
+def test_the_cut_compares_atom_variables(monkeypatch, tmp_path):
+    path = tmp_path / "wander.hatp"
+    path.write_text(WANDER)
+    kept = all_plans(load_scenario([str(path)])[0], 12, max_steps=4)
+    monkeypatch.setattr(F.Reifier, "nests", lambda self: None)
+    every = all_plans(load_scenario([str(path)])[0], 12, max_steps=4)
+    assert kept < every
+    assert ("Move JIDO A B", "Arrive JIDO B") in kept
+    assert min(map(len, kept)) == min(map(len, every)) == 2
+    for plan in every - kept:
+        assert any(len(k) < len(plan) and is_subsequence(k, plan) for k in kept), plan
+    assert ("Move JIDO A A", "Move JIDO A B", "Arrive JIDO B") in every - kept
 
 
 def test_no_cut_with_belief_management():
