@@ -19,12 +19,12 @@
 #program step(k).
 % lrec(k,R,G,D): G was expanded D ticks before tick k, with no action since; R entries are
 % at or above the height it had (its subtree's, still running)
-lrec(k+1,M,G,1)     :- frontc(k,G), nestable(G,_), chlen(k,M), M > 0, M <= nestwin.
+lrec(k+1,M,G,1)     :- frontc(k,G), nestable(G,Dm), chlen(k,M), M > 0, M <= nestwin.
 lrec(k+1,R+S,G,D+1) :- lrec(k,R,G,D), nestable(G,Dm), D < Dm, not act(k), shift(k,S),
                        R+S > 0, R+S <= nestwin.
 % nin(k,Q,G): G is expanded again at tick k, Q entries above the outer G's height (the
 % inner one is the outer one's descendant: the outer's subtree still runs)
-nin(k,R-1,G) :- lrec(k,R,G,_), frontc(k,G), chlen(k,_).
+nin(k,R-1,G) :- lrec(k,R,G,D), frontc(k,G), chlen(k,M).
 % iop(k,I,Q,G): the inner G still runs before tick k, with I entries at or above its height;
 % iend(k,Q,G): it is done before tick k (the outer has Q entries left)
 iop(k+1,M,Q,G)   :- nin(k,Q,G), chlen(k,M), M > 0, M <= nestwin.
