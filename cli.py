@@ -62,7 +62,7 @@ scenario_args = [
 plan_args = [
     click.option("--max-steps", default=64, show_default=True, help="Bound on sequential actions (communication included)."),
     click.option("--max-depth", type=int, default=None, help="Bound on decomposition depth (default: --max-steps)."),
-    click.option("--time-limit", type=float, default=None, help="Seconds; report the best plan found so far (optimal: false)."),
+    click.option("--time-limit", type=float, default=None, help="Seconds; then report the best plan found so far, or NO_PLAN if there is none yet (optimal: false: not proven)."),
     click.option("--threads", default=1, show_default=True, help="clingo solver threads."),
     click.option("--first", is_flag=True, help="Stop at the first plan (no optimality proof)."),
     click.option("--no-rule", multiple=True, help="Switch a social rule off by name (repeatable)."),

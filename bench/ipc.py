@@ -206,8 +206,8 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
         r.ground_s = (r.ground_s or 0) + float(stats.get("ground_s", 0) or 0)
         r.solve_s = (r.solve_s or 0) + float(stats.get("solve_s", 0) or 0)
         if obj.get("report") == "OK":
-            # a first plan can come after the CLI's --time-limit (the anytime deadline waits
-            # for a first model): past the instance's limit it does not count
+            # a plan found after the instance's limit (the last grounding and the process's
+            # start-up are not within the CLI's --time-limit) does not count
             r.status = "solved" if r.wall_s <= limit else "late"
             r.optimal = bool(obj.get("optimal"))
             r.horizon = h

@@ -84,3 +84,21 @@ def test_no_plan_still_proven_when_every_slice_runs_out(slices_run_out):
     d = load("tests/cases/no_plan_past_several_horizons.hatp")
     r = S.solve(d, PlanOptions(first=True, max_steps=12))
     assert r.report == "NO_PLAN" and r.optimal
+
+
+TRANSPORT = Path("/work/shared/data/ipc2020-total-order/Transport")
+
+
+@pytest.mark.skipif(not TRANSPORT.is_dir(), reason="IPC data not present")
+def test_the_time_limit_stops_a_search_that_has_no_plan_yet():
+    # Transport pfile05: the driver finds no first plan in minutes (README, HDDL). With
+    # --time-limit the run stops at the limit, as the procedural planner's does: NO_PLAN,
+    # optimal false (a limit, not a proof), and no larger horizon is ground past it.
+    import time
+    d = load_scenario((str(TRANSPORT / "domain.hddl"), str(TRANSPORT / "pfile05.hddl")))[0]
+    t0 = time.perf_counter()
+    r = S.solve(d, PlanOptions(first=True, time_limit=1.0))
+    elapsed = time.perf_counter() - t0
+    assert r.report == "NO_PLAN" and r.optimal is False
+    assert len(r.stats["horizons"]) == 1
+    assert elapsed < 30, elapsed     # waiting for a first model took over 100 s

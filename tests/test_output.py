@@ -55,6 +55,10 @@ def test_text_question_and_no_plan():
     assert "report: QUESTION: ask HERAKLES about BLACK_TAPE.isIn" in out
     out = text(make_domain(), PlanResult(report="NO_PLAN", planner="asp", stats={"solve_s": 0.5}))
     assert out.splitlines() == ["report: NO_PLAN: no plan within the bounds", "stats: planner asp, solve_s 0.5"]
+    # stopped by the time limit: no proof
+    out = text(make_domain(), PlanResult(report="NO_PLAN", planner="asp", optimal=False))
+    assert out.splitlines()[0] == ("report: NO_PLAN: none found before the search stopped "
+                                   "(not a proof that none exists)")
 
 
 def test_text_rounds_are_listed():

@@ -157,7 +157,10 @@ def report_line(result: PlanResult) -> str:
         what = f"{q.entity}.{q.attribute}" if q else "?"
         return (f"report: QUESTION: ask {who} about {what} with {act}; "
                 "answer it and plan again (`run`)")
-    return "report: NO_PLAN: no plan within the bounds"
+    if result.optimal:
+        return "report: NO_PLAN: no plan within the bounds"
+    # stopped by --time-limit, or a branch still ran at the horizon's cap: not a proof
+    return "report: NO_PLAN: none found before the search stopped (not a proof that none exists)"
 
 
 def stats_line(result: PlanResult) -> str:

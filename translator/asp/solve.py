@@ -299,7 +299,8 @@ class AspSession:
             return True
 
         if deadline is not None or give_up is not None:
-            # anytime: stop at the deadline, but not before a first model (if there is one)
+            # anytime: stop at the deadline, with the best plan so far or none (then NO_PLAN
+            # with optimal false, as the procedural planner: a limit, not a proof)
             with self.ctl.solve(on_model=on_model, async_=True) as handle:
                 while True:
                     now = time.perf_counter()
@@ -310,7 +311,7 @@ class AspSession:
                     if handle.wait(0.05 if deadline is None else max(0.0, min(0.05, deadline - now))):
                         break
                     now = time.perf_counter()
-                    if deadline is not None and now >= deadline and ((complete and best["models"] > 0) or self._have_best):
+                    if deadline is not None and now >= deadline:
                         handle.cancel()
                         best["finished"] = False
                         break
@@ -337,11 +338,10 @@ class AspSession:
         optimal = False
         solve_s = 0.0
         horizons = []
-        self._have_best = False
         unsliced = None
         while True:
-            if best is not None and deadline is not None and time.perf_counter() >= deadline:
-                optimal = False
+            if deadline is not None and time.perf_counter() >= deadline:
+                optimal = False      # no larger horizon is ground past the limit
                 break
             self._ground_to(h)
             if self.dead_after is not None and h > self.dead_after:
@@ -366,7 +366,6 @@ class AspSession:
             models += run["models"]
             if "symbols" in run:
                 best = run
-                self._have_best = True
             if not run["finished"]:
                 optimal = False
                 break
