@@ -151,6 +151,14 @@ def test_the_cut_compares_atom_variables(monkeypatch, tmp_path):
     assert ("Move JIDO A A", "Move JIDO A B", "Arrive JIDO B") in every - kept
 
 
+@needs_ipc
+def test_no_cut_for_a_first_plan():
+    # --first: no proof, and the cut slowed the first plan down (facts.py, nests)
+    d, _ = load_scenario([f"{TRANSPORT}/domain.hddl", f"{TRANSPORT}/pfile01.hddl"])
+    assert "\nnestable(" in "\n" + F.reify(d, PlanOptions()).text
+    assert "\nnestable(" not in "\n" + F.reify(d, PlanOptions(first=True)).text
+
+
 def test_no_cut_with_belief_management():
     # the paper's scenario: other agents' beliefs and communication actions are part of the
     # state the cut would compare, and inserted actions come between the ticks

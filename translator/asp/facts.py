@@ -1337,6 +1337,12 @@ class Reifier:
         cuts, never a wrong one."""
         if self.bm or self.kept_rules or self.questions or any(Fraction(c) < 0 for c in self.costs.values()):
             return
+        if self.o.first:
+            # a first plan needs no proof, and within a horizon with slack a repeat is a plan
+            # too: the cut only adds conflicts where the outer task ends. One solve of
+            # Transport pfile02 at 64 ticks found its plan in 1.2-1.6 s without the cut and
+            # in 27-31 s with it (three seeds); optimal mode proves pfile02-04 with it.
+            return
         firsts: dict[str, set[str]] = {g: set() for g in self.dec_children}
         for g, decs in self.free_decs.items():
             out = firsts.setdefault(g, set())
