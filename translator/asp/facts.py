@@ -1749,7 +1749,8 @@ class Reifier:
 
 
 def strongly_connected(graph: dict[str, set[str]]) -> dict[str, int]:
-    """Node -> the number of its strongly connected component (Tarjan's, iterative)."""
+    """Node -> the number of its strongly connected component (Tarjan's, iterative). Not
+    networkx's: importing it takes 0.15 s on this machine, in every process that plans."""
     index: dict[str, int] = {}
     low: dict[str, int] = {}
     comp: dict[str, int] = {}
