@@ -7,7 +7,8 @@
 % drives round a cycle, and what the solver otherwise finds out only at the horizon.
 % The translator emits nestable(G,D) (G can be on its own leftmost path again after at most
 % D expansions) only where the cut keeps an optimal plan: no belief management, no social
-% rule, no negative cost. Only the variables written between the two ends are compared.
+% rule, no negative cost; and not for --first, where a repeat is a plan too and the cut
+% only slowed the search. Only the variables written between the two ends are compared.
 %
 % The list is a stack (decomposition.lp), so an entry is tracked by how many entries are at
 % or above its height: an expansion into M subtasks adds M-1, a pop takes one, and the
