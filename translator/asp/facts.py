@@ -691,13 +691,12 @@ class Reifier:
             self.emit(f"goal({gt.sym},{self.cond(m.goal, env)}).")
         kids_all: list[list[str]] = []
         for ai, dec in enumerate(m.alternatives):
-            if self.static_value(dec.preconditions, env) is False or (
-                    not dec.bindings and self.dead_decomposition(dec, env)):
+            static = self.static_value(dec.preconditions, env)
+            if static is False or (not dec.bindings and self.dead_decomposition(dec, env)):
                 continue        # never a branch: its preconditions or an action never hold
             p0 = self.new_partial()
             self.emit(f"alt({gt.sym},{p0},{ai},{self.cond(dec.preconditions, env)}).")
-            free = self.static_value(dec.preconditions, env) is True
-            self.bindings(gt, ai, dec, 0, p0, env, kids_all, free)
+            self.bindings(gt, ai, dec, 0, p0, env, kids_all, static is True)
         self.task_children[gt.sym] = kids_all
 
     # ------------------------------------------------------------------ static filters
@@ -916,7 +915,8 @@ class Reifier:
                 continue        # never named in time (symmetry.lp): no candidate
             e2 = dict(env)
             e2[b.var] = o.name
-            if b.mode == "select" and (self.static_value(b.filter, e2) is False or (
+            static = self.static_value(b.filter, e2)
+            if b.mode == "select" and (static is False or (
                     bi + 1 == len(dec.bindings) and self.dead_decomposition(dec, e2))):
                 continue        # never a branch (SELECT only: SELECTONCE's ranks stay contiguous)
             with self.in_stage(bi + 1):
@@ -929,8 +929,7 @@ class Reifier:
                     self.emit(f"bneed({qn},{self.val(before)}).")
             else:
                 self.emit(f"bonce({p},{qn},{rank},{r}).")
-            self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all,
-                          free and self.static_value(b.filter, e2) is True)
+            self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all, free and static is True)
 
     # ------------------------------------------------------------------ interchangeable objects
     # The j-th member of a class (from 0) can be given to a subtask only once the j before it
