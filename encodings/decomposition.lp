@@ -192,3 +192,7 @@ ctx(R,k) :- final(k), pgoal(R).
 % the horizon, not when it reaches it; a question ends a branch early (anyask(h) exempts it).
 anyask(h) :- ask(K,R), K <= h.
 :- cur(h), not anyask(h), K = 1..h, #sum{ M,P,G : ltask(K,P,G), fewest(G,M) } > h + 1 - K.
+% leftwork(h,W): the fewest ticks the list of a branch still running after h holds (trunc(h+1)).
+% solve.py reads it from the truncated solve's model to guess the next horizon; it bounds
+% nothing, so any value is sound (docs/architecture.md, "Horizons").
+leftwork(h,W) :- trunc(h+1), W = #sum{ M,P,G : ltask(h+1,P,G), fewest(G,M) }.

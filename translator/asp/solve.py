@@ -419,7 +419,7 @@ class AspSession:
                 # a branch runs past the capped horizon and may do better: it was cut, no proof
                 optimal = False
                 break
-            h = _next_horizon(h, H)
+            h = _next_horizon(h, H, _estimate(tr, h, self.facts.min_ticks))
         st = self.ctl.statistics
         stats = {
             "ground_s": round(self.ground_s - ground0, 4),
@@ -440,9 +440,30 @@ class AspSession:
         return result
 
 
-def _next_horizon(h: int, H: int) -> int:
-    """The horizon after h: half as many ticks again (at least 2 more), at most H."""
-    return min(H, h + max(2, h // 2))
+def _next_horizon(h: int, H: int, estimate: Optional[int] = None) -> int:
+    """The horizon after h: half as many ticks again (at least 2 more), at most H; or fewer,
+    up to the estimate of where a branch still running after h ends (_estimate)."""
+    step = max(2, h // 2)
+    if estimate is not None:
+        step = min(step, max(2, estimate - h))
+    return min(H, h + step)
+
+
+def _estimate(run: dict, h: int, fewest: int) -> Optional[int]:
+    """Where the branch the truncated solve found still running after h would end, if the
+    work it has left (its list's fewest ticks, leftwork/2) stretched as its work so far did:
+    h ticks for the fewest - left ticks done (fewest: the whole plan's, min_ticks). A guess
+    for the next horizon, never a bound (any horizon is sound: the proof is the truncated
+    solve's). The doubling it replaces overshot: the 16-tape clean-table needs 55 ticks, the
+    bound gave 48 and the next horizon was 72 (docs/architecture.md, "Horizons")."""
+    left = next((s.arguments[1].number for s in run.get("symbols", ())
+                 if s.name == "leftwork" and s.arguments[0].number == h), None)
+    if left is None:
+        return None
+    done = fewest - left
+    if done <= 0:
+        return None
+    return h + -(-left * h // done)
 
 
 def _asked(run) -> bool:
