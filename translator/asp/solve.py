@@ -419,7 +419,10 @@ class AspSession:
                 # a branch runs past the capped horizon and may do better: it was cut, no proof
                 optimal = False
                 break
-            h = _next_horizon(h, H, _estimate(tr, h, self.facts.min_ticks))
+            # the estimate only where the optimum is sought: with --first, smaller steps are
+            # more slices that run out (whole IPC side by side: Blocksworld p02 lost, 30-60 %
+            # more memory in Transport), and a plan is as good past the horizon it needs
+            h = _next_horizon(h, H, None if opts.first else _estimate(tr, h, self.facts.min_ticks))
         st = self.ctl.statistics
         stats = {
             "ground_s": round(self.ground_s - ground0, 4),
