@@ -192,7 +192,9 @@ ctx(R,k) :- final(k), pgoal(R).
 % the horizon, not when it reaches it; a question ends a branch early (anyask(h) exempts it).
 anyask(h) :- ask(K,R), K <= h.
 :- cur(h), not anyask(h), K = 1..h, #sum{ M,P,G : ltask(K,P,G), fewest(G,M) } > h + 1 - K.
-% leftwork(h,W): the fewest ticks the list of a branch still running after h holds (trunc(h+1)).
-% solve.py reads it from the truncated solve's model to guess the next horizon; it bounds
-% nothing, so any value is sound (docs/architecture.md, "Horizons").
-leftwork(h,W) :- trunc(h+1), W = #sum{ M,P,G : ltask(h+1,P,G), fewest(G,M) }.
+% leftwork(h,P,M): the entry at height P of the list of a branch still running after h takes
+% at least M ticks (trunc(h+1)). solve.py sums them from the truncated solve's model to guess
+% the next horizon; they bound nothing, so any value is sound (docs/architecture.md,
+% "Horizons"). Not a #sum here: the sum's every possible value was an atom and a rule of its
+% own (16 k atoms in Satellite p02 at 52 ticks, and its searches 1-4 s slower).
+leftwork(h,P,M) :- trunc(h+1), ltask(h+1,P,G), fewest(G,M).

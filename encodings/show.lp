@@ -30,4 +30,4 @@ alive(k+1) :- nonempty(k+1).
 #show stepread/2.
 #show stepbread/3.
 #show written/3.
-#show leftwork/2.
+#show leftwork/3.

@@ -1,8 +1,12 @@
 """SELECT candidates whose filter is false on static attributes are never branches, so the ASP
 translator leaves them out (translator/asp/facts.py, static_value). This matters for HDDL,
 whose method parameters become SELECTs over every object (Childsnack p01: 55,280 candidates,
-20,860 of them ruled out by static predicates). Only without belief management: with myself
-the agents' beliefs of a static attribute can differ, and a question can answer it."""
+20,860 of them ruled out by static predicates). With belief management (myself), conditions
+are evaluated in myself's beliefs, and a candidate is left out only when everything its filter
+reads is myself's static knowledge: a read of something myself might not know would end the
+branch with a question instead (S8), however false the rest is. Conditions are then never
+written as their truth: a precondition's reads still decide the communication actions for the
+other participants (S10)."""
 
 from __future__ import annotations
 
@@ -54,11 +58,12 @@ def candidates(agent_line: str) -> int:
     return len(re.findall(r"^bsel\(", facts, re.M))
 
 
-def test_statically_false_candidates_are_left_out_without_belief_management():
+def test_statically_false_candidates_are_left_out():
     # items: I2 is not light (out); boxes per light item: I1 fits B2, I3 fits B1 and B2
     assert candidates(NO_MYSELF) == 2 + 1 + 2
-    # with myself, every candidate stays: 3 items, then 2 boxes each
-    assert candidates(WITH_MYSELF) == 3 + 3 * 2
+    # with myself, the item filter also reads I.isAt, which is not static: every item stays;
+    # the box filter reads only the static fitsIn: I1 fits B2, I2 nothing, I3 B1 and B2
+    assert candidates(WITH_MYSELF) == 3 + 1 + 0 + 2
 
 
 def solve_both(text: str, name: str):
@@ -150,8 +155,10 @@ def test_decompositions_with_an_action_that_never_runs_are_left_out():
     # M per F: only the road's end (A -> B, B -> C; none from C), so 3 + 2 candidates
     assert len(re.findall(r"^bsel\(", facts, re.M)) == 3 + 2
     assert len(re.findall(r"^full\(", facts, re.M)) == 2
+    # with myself: the Crawl alternative reads only K.fast (static), so it is left out too;
+    # Drive's precondition reads K.isAt, not static, so no Drive is dead: M stays free
     facts = roads_facts(WITH_MYSELF)
-    assert len(re.findall(r"^alt\(", facts, re.M)) == 2
+    assert len(re.findall(r"^alt\(", facts, re.M)) == 1
     assert len(re.findall(r"^bsel\(", facts, re.M)) == 3 + 3 * 3
 
 
@@ -206,3 +213,38 @@ def test_a_dynamic_read_of_an_object_the_filter_rules_out_still_orders_the_sched
     assert [(ln.source, ln.target, ln.variables) for ln in asp.links] == \
         [(ln.source, ln.target, ln.variables) for ln in proc.links]
     assert validate(domain, asp, opts) == []
+
+
+# The paper's 6.1 with the human not knowing who reaches the pink bin. Myself knows it, and no
+# effect changes it for myself: the SELECTs of PutInto (who reaches the container, who does
+# not) are decided in the translator, but the human's ThrowObject still reads it, so an
+# information action about the bin comes before the throw, as the procedural planner has it.
+def clean_table_bin_unknown() -> str:
+    from pathlib import Path
+    text = (Path(__file__).resolve().parent.parent / "scenarios" / "clean_table_6_1.hatp").read_text()
+    line = "  BLACK_TAPE(HERAKLES_HUMAN).isIn = unknown;\n"
+    assert line in text
+    return text.replace(line, line + "  PINK_TRASHBIN(HERAKLES_HUMAN).isReachableBy = unknown;\n")
+
+
+def test_with_belief_management_what_myself_knows_prunes_but_is_still_communicated(monkeypatch):
+    from translator.asp.facts import Reifier
+    text = clean_table_bin_unknown()
+    domain = parse_hatp(text, "ct.hatp")
+    pruned = domain_facts(domain, PlanOptions())
+    asp, proc = asp_solve(domain, PlanOptions()), procedural_solve(domain, PlanOptions())
+    monkeypatch.setattr(Reifier, "static_state", lambda self: None)
+    whole = domain_facts(domain, PlanOptions())
+    asp_whole = asp_solve(domain, PlanOptions())
+    assert asp.report == asp_whole.report == proc.report == "OK"
+    assert asp.optimal and asp_whole.optimal and proc.optimal
+
+    def count(facts, pred):
+        return len(re.findall(rf"^{pred}\(", facts, re.M))
+    # both agents reach the pink bin: per tape, alternative 0 keeps both, alternative 1 (an
+    # agent who does not reach it) none; the whole program has its candidates and their Bs
+    assert count(pruned, "bsel") == 2 * 2
+    assert count(whole, "bsel") > count(pruned, "bsel")
+    told = [(p.name, tuple(str(x) for x in p.parameters[2:])) for p in asp.primitives if p.communication]
+    assert ("GiveInformationAbout", ("PINK_TRASHBIN", "None")) in told      # every attribute
+    assert asp.objective == asp_whole.objective == proc.objective

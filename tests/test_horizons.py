@@ -14,16 +14,21 @@ from translator.procedural import solve as procedural_solve
 
 
 def run_with(left):
+    """A truncated solve's symbols: at horizon left[0], list entries of left[1:] fewest ticks."""
     syms = [clingo.Function("occurs", [clingo.Number(1), clingo.Number(3)])]
     if left is not None:
-        syms.append(clingo.Function("leftwork", [clingo.Number(left[0]), clingo.Number(left[1])]))
+        h, *ms = left
+        syms += [clingo.Function("leftwork", [clingo.Number(h), clingo.Number(p), clingo.Number(m)])
+                 for p, m in enumerate(ms, 1)]
     return {"symbols": syms}
 
 
 def test_the_estimate_stretches_the_work_left_as_the_work_done():
-    # 48 ticks held 48 - 6 = 42 fewest ticks of work: the 6 left take ceil(6 * 48 / 42) = 7
-    assert S._estimate(run_with((48, 6)), 48, 48) == 55
+    # 48 ticks held 48 - 6 = 42 fewest ticks of work: the 6 left (two entries, 4 + 2) take
+    # ceil(6 * 48 / 42) = 7
+    assert S._estimate(run_with((48, 4, 2)), 48, 48) == 55
     assert S._estimate(run_with((10, 3)), 10, 10) == 15      # ceil(3 * 10 / 7) = 5
+    assert S._estimate(run_with((10, 1, 1, 1)), 10, 10) == 15
     # no leftwork of this horizon, or nothing done: no estimate
     assert S._estimate(run_with(None), 48, 48) is None
     assert S._estimate(run_with((47, 6)), 48, 48) is None

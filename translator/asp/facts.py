@@ -404,18 +404,18 @@ class Reifier:
         # a condition (or part) decided in every state is one node without children: no tree
         # to evaluate at every tick (Rover's can_traverse, an EXIST over the tuples of a static
         # predicate, was a tree of 30 nodes per navigate precondition)
-        v = self.static_value(c, env, strict=True)
+        v = self.reified_value(c, env)
         if v is not None:
             return self.truth(v)
         # ... and its decided parts are left out of the undecided rest: true conjuncts, false
         # disjuncts, the objects of a FORALL or EXIST whose part is decided
         if isinstance(c, And):
-            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env, True) is not True)
+            kids = tuple(self.cond(x, env) for x in c.items if self.reified_value(x, env) is not True)
             if len(kids) == 1:
                 return kids[0]
             return self.node(("and", kids), lambda n: [f"cand({n})."] + [f"edge({n},{k})." for k in kids])
         if isinstance(c, Or):
-            kids = tuple(self.cond(x, env) for x in c.items if self.static_value(x, env, True) is not False)
+            kids = tuple(self.cond(x, env) for x in c.items if self.reified_value(x, env) is not False)
             return self.node(("or", kids), lambda n: [f"cor({n})."] + [f"edge({n},{k})." for k in kids])
         if isinstance(c, Not):
             k = self.cond(c.item, env)
@@ -437,7 +437,7 @@ class Reifier:
             for o in self.objects_of(c.type):
                 e2 = dict(env)
                 e2[c.var] = o.name
-                fv, bv = self.static_value(c.filter, e2, True), self.static_value(c.body, e2, True)
+                fv, bv = self.reified_value(c.filter, e2), self.reified_value(c.body, e2)
                 if fv is not None and bv is not None and \
                         ((not fv) or bv if c.kind == "forall" else not (fv and bv)):
                     continue        # this object's part is true (FORALL) or false (EXIST)
@@ -701,29 +701,48 @@ class Reifier:
 
     # ------------------------------------------------------------------ static filters
     def static_state(self) -> Optional[dict]:
-        """(E, a) -> value, for every attribute no effect writes, when the state is one shared
-        state fixed by the initial statements (S3: no myself; no belief-sweep variants), else
-        None. Atoms default to NULL (None), sets to the empty set (S1). A (E, a) missing from
-        the map (an unusual statement, an answer) is not decided here."""
-        if self.bm or self.variants:
+        """(E, a) -> myself's value, for every attribute no effect can change for myself, as
+        the initial statements fix it (no belief-sweep variants). Atoms default to NULL
+        (None), sets to the empty set (S1). A (E, a) missing from the map (unknown to myself,
+        an unusual statement) is not decided here. Without belief management myself's state
+        is the one shared state. With it, conditions are still evaluated in myself's beliefs
+        (S8), which change only by effects: a communication action's effects that pass on its
+        actor's own belief (`E(X).T = E(A).T`, the actor A being myself) leave them as they
+        are, and a question ends the plan (S11), so neither counts as a write."""
+        if self.variants:
             return None
         written: set[str] = set()
 
-        def walk(effs):
+        def passes_on(e, actor) -> bool:
+            v, t = e.value, e.target
+            return (isinstance(e, Assign) and isinstance(v, AttrRef) and isinstance(v.agent, Var)
+                    and v.agent.name == actor and v.attr == t.attr and v.base == t.base)
+
+        def walk(effs, actor=None):
             for e in effs:
                 if isinstance(e, (Assign, SetAdd, SetRemove)):
+                    if actor is not None and passes_on(e, actor):
+                        continue
                     # an attribute variable (E(X).T = ...) may write any attribute: "*"
                     written.add(e.target.attr if isinstance(e.target.attr, str) else "*")
                 elif isinstance(e, IfEff):
-                    walk(e.then)
-                    walk(e.otherwise)
+                    walk(e.then, actor)
+                    walk(e.otherwise, actor)
                 elif isinstance(e, ForallEff):
-                    walk(e.body)
+                    walk(e.body, actor)
+        questions = {v for k, v in self.d.belief_management if k == "question"}
+        # a communication action a method names as a subtask may have any actor: its
+        # effects count like any action's
+        named = {st.task for m in self.d.methods for dec in m.alternatives for st in dec.subtasks}
         for a in self.d.actions:
-            walk(a.effects)
+            if self.bm and a.is_comm and a.name not in named:
+                if a.name not in questions:
+                    walk(a.effects, a.params[0].name if a.params else None)
+            else:
+                walk(a.effects)
         if "*" in written:
             return None
-        static = {a.name for a in self.d.attributes if a.static and a.name not in written}
+        static = {a.name for a in self.d.attributes if a.name not in written}
         values: dict = {}
         undecided: set = set()
         for o in self.d.objects:
@@ -731,10 +750,15 @@ class Reifier:
                 if a.name in static:
                     values[(o.name, a.name)] = frozenset() if a.is_set else None
         for iv in self.d.initial:
+            if iv.agent is not None and iv.agent != self.me:
+                continue            # another agent's belief: not what conditions read
+            if iv.attr is None:     # E(myself) = unknown: every attribute of E
+                undecided.update(k for k in values if k[0] == iv.entity)
+                continue
             key = (iv.entity, iv.attr)
             if key not in values:
                 continue
-            if iv.agent is not None or iv.value in (UNKNOWN, KNOWN):
+            if iv.value in (UNKNOWN, KNOWN):
                 undecided.add(key)
             elif iv.op == "<<=" and isinstance(values[key], frozenset):
                 values[key] = values[key] | {iv.value}
@@ -743,8 +767,14 @@ class Reifier:
             else:
                 undecided.add(key)
         for key in undecided:
-            del values[key]
+            values.pop(key, None)
         return values or None
+
+    def reified_value(self, c, env) -> Optional[bool]:
+        """The truth cond() may write for c in place of its tree: static_value, strict; never
+        with belief management, where a precondition's reads decide the communication
+        actions for the other participants (S10) whatever myself's value is."""
+        return None if self.bm else self.static_value(c, env, strict=True)
 
     def static_value(self, c, env, strict: bool = False) -> Optional[bool]:
         """The truth of condition c in every state, when what decides it reads only static
@@ -760,6 +790,11 @@ class Reifier:
         needs. Memoised on (c, env): a precondition is asked for under every binding."""
         if self.static_values is None:
             return None
+        if self.bm:
+            # with belief management a condition is decided only when all it reads is
+            # myself's static knowledge: a read of what myself does not know would end the
+            # branch with a question (S8), however a false conjunct decides the rest
+            strict = True
         try:
             key = (id(c), strict, frozenset(env.items()))
         except TypeError:

@@ -454,15 +454,16 @@ def _next_horizon(h: int, H: int, estimate: Optional[int] = None) -> int:
 
 def _estimate(run: dict, h: int, fewest: int) -> Optional[int]:
     """Where the branch the truncated solve found still running after h would end, if the
-    work it has left (its list's fewest ticks, leftwork/2) stretched as its work so far did:
+    work it has left (its list's fewest ticks, leftwork/3) stretched as its work so far did:
     h ticks for the fewest - left ticks done (fewest: the whole plan's, min_ticks). A guess
     for the next horizon, never a bound (any horizon is sound: the proof is the truncated
     solve's). The doubling it replaces overshot: the 16-tape clean-table needs 55 ticks, the
     bound gave 48 and the next horizon was 72 (docs/architecture.md, "Horizons")."""
-    left = next((s.arguments[1].number for s in run.get("symbols", ())
-                 if s.name == "leftwork" and s.arguments[0].number == h), None)
-    if left is None:
+    entries = [s.arguments[2].number for s in run.get("symbols", ())
+               if s.name == "leftwork" and s.arguments[0].number == h]
+    if not entries:
         return None
+    left = sum(entries)
     done = fewest - left
     if done <= 0:
         return None
