@@ -392,8 +392,14 @@ class AspSession:
             cost_matters = best is not None and not is_question and not opts.first
             give_up = None if cost_matters or at_cap else t0 + max(0.5, complete_s)
             conf = self.ctl.configuration.solve
+            # with a plan to beat and one level of cost, whether a branch costs less is one
+            # model within the bound below the plan's, not the cheapest branch (the proof
+            # compares the two: the same answer). Otherwise the cheapest branch is sought.
+            below = _below(best) if cost_matters else None
             if not cost_matters:
                 conf.models, conf.opt_mode = "1", "ignore"
+            elif below is not None:
+                conf.models, conf.opt_mode = "1", f"opt,{below}"
             try:
                 tr = self._solve_once(deadline, False, start, complete=False, give_up=give_up)
             finally:
@@ -412,7 +418,7 @@ class AspSession:
                     continue
                 optimal = run["exhausted"] and (best is None or not opts.first)
                 break
-            if best is not None and not is_question and not opts.first and _geq(tr["cost"], best["cost"]):
+            if cost_matters and below is None and _geq(tr["cost"], best["cost"]):
                 optimal = run["exhausted"] and not opts.first
                 break
             if at_cap:
@@ -468,6 +474,19 @@ def _estimate(run: dict, h: int, fewest: int) -> Optional[int]:
     if done <= 0:
         return None
     return h + -(-left * h // done)
+
+
+def _below(run: dict) -> Optional[int]:
+    """One less than the plan's cost, as clasp's initial bound (a model costs at most the
+    bound); None unless the objective has one level: clasp bounds each level by itself,
+    which is not the lexicographic order of several. (The same bound on the next horizon's
+    complete solve, at the plan's cost, made ct5u's 21-tick search slower: 10.0 and 13.9 s
+    against 7.7 and 11.6 s.)"""
+    cost = run.get("cost") or {}
+    if len(cost) != 1:
+        return None
+    (c,) = cost.values()
+    return c - 1
 
 
 def _asked(run) -> bool:
