@@ -8,3 +8,11 @@
 :~ ask(k,_), top(T). [1@T+1, asked]
 :~ qaction(k,G), cost(G,C), top(T). [C@T, question]
 :~ occurs(k,G), cost(G,C). [C@1, k]
+
+#program horizon(h).
+% the work left of a branch the proof solve cuts after h ticks (trunc(h+1), solve.py): each
+% entry of its list will still cost at least its least cost (leastcost/2, the translator's
+% bound: preconditions ignored, communication actions only add), so its cost so far plus
+% these bounds every plan it leads to from below. Without them the cut branch looked cheaper
+% than the plan found and the horizon grew (ct5u: 19 -> 21 ticks).
+:~ trunc(h+1), ltask(h+1,P,G), leastcost(G,C). [C@1, left, P, G]

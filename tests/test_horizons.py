@@ -4,7 +4,10 @@ stretched as its work so far did."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import clingo
+import pytest
 
 import translator.asp.solve as S
 from translator.asp.measure import clean_table
@@ -57,3 +60,43 @@ def test_a_clean_table_with_handovers_goes_straight_to_the_ticks_it_needs(tmp_pa
     assert hs[0] == 12 and len(hs) == 2 and hs[1] < 18, hs
     proc = procedural_solve(domain, PlanOptions())
     assert asp.objective == proc.objective
+
+
+def test_the_proof_solve_asks_for_one_branch_below_the_plan(monkeypatch, tmp_path):
+    # with a plan of cost c and one cost level, the proof solve is one model within clasp's
+    # bound c - 1, not an optimization; the answer is the same (both planners' optimum)
+    seen = []
+    orig = S.AspSession._solve_once
+
+    def once(self, deadline, verbose, start, complete=True, give_up=None):
+        conf = self.ctl.configuration.solve
+        mode, models = conf.opt_mode, conf.models
+        run = orig(self, deadline, verbose, start, complete=complete, give_up=give_up)
+        seen.append((complete, mode, models, run.get("cost")))
+        return run
+    monkeypatch.setattr(S.AspSession, "_solve_once", once)
+    path = tmp_path / "ct4.hatp"
+    path.write_text(clean_table(4))
+    domain = load_scenario((str(path),))[0]
+    asp = S.solve(domain, PlanOptions())
+    assert (asp.report, asp.optimal) == ("OK", True)
+    plans = [(i, c) for i, (complete, _, _, c) in enumerate(seen) if complete and c]
+    assert plans
+    for i, cost in plans:
+        complete, mode, models, _ = seen[i + 1]
+        assert not complete and mode == f"opt,{cost[1] - 1}" and models == "1", seen
+    assert asp.objective == procedural_solve(domain, PlanOptions()).objective
+
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.parametrize("planner", [S.solve, procedural_solve], ids=["asp", "procedural"])
+def test_the_work_left_of_a_cut_branch_counts_in_the_proof(planner):
+    domain = load_scenario((str(ROOT / "tests" / "cases" / "costly_work_left.hatp"),))[0]
+    result = planner(domain, PlanOptions())
+    assert (result.report, result.optimal, result.objective) == ("OK", True, [(1, 15)])
+    assert [p.name for p in result.primitives] == ["X", "Big"]
+    if planner is S.solve:
+        # proven at the first horizon: the cut branch still holds Y, Z and Big (16)
+        assert result.stats["horizons"] == [4]

@@ -1557,6 +1557,23 @@ class Reifier:
         total = sum(val[r] for r in self.root_syms)
         return None if total == float("inf") else int(total)
 
+    def least_costs(self) -> None:
+        """leastcost(G,C): every decomposition of ground task G holds actions costing at least
+        C (preconditions ignored; communication actions only add), in the objective's unit.
+        For the proof solve (objective.lp, "the work left"): the list of a branch cut at the
+        horizon still costs at least the sum. Not for --first, which has no proof of cost,
+        nor with a negative cost."""
+        if self.o.first:
+            return
+        w = {sym: int(Fraction(c) * self.unit) for sym, c in self.costs.items()}
+        if any(v < 0 for v in w.values()):
+            return
+        val = self._least(node=0, goal_skip=0, prim=lambda sym: w.get(sym, 0), INF=float("inf"))
+        for sym in self.tasks:
+            c = val.get(sym, 0)
+            if 0 < c < float("inf"):
+                self.emit(f"leastcost({sym},{int(c)}).")
+
     def min_ticks(self) -> int:
         """The fewest ticks any complete branch takes (the first horizon tried)."""
         M = self.fewest_ticks()
@@ -1742,6 +1759,7 @@ class Reifier:
             self.emit(f"cost({sym},{int(Fraction(c) * self.unit)}). rawcost({sym},{int(Fraction(c) * self.unit_cost)}).")
             lo, hi = self.durs[sym]
             self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
+        self.least_costs()
         self.social()
         self.nests()
         self.h = self.horizon()
