@@ -248,3 +248,24 @@ def test_with_belief_management_what_myself_knows_prunes_but_is_still_communicat
     told = [(p.name, tuple(str(x) for x in p.parameters[2:])) for p in asp.primitives if p.communication]
     assert ("GiveInformationAbout", ("PINK_TRASHBIN", "None")) in told      # every attribute
     assert asp.objective == asp_whole.objective == proc.objective
+
+
+def test_reads_everyone_agrees_on_add_no_communication_ticks(monkeypatch):
+    # 6.1's reachability and visibility are set for every agent at once and no effect
+    # changes them: reading them never makes a communication action, so the bound on the
+    # ticks (horizon, windows) does not count them. Without belief management no
+    # communication action exists at all. The plans stay those of the procedural planner.
+    from pathlib import Path
+    from translator.asp.facts import Reifier, reify
+    root = Path(__file__).resolve().parent.parent / "scenarios"
+    bm = parse_hatp((root / "clean_table_6_1.hatp").read_text(), "6_1.hatp")
+    plain = parse_hatp((root / "wasted_time.hatp").read_text(), "wasted_time.hatp")
+    tight = {name: reify(d, PlanOptions()).horizon for name, d in (("bm", bm), ("plain", plain))}
+    results = {name: asp_solve(d, PlanOptions()) for name, d in (("bm", bm), ("plain", plain))}
+    monkeypatch.setattr(Reifier, "agreed_attrs", lambda self: frozenset())
+    loose_bm = reify(bm, PlanOptions()).horizon
+    assert tight["bm"] < loose_bm
+    for name, d in (("bm", bm), ("plain", plain)):
+        proc = procedural_solve(d, PlanOptions())
+        assert (results[name].report, results[name].optimal) == ("OK", True)
+        assert results[name].objective == proc.objective

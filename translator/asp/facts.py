@@ -186,6 +186,7 @@ class Reifier:
         self.if_idx = 0
         self.asking = False
         self.static_values = self.static_state()   # for static_value (None: not usable)
+        self._agreed: Optional[frozenset] = None     # agreed_attrs, once computed
         self._static_memo: dict = {}
         self._dead: dict[tuple, bool] = {}
         # interchangeable objects (symmetry.py): each class member -> the one before it
@@ -1134,14 +1135,33 @@ class Reifier:
             for f in static:
                 self.emit(f)
         others = [p for p in parts if p != self.me]
-        self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions)
+        # the communication actions that can come before it (none without belief management)
+        self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions) if others and self.bm else 0
+
+    def agreed_attrs(self) -> frozenset:
+        """Attributes on which every agent always believes what myself does: static for
+        myself (static_state: no effect changes them, a communication action only passes on
+        myself's value) and set by no statement for one agent (nor by `E(A) = unknown`), so
+        every agent starts with myself's value and keeps it. A read of one never inserts a
+        communication action (S10), so count_reads leaves it out of the bound on the
+        communication actions before an action, which the windows and the horizon add up
+        (the 16-tape clean-table: horizon 272 -> 128 ticks, the latest tick of tape j's task
+        17j -> 8j, 583 k atoms -> 514 k)."""
+        if self._agreed is None:
+            names = {a for (_, a) in (self.static_values or {})}
+            if any(iv.attr is None for iv in self.d.initial):
+                names = set()
+            per_agent = {iv.attr for iv in self.d.initial if iv.agent is not None}
+            self._agreed = frozenset(names - per_agent)
+        return self._agreed
 
     def count_reads(self, c) -> int:
         n = 0
         def walk(x, mult):
             nonlocal n
             if isinstance(x, AttrRef):
-                n += mult
+                if not (isinstance(x.attr, str) and x.attr in self.agreed_attrs()):
+                    n += mult
                 walk(x.base, mult)
             elif isinstance(x, Quant):
                 k = len(self.objects_of(x.type))
