@@ -187,7 +187,6 @@ class Reifier:
         self.asking = False
         self.static_values = self.static_state()   # for static_value (None: not usable)
         self._agreed: Optional[frozenset] = None     # agreed_attrs, once computed
-        self._least_cost = None                       # least_cost_of, once computed
         self._static_memo: dict = {}
         self._dead: dict[tuple, bool] = {}
         # interchangeable objects (symmetry.py): each class member -> the one before it
@@ -1563,23 +1562,23 @@ class Reifier:
             self._fewacts = self._least(node=0, goal_skip=0)
         return self._fewacts.__getitem__
 
+    @functools.cached_property
     def least_cost_of(self) -> Optional[dict]:
         """sym -> the least cost, in the objective's unit, that the actions of any of its
         decompositions add up to (preconditions ignored; communication actions only add;
         inf: none finishes). None where a cost is negative. Shared by the cost floor and
-        leastcost/2; computed once."""
-        if self._least_cost is None:
-            w = {sym: int(Fraction(c) * self.unit) for sym, c in self.costs.items()}
-            self._least_cost = False if any(v < 0 for v in w.values()) else \
-                self._least(node=0, goal_skip=0, prim=lambda sym: w.get(sym, 0), INF=float("inf"))
-        return self._least_cost or None
+        leastcost/2, once all costs are known."""
+        w = {sym: int(Fraction(c) * self.unit) for sym, c in self.costs.items()}
+        if any(v < 0 for v in w.values()):
+            return None
+        return self._least(node=0, goal_skip=0, prim=lambda sym: w.get(sym, 0), INF=float("inf"))
 
     def cost_floor(self) -> Optional[int]:
         """A lower bound on the objective of every plan, in the objective's unit: the least
         cost each root task's decompositions can hold. A complete plan that costs this much
         is optimal without a proof (solve.py stops there). None where the objective is more
         than the actions' costs (a social rule kept) or a cost is negative."""
-        val = None if self.kept_rules else self.least_cost_of()
+        val = None if self.kept_rules else self.least_cost_of
         if val is None:
             return None
         total = sum(val[r] for r in self.root_syms)
@@ -1590,7 +1589,7 @@ class Reifier:
         C (least_cost_of). For the proof solve (objective.lp, "the work left"): the list of
         a branch cut at the horizon still costs at least the sum. Not for --first, which has
         no proof of cost, nor with a negative cost."""
-        val = None if self.o.first else self.least_cost_of()
+        val = None if self.o.first else self.least_cost_of
         for sym in self.tasks if val is not None else ():
             c = val.get(sym, 0)
             if 0 < c < float("inf"):
