@@ -9,9 +9,10 @@ wr(k,s(V))    :- sched, written(k,M,V), myself(M).
 wr(k,b(Ag,V)) :- sched, written(k,Ag,V), not myself(Ag).
 part(k,P)     :- sched, occurs(k,G), participant(G,P,I).
 % lw(X,I,k): the last writer of X before tick k is the action at tick I (only for
-% intricateLinks, fact needlinks: the fluent is ground per key, writer and tick)
-lw(X,k,k+1) :- needlinks, wr(k,X).
-lw(X,I,k+1) :- lw(X,I,k), not wr(k,X).
+% intricateLinks, fact needlinks: the fluent is ground per key, writer and tick), kept only
+% up to the last tick L at which X can be read (rdlast/2, from the translator's rdend/2)
+lw(X,k,k+1) :- needlinks, wr(k,X), rdlast(X,L), k < L.
+lw(X,I,k+1) :- lw(X,I,k), not wr(k,X), rdlast(X,L), k < L.
 % a causal link I -> k: k reads a variable whose last writer is I (one per pair)
 link(I,k) :- rd(k,X), lw(X,I,k).
 % precedence (S20): a causal link, a shared participant, or k writes what I read or wrote.
@@ -49,6 +50,9 @@ seen(A,k+1) :- seen(A,k).
 
 #program base.
 hasactor(G) :- actor(G,A).
+% the last tick at which a key can be read: myself's variable V, or agent Ag's belief of it
+rdlast(s(V),L)    :- rdend(V,L).
+rdlast(b(Ag,V),L) :- rdend(V,L), agent(Ag,I), not myself(Ag).
 
 #program horizon(h).
 % the stream's last action within the horizon (monotone: a later action only adds idle time,

@@ -186,7 +186,9 @@ class Reifier:
         self.if_idx = 0
         self.asking = False
         self.static_values = self.static_state()   # for static_value (None: not usable)
-        self._agreed: Optional[frozenset] = None     # agreed_attrs, once computed
+        self._divergent: Any = False                  # divergence(), once computed
+        self._prim_bits: Optional[dict] = None
+        self._may_precede: Optional[dict] = None
         self._static_memo: dict = {}
         self._dead: dict[tuple, bool] = {}
         # interchangeable objects (symmetry.py): each class member -> the one before it
@@ -861,7 +863,7 @@ class Reifier:
             return env.get(t.name, _UNDECIDED)
         if isinstance(t, AttrRef) and t.agent is None and isinstance(t.attr, str):
             e = self.static_term(t.base, env)
-            if type(e) is not str or self.object(e) is None:
+            if type(e) is not str or self.object(e) is None or self.static_values is None:
                 return _UNDECIDED
             return self.static_values.get((e, t.attr), _UNDECIDED)
         return _UNDECIDED
@@ -1134,47 +1136,296 @@ class Reifier:
         else:
             for f in static:
                 self.emit(f)
-        others = [p for p in parts if p != self.me]
-        # the communication actions that can come before it (none without belief management)
-        self.prim_comm_bound[sym] = len(others) * self.count_reads(a.preconditions) if others and self.bm else 0
 
-    def agreed_attrs(self) -> frozenset:
-        """Attributes on which every agent always believes what myself does: static for
-        myself (static_state: no effect changes them, a communication action only passes on
-        myself's value) and set by no statement for one agent (nor by `E(A) = unknown`), so
-        every agent starts with myself's value and keeps it. A read of one never inserts a
-        communication action (S10), so count_reads leaves it out of the bound on the
-        communication actions before an action, which the windows and the horizon add up
-        (the 16-tape clean-table: horizon 272 -> 128 ticks, the latest tick of tape j's task
-        17j -> 8j, 583 k atoms -> 514 k)."""
-        if self._agreed is None:
-            names = {a for (_, a) in (self.static_values or {})}
-            if any(iv.attr is None for iv in self.d.initial):
-                names = set()
-            per_agent = {iv.attr for iv in self.d.initial if iv.agent is not None}
-            self._agreed = frozenset(names - per_agent)
-        return self._agreed
+    def comm_bounds(self) -> None:
+        """prim_comm_bound: the communication actions that can come before each action, for
+        the windows and the horizon (none without belief management): one per participant P
+        other than myself and per read of its preconditions on which P may then believe
+        otherwise than myself (S10, `divergence`)."""
+        if not self.bm:
+            return
+        for sym, gt in self.tasks.items():
+            if not gt.primitive:
+                continue
+            a = self.d.action(gt.name)
+            env = {p.name: v for p, v in zip(a.params, gt.args)}
+            others = dict.fromkeys(gt.args[i] for i in a.participant_indexes
+                                   if isinstance(gt.args[i], str) and gt.args[i] != self.me)
+            self.prim_comm_bound[sym] = sum(self.count_reads(a.preconditions, env, p, sym) for p in others)
 
-    def count_reads(self, c) -> int:
+    def divergent(self) -> Optional[frozenset]:
+        """(E, a, P) such that agent P's belief of E.a may at some point differ from myself's
+        (None in a place: any), or None when anything may (a belief sweep: the variants set
+        other statements)."""
+        d = self.divergence()
+        return None if d is None else frozenset(d)
+
+    def divergence(self) -> Optional[dict]:
+        """(E, a, P) -> the actions (a bit set over the ground primitives, -1: from the
+        start) after which agent P's belief of E.a may differ from myself's (None in a
+        place: any), or None when anything may (a belief sweep). Only a read of such a
+        variable can insert a communication action for P before an action (S10).
+        - From the start: a statement sets P's belief apart (`E(P).a = ...`, `E(P) =
+          unknown`), or myself's own value alone (`E(myself).a`, unknown/known).
+        - After an action W: W writes myself's E.a and P does not take part in it (S15:
+          effects apply to myself and the participants), unless W gives P the same constant
+          (`FORALL(Agent X, {X != A;}, {A(X).h = O;})` beside `A.h = O`); or W writes P's
+          belief otherwise.
+        A communication action's effects that pass on its actor's belief (the actor being
+        myself) keep P's belief myself's; its other effects count from the start; a question
+        ends the plan (as in static_state). Computed once, on the ground actions of the task
+        trees."""
+        if self._divergent is not False:
+            return self._divergent
+        if self.variants:
+            self._divergent = None
+            return None
+        me = self.me
+        others = tuple(a for a in self.d.agents if a != me)
+        out: dict = {}
+
+        def add(triples, bits):
+            for t in triples:
+                out[t] = out.get(t, 0) | bits
+        start = set()
+        for iv in self.d.initial:
+            if iv.agent is not None and iv.agent != me:
+                start.add((iv.entity, iv.attr, iv.agent))
+            elif iv.agent == me or iv.value in (UNKNOWN, KNOWN):
+                start.add((iv.entity, iv.attr, None))
+        add(start, -1)
+        questions = {v for k, v in self.d.belief_management if k == "question"}
+        named = {st.task for m in self.d.methods for dec in m.alternatives for st in dec.subtasks}
+        bit = self.primitive_bits()
+        for sym, gt in self.tasks.items():
+            if not gt.primitive:
+                continue
+            a = self.d.action(gt.name)
+            env = {p.name: v for p, v in zip(a.params, gt.args)}
+            found: set = set()
+            if self.bm and a.is_comm and a.name not in named:
+                if a.name not in questions and a.params:
+                    self._diverging(a.effects, env, {me}, a.params[0].name, others, found)
+                add(found, -1)
+                continue
+            parts = {gt.args[i] for i in a.participant_indexes if isinstance(gt.args[i], str)}
+            self._diverging(a.effects, env, parts, None, others, found)
+            add(found, bit[sym])
+        self._divergent = out
+        return out
+
+    def primitive_bits(self) -> dict[str, int]:
+        """A bit per ground primitive of the task trees (the sets of may_precede)."""
+        if self._prim_bits is None:
+            self._prim_bits = {sym: 1 << i for i, sym in
+                               enumerate(s for s, gt in self.tasks.items() if gt.primitive)}
+        return self._prim_bits
+
+    def may_precede(self) -> dict[str, int]:
+        """Task -> the ground primitives (bits) that may come before it starts in some plan:
+        those of every root task that is not ordered after its root, and of every sibling
+        not ordered after it or after an ancestor, in any decomposition. A fixpoint over the
+        task graph (recursive tasks)."""
+        if self._may_precede is not None:
+            return self._may_precede
+        bit = self.primitive_bits()
+        inside: dict[str, int] = {sym: bit.get(sym, 0) for sym in self.tasks}
+        changed = True
+        while changed:
+            changed = False
+            for sym, decs in self.dec_children.items():
+                v = inside[sym]
+                for syms, _ in decs:
+                    for c in syms:
+                        v |= inside.get(c, 0)
+                if v != inside[sym]:
+                    inside[sym] = v
+                    changed = True
+
+        def earlier(syms, after):
+            """Per sibling: the siblings that may come before it (not ordered after it)."""
+            n = len(syms)
+            if after is None:
+                return [range(i) for i in range(n)]
+            succ = {i: set() for i in range(n)}
+            for i, js in after.items():
+                for j in js:
+                    succ[j].add(i)
+            out = []
+            for i in range(n):
+                later, stack = set(), list(succ[i])
+                while stack:
+                    x = stack.pop()
+                    if x not in later:
+                        later.add(x)
+                        stack.extend(succ[x])
+                out.append([j for j in range(n) if j != i and j not in later])
+            return out
+        pre: dict[str, int] = {}
+        work = []
+
+        def offer(sym, v):
+            if v & ~pre.get(sym, 0) or sym not in pre:
+                pre[sym] = pre.get(sym, 0) | v
+                work.append(sym)
+        roots = self.root_syms
+        for i, js in enumerate(earlier(roots, self.root_after)):
+            v = 0
+            for j in js:
+                v |= inside.get(roots[j], 0)
+            offer(roots[i], v)
+        while work:
+            sym = work.pop()
+            for syms, after in self.dec_children.get(sym, []):
+                for i, js in enumerate(earlier(syms, after)):
+                    v = pre[sym]
+                    for j in js:
+                        v |= inside.get(syms[j], 0)
+                    offer(syms[i], v)
+        self._may_precede = pre
+        return pre
+
+    def _diverging(self, effs, env, parts, actor, others, out: set) -> None:
+        """divergent()'s triples for one ground action's effects (env: its parameters)."""
+        def key(t):
+            e = self.me if isinstance(t.base, Myself) else self.static_term(t.base, env)
+            ent = e if isinstance(e, str) and self.object(e) is not None else None
+            if isinstance(t.attr, str):
+                return ent, t.attr
+            v = env.get(t.attr.name)
+            return ent, (v.name if isinstance(v, AttrName) else None)
+
+        def const(v):
+            if isinstance(v, (Var, ObjRef, Lit)):
+                x = self.static_term(v, env)
+                return None if x is _UNDECIDED else ("v", x)
+            return None
+
+        def agent_of(t, bound=None):
+            if isinstance(t, Myself):
+                return self.me
+            if isinstance(t, Var):
+                if t.name == bound:
+                    return "*bound"
+                x = env.get(t.name)
+                return x if isinstance(x, str) else None
+            if isinstance(t, ObjRef):
+                return t.name
+            return None
+
+        # myself's unconditional assignments of a constant, and who else gets it
+        plain = {}
+        for e in effs:
+            if isinstance(e, Assign) and e.target.agent is None:
+                k, c = key(e.target), const(e.value)
+                if None not in k and c is not None:
+                    plain[k] = c
+        covered: dict = {}
+        matched: set = set()
+        for e in effs:
+            if isinstance(e, Assign) and e.target.agent is not None:
+                k = key(e.target)
+                x = agent_of(e.target.agent)
+                if k in plain and const(e.value) == plain[k] and x is not None:
+                    covered.setdefault(k, set()).add(x)
+                    matched.add(id(e))
+            elif isinstance(e, ForallEff) and e.type == AGENT:
+                conds = e.filter.items if isinstance(e.filter, And) else ()
+                excl = set()
+                ok = True
+                for c in conds:
+                    if isinstance(c, Compare) and c.op == "!=" and c.left == Var(e.var):
+                        x = agent_of(c.right)
+                        if x is None:
+                            ok = False
+                        excl.add(x)
+                    else:
+                        ok = False
+                if not ok:
+                    continue
+                for b in e.body:
+                    if isinstance(b, Assign) and agent_of(b.target.agent, e.var) == "*bound":
+                        k = key(b.target)
+                        if k in plain and const(b.value) == plain[k]:
+                            covered.setdefault(k, set()).update(set(others) - excl)
+                            matched.add(id(b))
+
+        def passes_on(e) -> bool:
+            v, t = e.value, e.target
+            return (isinstance(e, Assign) and isinstance(v, AttrRef) and isinstance(v.agent, Var)
+                    and v.agent.name == actor and v.attr == t.attr and v.base == t.base)
+
+        def walk(items, top, bound):
+            for e in items:
+                if isinstance(e, (Assign, SetAdd, SetRemove)):
+                    if id(e) in matched or (actor is not None and passes_on(e)):
+                        continue
+                    ent, an = key(e.target)
+                    if e.target.agent is None:
+                        safe = parts | (covered.get((ent, an), set())
+                                        if top and isinstance(e, Assign) and (ent, an) in plain else set())
+                        for p in others:
+                            if p not in safe:
+                                out.add((ent, an, p))
+                    else:
+                        x = agent_of(e.target.agent)
+                        out.add((ent, an, None if x is None or x == self.me or
+                                 (isinstance(e.target.agent, Var) and e.target.agent.name in bound) else x))
+                elif isinstance(e, IfEff):
+                    walk(e.then, False, bound)
+                    walk(e.otherwise, False, bound)
+                elif isinstance(e, ForallEff):
+                    walk(e.body, False, bound | {e.var})
+        walk(effs, True, frozenset())
+
+    def count_reads(self, c, env, agent: str, sym: str) -> int:
+        """The reads of c (S8: every link of a chain; a quantifier's body once per object)
+        on which `agent` may believe otherwise than myself when action `sym` comes
+        (divergence, may_precede): the communication actions for it that can come before
+        the action."""
+        div = None
+        if self.divergent() is not None:
+            before = self.may_precede().get(sym, 0)
+            div = [t for t, bits in self.divergence().items() if bits == -1 or bits & before]
         n = 0
-        def walk(x, mult):
+
+        def may_differ(ent, an) -> bool:
+            if div is None:
+                return True
+            for (e, a, p) in div:
+                if p is not None and p != agent:
+                    continue
+                if a is not None and an is not None and a != an:
+                    continue
+                if e is None or ent is None:
+                    return True
+                if isinstance(ent, str):
+                    if e == ent:
+                        return True
+                elif ent[1] is None or self.object(e) in self.objects_of(ent[1]):
+                    return True
+            return False
+
+        def walk(x, env):
             nonlocal n
             if isinstance(x, AttrRef):
-                if not (isinstance(x.attr, str) and x.attr in self.agreed_attrs()):
-                    n += mult
-                walk(x.base, mult)
+                if may_differ(*self._read_key(x, env, {})):
+                    n += 1
+                walk(x.base, env)
+                walk(x.agent, env)
             elif isinstance(x, Quant):
-                k = len(self.objects_of(x.type))
-                walk(x.filter, mult * k)
-                walk(x.body, mult * k)
+                for o in self.objects_of(x.type):
+                    inner = dict(env, **{x.var: o.name})
+                    walk(x.filter, inner)
+                    walk(x.body, inner)
             elif isinstance(x, (tuple, list)):
                 for y in x:
-                    walk(y, mult)
+                    walk(y, env)
             elif hasattr(x, "__dataclass_fields__"):
                 for f in x.__dataclass_fields__:
                     if f != "pos":
-                        walk(getattr(x, f), mult)
-        walk(c, 1)
+                        walk(getattr(x, f), env)
+        walk(c, env)
         return n
 
     def effects(self, sym, effs, env, guards) -> None:
@@ -1345,7 +1596,8 @@ class Reifier:
             self.kept_rules.append(r)
         if any(isinstance(r, (WastedTime, IntricateLinks)) for r in self.kept_rules):
             self.emit("sched.")
-        if any(isinstance(r, IntricateLinks) for r in self.kept_rules):
+        self.needlinks = any(isinstance(r, IntricateLinks) for r in self.kept_rules)
+        if self.needlinks:
             self.emit("needlinks.")
         prios = sorted({r.priority for r in self.kept_rules} | {1})
         self.emit(f"top({max(prios) + 1}).")
@@ -1674,13 +1926,114 @@ class Reifier:
             for (syms, after) in self.dec_children.get(sym, []):
                 for i, (e, l) in enumerate(sibling_offsets(syms, after)):
                     offer(syms[i], e0 + 1 + e, l0 + 1 + l)
+        last: dict[str, int] = {}
         for sym, gt in self.tasks.items():
             if sym in early:
                 l = late[sym] + (self.prim_comm_bound.get(sym, 0) if gt.primitive else 0)
+                last[sym] = min(l, beyond)
                 self.emit(f"window({sym},{early[sym]},{min(l, beyond)}).")
                 # the fewest ticks and actions G takes (decomposition.lp: the work left)
                 self.emit(f"fewest({sym},{min(M(sym), H + 2)}).")
                 self.emit(f"fewacts({sym},{min(A(sym), self.o.max_steps + 1)}).")
+
+        if self.needlinks:
+            self.read_ends(last)
+
+    def read_ends(self, last: dict[str, int]) -> None:
+        """rdend(V,L): no action reads variable V (in anyone's beliefs) after tick L, for the
+        last writers of schedule.lp, which are kept only as long as a read can follow.
+        - A list action occurs within its window (`last`: its latest tick).
+        - A communication action that is not a list entry about entity E occurs at the tick
+          of a list action that reads an attribute of E (beliefs.lp), so all it reads counts
+          up to the latest such tick. A question counts up to the latest tick of all.
+        - A read whose entity the translator cannot name (a chain E.a.b on a dynamic a, a
+          quantified variable) counts for every entity of the type it can have; one whose
+          attribute it cannot name, for every attribute.
+        The 16-tape clean-table: lw/2 was 23 % of the atoms, because a tape's variables were
+        carried on to the horizon long after their last reader."""
+        bound: dict[tuple, int] = {}     # (entity or ("*", type or None), attribute or None)
+
+        def note(keys, lt):
+            for key in keys:
+                if lt > bound.get(key, 0):
+                    bound[key] = lt
+
+        def matches(ent, o) -> bool:
+            if isinstance(ent, str):
+                return ent == o.name
+            return ent[1] is None or o in self.objects_of(ent[1])
+
+        later = []
+        for sym, gt in self.tasks.items():
+            if not gt.primitive:
+                continue
+            a = self.d.action(gt.name)
+            env = {p.name: v for p, v in zip(a.params, gt.args)}
+            reads: set = set()
+            self._reads_of((a.preconditions, a.effects), env, {}, reads)
+            if a.is_comm:
+                pe, pt = a.params[2], a.params[3]
+                t = env.get(pt.name)
+                reads.add((env.get(pe.name), t.name if isinstance(t, AttrName) else None))
+            if sym in last:
+                note(reads, last[sym])
+            else:
+                later.append((reads, None if gt.comm == "question" or not a.is_comm
+                              else self.object(env.get(a.params[2].name))))
+        top = max(last.values(), default=0)
+        of_entity: dict[str, int] = {}
+        for o in self.d.objects:
+            of_entity[o.name] = max([lt for (e, _), lt in bound.items() if matches(e, o)], default=0)
+        for reads, about in later:
+            note(reads, top if about is None else of_entity.get(about.name, 0))
+        for o in self.d.objects:
+            for at in self.attributes_of(o.type):
+                lt = max([v for (e, an), v in bound.items()
+                          if an in (None, at.name) and matches(e, o)], default=0)
+                if lt:
+                    self.emit(f"rdend({self.var(o.name, at.name)},{lt}).")
+
+    def _read_key(self, x: AttrRef, env, typed: dict) -> tuple:
+        """(entity, attribute) of one read: the entity's name, or ("*", its type or None)
+        where the translator cannot name it; the attribute's name, or None."""
+        e = self.me if isinstance(x.base, Myself) else self.static_term(x.base, env)
+        if isinstance(e, str) and self.object(e) is not None:
+            ent = e
+        elif isinstance(x.base, Var) and x.base.name in typed:
+            ent = ("*", typed[x.base.name])
+        elif isinstance(x.base, AttrRef) and isinstance(x.base.attr, str):
+            kinds = {at.value_type for at in self.d.attributes if at.name == x.base.attr}
+            kind = kinds.pop() if len(kinds) == 1 else None
+            ent = ("*", kind if kind is not None and self.objects_of(kind) else None)
+        else:
+            ent = ("*", None)
+        if isinstance(x.attr, str):
+            an = x.attr
+        else:
+            v = env.get(x.attr.name)
+            an = v.name if isinstance(v, AttrName) else None
+        return ent, an
+
+    def _reads_of(self, x, env, typed: dict, out: set) -> None:
+        """The (entity, attribute) pairs x may read (read_ends); an effect's target counts as
+        read too (an over-approximation is sound there). `typed`: quantified variables and
+        their types."""
+        if isinstance(x, AttrRef):
+            out.add(self._read_key(x, env, typed))
+            self._reads_of(x.base, env, typed, out)
+            self._reads_of(x.agent, env, typed, out)
+        elif isinstance(x, (Quant, ForallEff)):
+            inner = {k: v for k, v in env.items() if k != x.var}
+            kinds = dict(typed, **{x.var: x.type})
+            self._reads_of(x.filter, inner, kinds, out)
+            self._reads_of(x.body, inner, kinds, out)
+        elif isinstance(x, (tuple, list)):
+            for y in x:
+                self._reads_of(y, env, typed, out)
+        elif hasattr(x, "__dataclass_fields__"):
+            for f in x.__dataclass_fields__:
+                if f != "pos":
+                    self._reads_of(getattr(x, f), env, typed, out)
 
     def max_tree_depth(self) -> int:
         """The deepest compound task of any tree (10**6 if the task graph has a cycle)."""
@@ -1758,6 +2111,7 @@ class Reifier:
         self.expand_all()
         self.communication()
         self.expand_all()
+        self.comm_bounds()
         if not self.questions:
             # no question action: a read of a variable myself does not know ends its branch
             # without a plan, so a branch ends well only by executing its whole list
