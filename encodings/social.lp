@@ -15,6 +15,9 @@ seqvis(N,k) :- useq(N,P,Pri,plain), occurs(k,G), not comm(G,_).
 lastvis(N,k+1,k) :- seqvis(N,k).
 lastvis(N,k+1,K) :- lastvis(N,k,K), useq(N,P,Pri,Kind), not seqvis(N,k).
 seqnext(N,K,k) :- seqvis(N,k), lastvis(N,k,K).
+% the action at tick k matches step I of pattern N, with the values V of the variables
+% other steps share (seqstep/4: the translator's match of each step on the ground tasks)
+seqat(N,I,k,V) :- occurs(k,G), seqstep(N,I,G,V).
 :~ uhit(N,k-1), ustate(N,_,P,Pri). [P@Pri, N, k]
 :~ seqmatch(N,K,k), useq(N,P,Pri,_). [P@Pri, N, K]
 

@@ -55,8 +55,12 @@ def test_only_what_may_have_happened_before_an_action_counts(tmp_path):
     # Athena believes tape 2 is behind the wrong box from the start: PickObject reads it
     assert bound[("PickObject", (A, "TAPE_2"))] == 1
     # a hand-over of an earlier tape between the robot and Athena may leave Herakles
-    # believing the robot holds something else
-    assert bound[("GiveObject", (J, "TAPE_3", H))] == 1
+    # believing the robot holds something else, until the robot picks tape 3 up in front
+    # of everyone: the GiveObject right after that PickObject reads no hand in doubt
+    sym = {(gt.name, gt.args): s for s, gt in r.tasks.items()}
+    assert (J, "hasInRightHand", H) in r.divergent_before(sym[("PickObject", (J, "TAPE_3"))])
+    assert (J, "hasInRightHand", H) not in r.divergent_before(sym[("GiveObject", (J, "TAPE_3", H))])
+    assert bound[("GiveObject", (J, "TAPE_3", H))] == 0
 
 
 def test_an_effect_that_tells_the_others_keeps_them_in_agreement(tmp_path):

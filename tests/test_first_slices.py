@@ -73,7 +73,8 @@ def test_undecided_horizon_grows_and_the_plan_is_valid(slices_run_out):
 
 
 def test_undecided_horizon_nothing_runs_past_is_solved_again(slices_run_out):
-    d = load("scenarios/clean_table_6_1.hatp")
+    # (6.1's plan now needs its horizon's bound, 8 ticks: no slice there)
+    d = load("scenarios/clean_table_7.hatp")
     r = S.solve(d, PlanOptions(first=True))
     hs = r.stats["horizons"]
     assert r.report == "OK" and hs[-1] == hs[-2]

@@ -10,6 +10,7 @@ import clingo
 import pytest
 
 import translator.asp.solve as S
+from translator.asp.facts import reify
 from translator.asp.measure import clean_table
 from translator.frontend import load_scenario
 from translator.options import PlanOptions
@@ -75,11 +76,14 @@ def test_the_proof_solve_asks_for_one_branch_below_the_plan(monkeypatch, tmp_pat
         seen.append((complete, mode, models, run.get("cost")))
         return run
     monkeypatch.setattr(S.AspSession, "_solve_once", once)
-    path = tmp_path / "ct4.hatp"
-    path.write_text(clean_table(4))
+    # five tapes: the plan needs 19 ticks, one fewer than the horizon's bound, so the
+    # proof solve runs (with four the plan needs the bound's 16 ticks: nothing to prove)
+    path = tmp_path / "ct5.hatp"
+    path.write_text(clean_table(5))
     domain = load_scenario((str(path),))[0]
     asp = S.solve(domain, PlanOptions())
     assert (asp.report, asp.optimal) == ("OK", True)
+    assert asp.stats["horizons"][-1] < reify(domain, PlanOptions()).horizon
     plans = [(i, c) for i, (complete, _, _, c) in enumerate(seen) if complete and c]
     assert plans
     for i, cost in plans:

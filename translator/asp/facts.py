@@ -188,6 +188,9 @@ class Reifier:
         self.static_values = self.static_state()   # for static_value (None: not usable)
         self._divergent: Any = False                  # divergence(), once computed
         self._prim_bits: Optional[dict] = None
+        self._gen: dict[str, frozenset] = {}          # divergence(): what each action sets apart
+        self._kill: dict[str, frozenset] = {}         # ... and what it makes agree
+        self._before: Optional[dict] = None           # divergent_before(), once computed
         self._may_precede: Optional[dict] = None
         self._static_memo: dict = {}
         self._dead: dict[tuple, bool] = {}
@@ -1203,15 +1206,63 @@ class Reifier:
             a = self.d.action(gt.name)
             env = {p.name: v for p, v in zip(a.params, gt.args)}
             found: set = set()
+            kills: set = set()
             if self.bm and a.is_comm and a.name not in named:
                 if a.name not in questions and a.params:
-                    self._diverging(a.effects, env, {me}, a.params[0].name, others, found)
+                    self._diverging(a.effects, env, {me}, a.params[0].name, others, found, kills)
                 add(found, -1)
                 continue
             parts = {gt.args[i] for i in a.participant_indexes if isinstance(gt.args[i], str)}
-            self._diverging(a.effects, env, parts, None, others, found)
+            self._diverging(a.effects, env, parts, None, others, found, kills)
             add(found, bit[sym])
+            self._gen[sym], self._kill[sym] = frozenset(found), frozenset(kills)
         self._divergent = out
+        return out
+
+    def divergent_before(self, sym: str) -> Optional[frozenset]:
+        """The (E, a, P) of divergence that may hold when action `sym` comes, or None (any).
+        Where `sym` directly follows a primitive sibling W in a decomposition in written
+        order, what holds then is what held before W, less what W makes agree (it gives
+        myself and P the same constant: P takes part, or is told), plus what W sets apart;
+        elsewhere, whatever may have happened before it (may_precede). A fixpoint over the
+        ground decompositions (clean-table: GiveObject(A, O, B) right after PickObject(A, O),
+        which shows everyone what A holds, reads no hand anyone may believe otherwise)."""
+        if self.divergence() is None:
+            return None
+        if self._before is None:
+            self._before = self._divergence_fixpoint()
+        return self._before.get(sym, frozenset())
+
+    def _divergence_fixpoint(self) -> dict[str, frozenset]:
+        div = self.divergence()
+        pre = self.may_precede()
+        prims = [sym for sym, gt in self.tasks.items() if gt.primitive]
+        base = {}
+        for sym in prims:
+            before = pre.get(sym, 0)
+            base[sym] = frozenset(t for t, bits in div.items() if bits == -1 or bits & before)
+        follows: dict[str, list[str]] = {}
+        loose: set[str] = set(self.root_syms)
+        for syms, after in (d for decs in self.dec_children.values() for d in decs):
+            for i, c in enumerate(syms):
+                if not self.tasks[c].primitive:
+                    continue
+                w = syms[i - 1] if i > 0 and after is None else None
+                if w is not None and w in self._gen:
+                    follows.setdefault(c, []).append(w)
+                else:
+                    loose.add(c)
+        out = {sym: (base[sym] if sym in loose or sym not in follows else frozenset()) for sym in prims}
+        changed = True
+        while changed:
+            changed = False
+            for sym, ws in follows.items():
+                v = set(out[sym])
+                for w in ws:
+                    v |= (out[w] - self._kill[w]) | self._gen[w]
+                if len(v) != len(out[sym]):
+                    out[sym] = frozenset(v)
+                    changed = True
         return out
 
     def primitive_bits(self) -> dict[str, int]:
@@ -1285,8 +1336,9 @@ class Reifier:
         self._may_precede = pre
         return pre
 
-    def _diverging(self, effs, env, parts, actor, others, out: set) -> None:
-        """divergent()'s triples for one ground action's effects (env: its parameters)."""
+    def _diverging(self, effs, env, parts, actor, others, out: set, kills: Optional[set] = None) -> None:
+        """divergence()'s triples for one ground action's effects (env: its parameters) into
+        out, and into kills those it makes agree (a constant given to myself and to P)."""
         def key(t):
             e = self.me if isinstance(t.base, Myself) else self.static_term(t.base, env)
             ent = e if isinstance(e, str) and self.object(e) is not None else None
@@ -1377,16 +1429,17 @@ class Reifier:
                 elif isinstance(e, ForallEff):
                     walk(e.body, False, bound | {e.var})
         walk(effs, True, frozenset())
+        if kills is not None:
+            for k in plain:
+                for p in (parts | covered.get(k, set())) & set(others):
+                    kills.add((k[0], k[1], p))
 
     def count_reads(self, c, env, agent: str, sym: str) -> int:
         """The reads of c (S8: every link of a chain; a quantifier's body once per object)
         on which `agent` may believe otherwise than myself when action `sym` comes
         (divergence, may_precede): the communication actions for it that can come before
         the action."""
-        div = None
-        if self.divergent() is not None:
-            before = self.may_precede().get(sym, 0)
-            div = [t for t, bits in self.divergence().items() if bits == -1 or bits & before]
+        div = None if self.divergent() is None else self.divergent_before(sym)
         n = 0
 
         def may_differ(ent, an) -> bool:
@@ -1720,14 +1773,17 @@ class Reifier:
                 else:
                     args.append(f"W{i}_{j}")
             key = f"v({','.join(shared)})"
-            # tasks are numbers in the facts: the step matches the term task/2 gives
-            self.step_rules.append(f"seqat({rid},{i},k,{key}) :- occurs(k,G), "
-                                   f"task(G,t({','.join([q(st.action)] + args)})).")
+            # tasks are numbers in the facts: the step matches the term task/2 gives. The
+            # match is a base rule, ground once (encodings/social.lp: seqat/4 at each tick);
+            # as a step rule it scanned task/2 at every tick (9 ms a tick at 16 tapes)
+            self.emit(f"seqstep({rid},{i},G,{key}) :- task(G,t({','.join([q(st.action)] + args)})).")
             if i > 0:
                 body.append(f"seqnext({rid},{ticks[i-1]},{ticks[i]})")
             body.append(f"seqat({rid},{i},{ticks[i]},{key})")
-        # the pattern's last action is at tick k: the rule belongs to part step(k)
-        self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(body)}.")
+        # the pattern's last action is at tick k: the rule belongs to part step(k). Its body
+        # goes back from k, so that the join starts at this tick (from the first step it
+        # scanned every earlier tick's matches: 6.7 ms a tick at 16 tapes)
+        self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(reversed(body))}.")
 
     # weights in the objective's unit
     def w(self, x) -> int:
