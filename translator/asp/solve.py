@@ -185,25 +185,41 @@ class AspSession:
         self.domain = self.variants[i]
         self.rounds = 0
 
+    # ticks ground by one ground() call. Each call costs more than its rules (the part's
+    # rules are instantiated anew and index what is already ground), so a call per tick
+    # paid that for every tick. The 16-tape clean-table, 48 ticks without per-tick names:
+    # one call per tick 7.3 s, 4 ticks per call 2.9 s (14 atoms more of 215 k), all 48 in
+    # one call 18 s (the grounder's fixpoint over so large a part). With per-tick names,
+    # to 55 ticks: 5.3-6.2 s against 3.0-3.5 s (8 per call: 3.0-4.0 s); Rover p03 and
+    # Transport pfile05 to 60 and 67 ticks 4.6-5.7 s against 3.1-4.0 s (8: 2.4-3.0 s);
+    # ct5u (unordered roots) 1.7-2.0 s against 2.0-2.1 s, but 4-5 s with 8 per call.
+    TICKS_PER_CALL = 4
+
     def _ground_to(self, h: int) -> None:
         """Ground step(1..h+1) and horizon(h)."""
         t0 = time.perf_counter()
         while self.grounded < h + 1:
-            self.grounded += 1
-            k = self.grounded
-            if self.split is None and self._tick_names_from(k, h):
-                self.split, self.split_from = split_encodings(self.facts), k
+            first = self.grounded + 1
+            if self.split is None and self._tick_names_from(first, h):
+                self.split, self.split_from = split_encodings(self.facts), first
+            ks = range(first, min(h + 1, first + self.TICKS_PER_CALL - 1) + 1)
             if self.split is None:
-                self.ctl.ground([("step", [clingo.Number(k)])])
+                self.ctl.ground([("step", [clingo.Number(k)]) for k in ks])
             else:
-                text = self.split.step_text(k)
-                if k == self.split_from:
-                    text = self.split.bridge(k) + text
-                self.ctl.add(f"step_{k}", ["k"], text)
-                self.ctl.ground([(f"step_{k}", [clingo.Number(k)])])
-            if self.dead_after is None and self.ctl.symbolic_atoms[
-                    clingo.Function("alive", [clingo.Number(self.grounded + 1)])] is None:
-                self.dead_after = self.grounded
+                parts = []
+                for k in ks:
+                    text = self.split.step_text(k)
+                    if k == self.split_from:
+                        text = self.split.bridge(k) + text
+                    self.ctl.add(f"step_{k}", ["k"], text)
+                    parts.append((f"step_{k}", [clingo.Number(k)]))
+                self.ctl.ground(parts)
+            self.grounded = ks[-1]
+            if self.dead_after is None:
+                for k in ks:
+                    if self.ctl.symbolic_atoms[clingo.Function("alive", [clingo.Number(k + 1)])] is None:
+                        self.dead_after = k
+                        break
         if h not in self.horizons:
             self.horizons.add(h)
             self.ctl.ground([("horizon", [clingo.Number(h)])])
