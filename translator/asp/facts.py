@@ -1780,10 +1780,8 @@ class Reifier:
             if i > 0:
                 body.append(f"seqnext({rid},{ticks[i-1]},{ticks[i]})")
             body.append(f"seqat({rid},{i},{ticks[i]},{key})")
-        # the pattern's last action is at tick k: the rule belongs to part step(k). Its body
-        # goes back from k, so that the join starts at this tick (from the first step it
-        # scanned every earlier tick's matches: 6.7 ms a tick at 16 tapes)
-        self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(reversed(body))}.")
+        # the pattern's last action is at tick k: the rule belongs to part step(k)
+        self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(body)}.")
 
     # weights in the objective's unit
     def w(self, x) -> int:
