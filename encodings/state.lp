@@ -78,6 +78,18 @@ believes(M,V,elems,k+1) :- occurs(k,G), sset(G,V), myself(M).
 bmember(M,V,X,k+1) :- occurs(k,G), sin(G,V,X), myself(M).
 bmember(M,V,X,k+1) :- occurs(k,G), sset(G,V), bmember(M,V,X,k), myself(M), not stouch(G,V,X).
 
+% the same with belief management (bwrite/batom): an action whose leaves assign constants to
+% named atom variables, outside any IF and under FORALL filters the translator decided; the
+% written agents (myself and the participants for a plain target, X for E(X).a) and the
+% last value each gets
+written(k,Ag,V) :- occurs(k,G), bwrite(G,Ag,V).
+believes(Ag,V,X,k+1) :- occurs(k,G), batom(G,Ag,V,X).
+% a communication action that only copies myself's current beliefs to named agents (scopy):
+% the agent gets myself's value, a set's status and members
+written(k,Ag,V) :- occurs(k,G), scopy(G,Ag,V).
+believes(Ag,V,X,k+1) :- occurs(k,G), scopy(G,Ag,V), holds(V,X,k).
+bmember(Ag,V,X,k+1) :- occurs(k,G), scopy(G,Ag,V), hmember(V,X,k).
+
 % ---------------------------------------------------------------------------- inertia
 % every agent not written keeps its value (S16), at every tick (compound ticks write nothing)
 believes(Ag,V,X,k+1) :- believes(Ag,V,X,k), not written(k,Ag,V).

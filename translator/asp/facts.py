@@ -1132,7 +1132,12 @@ class Reifier:
             effs = [Assign(AttrRef(Var(pe.name), Var(pt.name), Var(pb.name)),
                            AttrRef(Var(pe.name), Var(pt.name), Var(pa.name)))] + effs
         self.asking = not a.is_comm
-        static = None if (self.bm or a.is_comm) else self.static_effects(sym, effs, env)
+        static = None
+        if not a.is_comm:
+            static = (self.static_belief_effects(sym, effs, env, parts) if self.bm
+                      else self.static_effects(sym, effs, env))
+        elif self.bm:
+            static = self.static_copies(sym, effs, env)
         if static is None:
             with self.in_stage("e"):
                 self.effects(sym, effs, env, ())
@@ -1583,6 +1588,149 @@ class Reifier:
                     facts.append(f"stouch({sym},{v},{x}).")
                     if isin:
                         facts.append(f"sin({sym},{v},{x}).")
+        return facts
+
+    def static_belief_effects(self, sym, effs, env, parts) -> Optional[list[str]]:
+        """With belief management, the net writes of an action per agent (bwrite/batom facts,
+        encodings/state.lp), when they are the same at every tick: atom attributes only,
+        every leaf an assignment of a constant to a named target, outside any IF, under
+        FORALL filters the translator decides (strict: reading only what is static and known
+        to myself). A plain target (or one of myself's beliefs, as effects() has it) writes
+        myself and every other participant, a belief target E(X).a writes X; the last write
+        per agent and variable wins (S16). None: the general eff/eguard path. The
+        clean-table's PickObject, ThrowObject and GiveObject are such actions: their effect
+        leaves were 40 % of clean_table_7's atoms."""
+        writes: dict[tuple, str] = {}
+        order: list[tuple] = []
+        others = [p for p in parts if p != self.me]
+
+        def leaf(e, env) -> bool:
+            if not isinstance(e, Assign):
+                return False
+            t = e.target
+            if not isinstance(t.base, (Var, ObjRef, Myself)):
+                return False
+            ent = self.term_value(t.base, env)
+            ob = self.object(ent) if isinstance(ent, str) else None
+            if ob is None:
+                return True                    # an undefined base writes nothing
+            if not isinstance(t.attr, str) and not isinstance(env.get(t.attr.name), AttrName):
+                return False                   # every attribute of E (T bound to NULL)
+            an = self.attr_name(t.attr, env)
+            at = {x.name: x for x in self.attributes_of(ob.type)}.get(an)
+            if at is None:
+                return True
+            if at.is_set:
+                return False
+            vt = e.value
+            if isinstance(vt, (Lit, BeliefLit)):
+                x = self.val(vt.value)
+            elif isinstance(vt, (Var, ObjRef, Myself)):
+                x = self.val(self.term_value(vt, env))
+            else:
+                return False
+            if t.agent is None:
+                targets = [self.me] + others
+            else:
+                if not isinstance(t.agent, (Var, ObjRef, Myself)):
+                    return False
+                ag = self.term_value(t.agent, env)
+                targets = [self.me] + others if ag == self.me else [ag]
+            v = self.var(ent, an)
+            for g in targets:
+                if (g, v) not in writes:
+                    order.append((g, v))
+                writes[(g, v)] = x
+            return True
+
+        def walk(items, env) -> bool:
+            for e in items:
+                if isinstance(e, IfEff):
+                    return False
+                if isinstance(e, ForallEff):
+                    for o in self.objects_of(e.type):
+                        e2 = dict(env)
+                        e2[e.var] = o.name
+                        passes = self.static_value(e.filter, e2, strict=True)
+                        if passes is None:
+                            return False
+                        if passes and not walk(e.body, e2):
+                            return False
+                elif not leaf(e, env):
+                    return False
+            return True
+        if not walk(effs, env):
+            return None
+        facts = []
+        for g, v in order:
+            facts.append(f"bwrite({sym},{q(g)},{v}).")
+            facts.append(f"batom({sym},{q(g)},{v},{writes[(g, v)]}).")
+        return facts
+
+    def static_copies(self, sym, effs, env) -> Optional[list[str]]:
+        """A communication action whose every effect copies myself's current belief of a
+        named variable to a named agent (`E(B).T = E(A).T` with A myself, the co-presence
+        FORALL under a filter the translator decides): scopy(G,X,V) facts, which
+        encodings/state.lp applies from myself's state at the tick, instead of eff/eguard
+        leaves resolved there (the 16-tape clean-table: most of etgt, later, copyafter,
+        lastw). The variables copied and the filters' reads are the action's reads, as the
+        leaves' would be (sread, for the schedule and the plan's links). None: the general
+        path."""
+        copies: list[tuple[str, str]] = []
+        reads: set[str] = set()
+
+        def leaf(e, env) -> bool:
+            if not isinstance(e, Assign) or e.target.agent is None:
+                return False
+            t, v = e.target, e.value
+            if not (isinstance(v, AttrRef) and v.base == t.base and v.attr == t.attr
+                    and v.agent is not None and isinstance(t.base, (Var, ObjRef, Myself))
+                    and isinstance(v.agent, (Var, ObjRef, Myself))
+                    and isinstance(t.agent, (Var, ObjRef, Myself))):
+                return False
+            if self.term_value(v.agent, env) != self.me:
+                return False
+            g = self.term_value(t.agent, env)
+            if g == self.me:
+                return False
+            ent = self.term_value(t.base, env)
+            ob = self.object(ent) if isinstance(ent, str) else None
+            if ob is None:
+                return True
+            an = self.attr_name(t.attr, env)
+            names = [x.name for x in self.attributes_of(ob.type)]
+            for n in ([an] if an is not None else names):
+                if n in names:
+                    copies.append((g, self.var(ent, n)))
+                    reads.add(self.var(ent, n))
+            return True
+
+        def walk(items, env) -> bool:
+            for e in items:
+                if isinstance(e, IfEff):
+                    return False
+                if isinstance(e, ForallEff):
+                    for o in self.objects_of(e.type):
+                        e2 = dict(env)
+                        e2[e.var] = o.name
+                        passes = self.static_value(e.filter, e2, strict=True)
+                        if passes is None:
+                            return False
+                        found: set = set()
+                        self._reads_of(e.filter, e2, {}, found)
+                        if any(not isinstance(en, str) or an is None for en, an in found):
+                            return False
+                        reads.update(self.var(en, an) for en, an in found)
+                        if passes and not walk(e.body, e2):
+                            return False
+                elif not leaf(e, env):
+                    return False
+            return True
+        if not walk(effs, env):
+            return None
+        facts = [f"scopy({sym},{q(g)},{v})." for g, v in dict.fromkeys(copies)]
+        facts += [f"sread({sym},{v})." for v in sorted(reads)]
+        self.sread_terms[sym] = tuple(sorted(reads))
         return facts
 
     def term_value(self, t, env):
