@@ -15,4 +15,8 @@
 % bound: preconditions ignored, communication actions only add), so its cost so far plus
 % these bounds every plan it leads to from below. Without them the cut branch looked cheaper
 % than the plan found and the horizon grew (ct5u: 19 -> 21 ticks).
-:~ trunc(h+1), ltask(h+1,P,G), leastcost(G,C). [C@1, left, P, G]
+% The action the front runs at tick h+1 (ground, and not cut) already counts by its cost:
+% its entry counts no more (counted twice, a cut branch looked dearer than it is, and a
+% cheaper plan past h was missed: tests/cases/front_runs_at_the_cut.hatp).
+ran(h+1,P) :- trunc(h+1), lfront(h+1,P,G), occurs(h+1,G).
+:~ trunc(h+1), ltask(h+1,P,G), leastcost(G,C), not ran(h+1,P). [C@1, left, P, G]

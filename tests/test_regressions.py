@@ -91,6 +91,16 @@ def test_a_cycle_in_the_task_graph_does_not_inflate_the_fewest_ticks(planner):
     assert [p.name for p in result.primitives] == ["Act", "Act2"]
 
 
+@pytest.mark.parametrize("planner", [asp_solve, procedural_solve], ids=["asp", "procedural"])
+def test_the_action_run_at_the_cut_counts_once_in_the_proof(planner):
+    # the ASP planner had the 3-action plan at 5 ticks proven optimal (session 15's work-left
+    # bound counted the action run at tick 6 twice); the optimum needs 6 ticks
+    domain, _ = load_scenario([os.path.join(HERE, "cases", "front_runs_at_the_cut.hatp")], None, None)
+    result = planner(domain, PlanOptions(max_steps=3, max_depth=6))
+    assert (result.report, result.optimal, result.objective) == ("OK", True, [(1, 2)])
+    assert len(result.primitives) == 2
+
+
 # --------------------------------------------------------------------------- symmetry of equal tasks
 # Two equal subtasks may keep their written order (a symmetry of the ASP encoding) only when
 # they are under the same orderings (translator/asp/facts.py, interchangeable).
