@@ -1152,14 +1152,17 @@ class Reifier:
         otherwise than myself (S10, `divergence`)."""
         if not self.bm:
             return
-        for sym, gt in self.tasks.items():
-            if not gt.primitive:
-                continue
-            a = self.d.action(gt.name)
-            env = {p.name: v for p, v in zip(a.params, gt.args)}
+        for sym, gt, a, env in self._ground_actions():
             others = dict.fromkeys(gt.args[i] for i in a.participant_indexes
                                    if isinstance(gt.args[i], str) and gt.args[i] != self.me)
             self.prim_comm_bound[sym] = sum(self.count_reads(a.preconditions, env, p, sym) for p in others)
+
+    def _ground_actions(self):
+        """(sym, ground task, action, parameter environment) of every ground primitive."""
+        for sym, gt in self.tasks.items():
+            if gt.primitive:
+                a = self.d.action(gt.name)
+                yield sym, gt, a, {p.name: v for p, v in zip(a.params, gt.args)}
 
     def divergent(self) -> Optional[frozenset]:
         """(E, a, P) such that agent P's belief of E.a may at some point differ from myself's
@@ -1205,11 +1208,7 @@ class Reifier:
         questions = {v for k, v in self.d.belief_management if k == "question"}
         named = {st.task for m in self.d.methods for dec in m.alternatives for st in dec.subtasks}
         bit = self.primitive_bits()
-        for sym, gt in self.tasks.items():
-            if not gt.primitive:
-                continue
-            a = self.d.action(gt.name)
-            env = {p.name: v for p, v in zip(a.params, gt.args)}
+        for sym, gt, a, env in self._ground_actions():
             found: set = set()
             kills: set = set()
             if self.bm and a.is_comm and a.name not in named:
@@ -1309,12 +1308,7 @@ class Reifier:
                     succ[j].add(i)
             out = []
             for i in range(n):
-                later, stack = set(), list(succ[i])
-                while stack:
-                    x = stack.pop()
-                    if x not in later:
-                        later.add(x)
-                        stack.extend(succ[x])
+                later = predecessors(succ, i)     # the closure of "ordered after i"
                 out.append([j for j in range(n) if j != i and j not in later])
             return out
         pre: dict[str, int] = {}
@@ -1558,12 +1552,8 @@ class Reifier:
             for an in names:
                 if an not in attrs:
                     continue
-                vt = e.value
-                if isinstance(vt, (Lit, BeliefLit)):
-                    x = self.val(vt.value)
-                elif isinstance(vt, (Var, ObjRef, Myself)):
-                    x = self.val(self.term_value(vt, env))
-                else:
+                x = self._constant(e.value, env)
+                if x is None:
                     return None
                 v = self.var(ent, an)
                 if v not in writes:
@@ -1622,12 +1612,8 @@ class Reifier:
                 return True
             if at.is_set:
                 return False
-            vt = e.value
-            if isinstance(vt, (Lit, BeliefLit)):
-                x = self.val(vt.value)
-            elif isinstance(vt, (Var, ObjRef, Myself)):
-                x = self.val(self.term_value(vt, env))
-            else:
+            x = self._constant(e.value, env)
+            if x is None:
                 return False
             if t.agent is None:
                 targets = [self.me] + others
@@ -1643,29 +1629,43 @@ class Reifier:
                 writes[(g, v)] = x
             return True
 
-        def walk(items, env) -> bool:
-            for e in items:
-                if isinstance(e, IfEff):
-                    return False
-                if isinstance(e, ForallEff):
-                    for o in self.objects_of(e.type):
-                        e2 = dict(env)
-                        e2[e.var] = o.name
-                        passes = self.static_value(e.filter, e2, strict=True)
-                        if passes is None:
-                            return False
-                        if passes and not walk(e.body, e2):
-                            return False
-                elif not leaf(e, env):
-                    return False
-            return True
-        if not walk(effs, env):
+        if not self._static_leaves(effs, env, leaf):
             return None
         facts = []
         for g, v in order:
             facts.append(f"bwrite({sym},{q(g)},{v}).")
             facts.append(f"batom({sym},{q(g)},{v},{writes[(g, v)]}).")
         return facts
+
+    def _constant(self, vt, env) -> Optional[str]:
+        """An effect's right-hand side as a constant term (a literal, a parameter, a name,
+        myself), or None when it reads the state."""
+        if isinstance(vt, (Lit, BeliefLit)):
+            return self.val(vt.value)
+        if isinstance(vt, (Var, ObjRef, Myself)):
+            return self.val(self.term_value(vt, env))
+        return None
+
+    def _static_leaves(self, effs, env, leaf, on_filter=None) -> bool:
+        """Walk effects for static_belief_effects and static_copies: leaf(e, env) for each
+        leaf that applies, FORALL filters decided here (strict; on_filter(filter, env) sees
+        each one), False as soon as something is not static (an IF, an undecided filter, a
+        leaf or filter refused)."""
+        for e in effs:
+            if isinstance(e, IfEff):
+                return False
+            if isinstance(e, ForallEff):
+                for o in self.objects_of(e.type):
+                    e2 = dict(env)
+                    e2[e.var] = o.name
+                    passes = self.static_value(e.filter, e2, strict=True)
+                    if passes is None or (on_filter is not None and not on_filter(e.filter, e2)):
+                        return False
+                    if passes and not self._static_leaves(e.body, e2, leaf, on_filter):
+                        return False
+            elif not leaf(e, env):
+                return False
+        return True
 
     def static_copies(self, sym, effs, env) -> Optional[list[str]]:
         """A communication action whose every effect copies myself's current belief of a
@@ -1705,28 +1705,14 @@ class Reifier:
                     reads.add(self.var(ent, n))
             return True
 
-        def walk(items, env) -> bool:
-            for e in items:
-                if isinstance(e, IfEff):
-                    return False
-                if isinstance(e, ForallEff):
-                    for o in self.objects_of(e.type):
-                        e2 = dict(env)
-                        e2[e.var] = o.name
-                        passes = self.static_value(e.filter, e2, strict=True)
-                        if passes is None:
-                            return False
-                        found: set = set()
-                        self._reads_of(e.filter, e2, {}, found)
-                        if any(not isinstance(en, str) or an is None for en, an in found):
-                            return False
-                        reads.update(self.var(en, an) for en, an in found)
-                        if passes and not walk(e.body, e2):
-                            return False
-                elif not leaf(e, env):
-                    return False
+        def filter_reads(c, env) -> bool:
+            found: set = set()
+            self._reads_of(c, env, {}, found)
+            if any(not isinstance(en, str) or an is None for en, an in found):
+                return False
+            reads.update(self.var(en, an) for en, an in found)
             return True
-        if not walk(effs, env):
+        if not self._static_leaves(effs, env, leaf, filter_reads):
             return None
         facts = [f"scopy({sym},{q(g)},{v})." for g, v in dict.fromkeys(copies)]
         facts += [f"sread({sym},{v})." for v in sorted(reads)]
@@ -2099,13 +2085,7 @@ class Reifier:
                 for j in js:
                     succ[j].add(i)          # j before i
             def closure(i, rel):
-                seen, stack = set(), list(rel[i])
-                while stack:
-                    x = stack.pop()
-                    if x not in seen:
-                        seen.add(x)
-                        stack.extend(rel[x])
-                return seen
+                return predecessors(rel, i)
             pred = {i: set(after.get(i, ())) for i in range(n)}
             out = []
             for i in range(n):
@@ -2166,11 +2146,7 @@ class Reifier:
             return ent[1] is None or o in self.objects_of(ent[1])
 
         later = []
-        for sym, gt in self.tasks.items():
-            if not gt.primitive:
-                continue
-            a = self.d.action(gt.name)
-            env = {p.name: v for p, v in zip(a.params, gt.args)}
+        for sym, gt, a, env in self._ground_actions():
             reads: set = set()
             self._reads_of((a.preconditions, a.effects), env, {}, reads)
             if a.is_comm:
