@@ -262,7 +262,7 @@ def test_reads_everyone_agrees_on_add_no_communication_ticks(monkeypatch):
     plain = parse_hatp((root / "wasted_time.hatp").read_text(), "wasted_time.hatp")
     tight = {name: reify(d, PlanOptions()).horizon for name, d in (("bm", bm), ("plain", plain))}
     results = {name: asp_solve(d, PlanOptions()) for name, d in (("bm", bm), ("plain", plain))}
-    monkeypatch.setattr(Reifier, "divergent", lambda self: None)
+    monkeypatch.setattr(Reifier, "divergence", lambda self: None)
     loose_bm = reify(bm, PlanOptions()).horizon
     assert tight["bm"] < loose_bm
     for name, d in (("bm", bm), ("plain", plain)):

@@ -85,7 +85,7 @@ def test_only_reads_that_may_differ_bound_the_ticks(tmp_path, monkeypatch):
     domain = _domain(tmp_path, 5)
     tight = reify(domain, PlanOptions()).horizon
     results = {"asp": asp_solve(domain, PlanOptions()), "procedural": procedural_solve(domain, PlanOptions())}
-    monkeypatch.setattr(Reifier, "divergent", lambda self: None)
+    monkeypatch.setattr(Reifier, "divergence", lambda self: None)
     loose = reify(domain, PlanOptions()).horizon
     assert tight < loose
     assert results["asp"].report == results["procedural"].report == "OK"

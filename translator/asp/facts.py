@@ -1438,7 +1438,7 @@ class Reifier:
         on which `agent` may believe otherwise than myself when action `sym` comes
         (divergence, may_precede): the communication actions for it that can come before
         the action."""
-        div = None if self.divergent() is None else self.divergent_before(sym)
+        div = None if self.divergence() is None else self.divergent_before(sym)
         n = 0
 
         def may_differ(ent, an) -> bool:
