@@ -31,7 +31,7 @@ def _reified(domain):
 
 def test_who_may_believe_otherwise(tmp_path):
     r = _reified(_domain(tmp_path, 4))
-    div = r.divergent()
+    div = set(r.divergence())
     # an agent takes part in every action that changes its own hand
     assert (H, "hasInRightHand", H) not in div and (A, "hasInRightHand", A) not in div
     # a hand-over between the robot and Herakles changes two hands Athena does not see
@@ -50,7 +50,7 @@ def test_only_what_may_have_happened_before_an_action_counts(tmp_path):
     # nothing moves tape 1 before its first PickObject (only its own task's actions move it,
     # and PickObject comes first in each of its decompositions), though someone else's
     # PickObject or ThrowObject moves it out of sight of Herakles later
-    assert ("TAPE_1", "isIn", H) in r.divergent()
+    assert ("TAPE_1", "isIn", H) in r.divergence()
     assert bound[("PickObject", (H, "TAPE_1"))] == 0
     # Athena believes tape 2 is behind the wrong box from the start: PickObject reads it
     assert bound[("PickObject", (A, "TAPE_2"))] == 1
@@ -93,4 +93,4 @@ def test_only_reads_that_may_differ_bound_the_ticks(tmp_path, monkeypatch):
     assert results["asp"].objective == results["procedural"].objective
     # a belief sweep may set any statement otherwise: nothing is known to agree
     r = Reifier(domain, PlanOptions(), variants=(domain, dataclasses.replace(domain)))
-    assert r.divergent() is None
+    assert r.divergence() is None

@@ -1164,13 +1164,6 @@ class Reifier:
                 a = self.d.action(gt.name)
                 yield sym, gt, a, {p.name: v for p, v in zip(a.params, gt.args)}
 
-    def divergent(self) -> Optional[frozenset]:
-        """(E, a, P) such that agent P's belief of E.a may at some point differ from myself's
-        (None in a place: any), or None when anything may (a belief sweep: the variants set
-        other statements)."""
-        d = self.divergence()
-        return None if d is None else frozenset(d)
-
     def divergence(self) -> Optional[dict]:
         """(E, a, P) -> the actions (a bit set over the ground primitives, -1: from the
         start) after which agent P's belief of E.a may differ from myself's (None in a
