@@ -1332,12 +1332,8 @@ class Reifier:
         """divergence()'s triples for one ground action's effects (env: its parameters) into
         out, and into kills those it makes agree (a constant given to myself and to P)."""
         def key(t):
-            e = self.me if isinstance(t.base, Myself) else self.static_term(t.base, env)
-            ent = e if isinstance(e, str) and self.object(e) is not None else None
-            if isinstance(t.attr, str):
-                return ent, t.attr
-            v = env.get(t.attr.name)
-            return ent, (v.name if isinstance(v, AttrName) else None)
+            ent, an = self._read_key(t, env, {})
+            return (ent if isinstance(ent, str) else None), an
 
         def const(v):
             if isinstance(v, (Var, ObjRef, Lit)):
@@ -1442,12 +1438,7 @@ class Reifier:
                     continue
                 if a is not None and an is not None and a != an:
                     continue
-                if e is None or ent is None:
-                    return True
-                if isinstance(ent, str):
-                    if e == ent:
-                        return True
-                elif ent[1] is None or self.object(e) in self.objects_of(ent[1]):
+                if e is None or self._may_name(ent, e):
                     return True
             return False
 
@@ -2133,11 +2124,6 @@ class Reifier:
                 if lt > bound.get(key, 0):
                     bound[key] = lt
 
-        def matches(ent, o) -> bool:
-            if isinstance(ent, str):
-                return ent == o.name
-            return ent[1] is None or o in self.objects_of(ent[1])
-
         later = []
         for sym, gt, a, env in self._ground_actions():
             reads: set = set()
@@ -2154,13 +2140,13 @@ class Reifier:
         top = max(last.values(), default=0)
         of_entity: dict[str, int] = {}
         for o in self.d.objects:
-            of_entity[o.name] = max([lt for (e, _), lt in bound.items() if matches(e, o)], default=0)
+            of_entity[o.name] = max([lt for (e, _), lt in bound.items() if self._may_name(e, o.name)], default=0)
         for reads, about in later:
             note(reads, top if about is None else of_entity.get(about.name, 0))
         for o in self.d.objects:
             for at in self.attributes_of(o.type):
                 lt = max([v for (e, an), v in bound.items()
-                          if an in (None, at.name) and matches(e, o)], default=0)
+                          if an in (None, at.name) and self._may_name(e, o.name)], default=0)
                 if lt:
                     self.emit(f"rdend({self.var(o.name, at.name)},{lt}).")
 
@@ -2184,6 +2170,13 @@ class Reifier:
             v = env.get(x.attr.name)
             an = v.name if isinstance(v, AttrName) else None
         return ent, an
+
+    def _may_name(self, ent, name: str) -> bool:
+        """Whether a read's entity (_read_key: a name, or ("*", a type or None)) may be the
+        object `name`."""
+        if isinstance(ent, str):
+            return ent == name
+        return ent[1] is None or self.object(name) in self.objects_of(ent[1])
 
     def _reads_of(self, x, env, typed: dict, out: set) -> None:
         """The (entity, attribute) pairs x may read (read_ends); an effect's target counts as
