@@ -27,6 +27,7 @@ from ..model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalan
 from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
 from .facts import Facts, reify, q
+from . import prune
 from .ticks import SplitProgram, split_program
 
 ENC_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "encodings")
@@ -47,11 +48,13 @@ def encodings_text() -> str:
 _SPLIT_CACHE: dict = {}
 
 
-def split_encodings(facts: Facts) -> SplitProgram:
-    """The encodings and the facts' step rules with per-tick predicate names (ticks.py).
+def split_encodings(facts: Facts, encodings: Optional[str] = None) -> SplitProgram:
+    """The encodings (by default as written; the session gives those it grounds, prune.py)
+    and the facts' step rules with per-tick predicate names (ticks.py).
     Rewriting takes about 0.7 s, so the result is kept per process and in the temporary
     directory (as lark keeps its parser), keyed by the hash of the text and of ticks.py."""
-    text = "#program step(k).\n" + facts.step_rules + "\n" + encodings_text()
+    text = ("#program step(k).\n" + facts.step_rules + "\n"
+            + (encodings_text() if encodings is None else encodings))
     sp = _SPLIT_CACHE.get(text)
     if sp is None:
         import hashlib
@@ -156,10 +159,21 @@ class AspSession:
         self.ctl = clingo.Control(args, logger=lambda code, msg: None)
         t0 = time.perf_counter()
         self.ctl.add("base", [], self.facts.text)
-        self.ctl.add("step", ["k"], self.facts.step_rules)
-        self.ctl.add("base", [], encodings_text())
+        table = prune.statements(encodings_text())
+        for (part, params), text in prune.by_part(table, ("base",)).items():
+            self.ctl.add(part, list(params), text)
         self.ctl.ground([("base", [])])
         self.base_atoms = len(self.ctl.symbolic_atoms)
+        # the other parts only with the statements that can fire for these facts (prune.py)
+        sa = self.ctl.symbolic_atoms
+        possible = {(n, a) for n, a, _ in sa.signatures if next(iter(sa.by_signature(n, a)), None)}
+        extra = prune.read_statements("#program step(k).\n" + self.facts.step_rules)
+        possible.update(g for s in extra for g in s.gives)
+        self.statements = prune.live(table, possible)
+        for (part, params), text in prune.by_part(
+                [s for s in self.statements if s.part != "base"]).items():
+            self.ctl.add(part, list(params), text)
+        self.ctl.add("step", ["k"], self.facts.step_rules)
         # the ticks from split_from on are ground with per-tick names (ticks.py)
         self.split: Optional[SplitProgram] = None
         self.split_from: Optional[int] = None
@@ -201,7 +215,8 @@ class AspSession:
         while self.grounded < h + 1:
             first = self.grounded + 1
             if self.split is None and self._tick_names_from(first, h):
-                self.split, self.split_from = split_encodings(self.facts), first
+                self.split, self.split_from = split_encodings(
+                    self.facts, prune.program(self.statements)), first
             ks = range(first, min(h + 1, first + self.TICKS_PER_CALL - 1) + 1)
             if self.split is None:
                 self.ctl.ground([("step", [clingo.Number(k)]) for k in ks])
