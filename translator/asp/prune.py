@@ -13,8 +13,9 @@ predicate of its positive body is possible; a live statement makes its head pred
 possible) gives the live statements, and only those are given to clingo for `step(k)` and
 `horizon(h)`. Predicates are compared by name and arity only, which is coarse but sound:
 a body literal is counted only where it is a plain positive atom (an aggregate, a
-conditional literal or a comparison never makes a statement dead), and a head gives every
-predicate that occurs in it.
+conditional literal or a comparison never makes a statement dead), and a head gives the
+predicates of its atoms (of a choice's or a disjunction's elements; classical negation
+counted as the atom), whatever their conditions.
 
 Reading the encodings' statements with clingo.ast costs about 50 ms (the attribute access
 of each node goes through the C library), so the table of statements is kept in the
