@@ -9,6 +9,7 @@ import os
 import pytest
 
 import translator.asp.prune as P
+from translator.asp import disk_cache
 import translator.asp.solve as S
 from translator.frontend import load_scenario
 from translator.options import PlanOptions
@@ -53,10 +54,15 @@ def test_the_fixpoint_keeps_what_can_fire_in_any_order_of_statements():
 
 
 def test_the_statement_table_is_kept_and_read_back_the_same(tmp_path, monkeypatch):
-    monkeypatch.setattr(P.tempfile, "gettempdir", lambda: str(tmp_path))
+    monkeypatch.setattr(disk_cache.tempfile, "gettempdir", lambda: str(tmp_path))
     P._CACHE.clear()
     first = P.statements(PROGRAM)
     assert len(list(tmp_path.glob("hatp-asp-rules-*.json"))) == 1
+    P._CACHE.clear()
+    assert P.statements(PROGRAM) == first
+    # a file that does not decode (another version's, half written) is computed anew
+    (path,) = tmp_path.glob("hatp-asp-rules-*.json")
+    path.write_text('[["step"]]')
     P._CACHE.clear()
     assert P.statements(PROGRAM) == first
 

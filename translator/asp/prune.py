@@ -25,14 +25,13 @@ parser and ticks.py its rewriting. `cli.py translate` prints the program as writ
 
 from __future__ import annotations
 
-import hashlib
-import json
-import os
-import tempfile
 from dataclasses import dataclass
 from typing import Iterable, Optional
 
 from clingo import ast
+from clingo.symbol import SymbolType
+
+from . import disk_cache
 
 Signature = tuple[str, int]
 
@@ -59,7 +58,7 @@ def _functions(node, out: list) -> None:
             return
         for key in node.child_keys:
             _functions(getattr(node, key), out)
-    elif isinstance(node, (list, tuple)) or type(node).__name__ == "ASTSequence":
+    elif isinstance(node, (list, tuple, ast.ASTSequence)):
         for x in node:
             _functions(x, out)
 
@@ -87,7 +86,7 @@ def _terms(term, out: list) -> None:
             _terms(x, out)
     elif t == ast.ASTType.UnaryOperation:       # classical negation: -p(X) gives p as well
         _terms(term.argument, out)
-    elif t == ast.ASTType.SymbolicTerm and str(term.symbol)[:1].isalpha():
+    elif t == ast.ASTType.SymbolicTerm and term.symbol.type == SymbolType.Function:
         out.append((term.symbol.name, len(term.symbol.arguments)))
 
 
@@ -134,25 +133,13 @@ _CACHE: dict = {}
 def statements(text: str) -> list[Statement]:
     """read_statements(text), kept per process and in the temporary directory."""
     table = _CACHE.get(text)
-    if table is not None:
-        return table
-    with open(__file__, "rb") as fh:
-        key = hashlib.sha256(fh.read() + text.encode()).hexdigest()[:32]
-    path = os.path.join(tempfile.gettempdir(), f"hatp-asp-rules-{key}.json")
-    try:
-        with open(path) as fh:
-            table = [Statement(p, tuple(ps), t, tuple(map(tuple, n)), tuple(map(tuple, g)))
-                     for p, ps, t, n, g in json.load(fh)]
-    except (OSError, ValueError, TypeError):
-        table = read_statements(text)
-        try:
-            tmp = f"{path}.{os.getpid()}"
-            with open(tmp, "w") as fh:
-                json.dump([[s.part, s.params, s.text, s.needs, s.gives] for s in table], fh)
-            os.replace(tmp, path)
-        except OSError:
-            pass
-    _CACHE[text] = table
+    if table is None:
+        table = disk_cache.cached(
+            "rules", __file__, text, read_statements,
+            lambda table: [[s.part, s.params, s.text, s.needs, s.gives] for s in table],
+            lambda rows: [Statement(p, tuple(ps), t, tuple(map(tuple, n)), tuple(map(tuple, g)))
+                          for p, ps, t, n, g in rows])
+        _CACHE[text] = table
     return table
 
 

@@ -27,7 +27,7 @@ from ..model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalan
 from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
 from .facts import Facts, reify, q
-from . import prune
+from . import disk_cache, prune
 from .ticks import SplitProgram, split_program
 
 ENC_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "encodings")
@@ -57,29 +57,14 @@ def split_encodings(facts: Facts, encodings: Optional[str] = None) -> SplitProgr
             + (encodings_text() if encodings is None else encodings))
     sp = _SPLIT_CACHE.get(text)
     if sp is None:
-        import hashlib
-        import json
-        import tempfile
         from . import ticks
-        with open(ticks.__file__, "rb") as fh:
-            key = hashlib.sha256(fh.read() + text.encode()).hexdigest()[:32]
-        path = os.path.join(tempfile.gettempdir(), f"hatp-asp-ticks-{key}.json")
-        try:
-            with open(path) as fh:
-                d = json.load(fh)
-            sp = SplitProgram(d["step"], {(n, a): i for n, a, i in d["split"]},
-                              d["low"], d["high"])
-        except (OSError, ValueError, KeyError, TypeError):
-            sp = split_program(text)
-            try:
-                tmp = f"{path}.{os.getpid()}"
-                with open(tmp, "w") as fh:
-                    json.dump({"step": sp.step_template,
-                               "split": [[n, a, i] for (n, a), i in sp.split.items()],
-                               "low": sp.low, "high": sp.high}, fh)
-                os.replace(tmp, path)
-            except OSError:
-                pass
+        sp = disk_cache.cached(
+            "ticks", ticks.__file__, text, split_program,
+            lambda sp: {"step": sp.step_template,
+                        "split": [[n, a, i] for (n, a), i in sp.split.items()],
+                        "low": sp.low, "high": sp.high},
+            lambda d: SplitProgram(d["step"], {(n, a): i for n, a, i in d["split"]},
+                                   d["low"], d["high"]))
         _SPLIT_CACHE[text] = sp
     # the facts define no tick predicate (tests/test_ticks.py checks it on every scenario)
     return sp
