@@ -150,27 +150,17 @@ def live(table: Iterable[Statement], possible: set[Signature],
     to the fixpoint in which the live statements' heads are possible too."""
     table = list(table)
     possible = set(possible)
-    pending = [s for s in table if s.part not in keep_parts]
-    alive: set[int] = set()
+    alive = {i for i, s in enumerate(table) if s.part in keep_parts}
     changed = True
     while changed:
         changed = False
-        for i, s in enumerate(pending):
+        for i, s in enumerate(table):
             if i not in alive and all(n in possible for n in s.needs):
                 alive.add(i)
                 if not possible.issuperset(s.gives):
                     possible.update(s.gives)
                     changed = True
-    out = []
-    j = 0
-    for s in table:
-        if s.part in keep_parts:
-            out.append(s)
-        else:
-            if j in alive:
-                out.append(s)
-            j += 1
-    return out
+    return [s for i, s in enumerate(table) if i in alive]
 
 
 def by_part(table: Iterable[Statement], parts: Optional[tuple[str, ...]] = None) -> dict:
