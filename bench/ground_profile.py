@@ -65,10 +65,8 @@ def main(argv=None) -> int:
     h = a.horizon or min(sess.facts.min_ticks, sess.facts.horizon)
     calls = _timed_calls(sess)
     sess._ground_to(h)
-    print(f"base: {base_s:.3f} s (translation and base part), {sess.base_atoms} atoms; "
-          f"per-tick names from tick {sess.split_from}" if sess.split_from else
-          f"base: {base_s:.3f} s (translation and base part), {sess.base_atoms} atoms; "
-          "no per-tick names")
+    names = f"per-tick names from tick {sess.split_from}" if sess.split_from else "no per-tick names"
+    print(f"base: {base_s:.3f} s (translation and base part), {sess.base_atoms} atoms; {names}")
     print("\n| call | seconds | atoms added |\n| --- | ---: | ---: |")
     for parts, secs, n in calls:
         name = parts[0] if len(parts) == 1 else f"{parts[0]} .. {parts[-1]}"
