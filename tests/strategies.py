@@ -296,6 +296,11 @@ class _Gen:
                 agent = self.agent_term(env)
                 if self.bool(0.6):
                     value = AttrRef(base, a.name, agent=Myself())   # E(X).a = E(myself).a
+                elif self.bool(0.3):
+                    # forgetting (S16 copies unknown as it is): E(X).a = unknown, or another
+                    # agent's belief E(X).a = E(Y).a; with X myself, a later read may ask
+                    value = self.pick([BeliefLit(UNKNOWN),
+                                       AttrRef(base, a.name, agent=self.agent_term(env))])
                 else:
                     value = self.value_term(env, a.value_type, reads=False)
                 return Assign(AttrRef(base, a.name, agent=agent), value)

@@ -106,6 +106,9 @@ CASES = {
     "question_in_select.hatp": dict(
         report="QUESTION", objective=[(1, 1)], cost=1, makespan=1,
         steps=[("AskForInformation", (J, "BOB", "KEY", AttrName("isIn")))]),
+    "question_after_hiding.hatp": dict(
+        report="QUESTION", objective=[(1, 1)], cost=1, makespan=1,
+        steps=[("AskForInformation", (J, "BOB", "KEY", AttrName("isIn")))]),
     "copresence.hatp": dict(
         report="OK", objective=[(1, 5)], cost=5, makespan=3,
         steps=[("GiveInformationAbout", (J, "ANNA", "TAPE", AttrName("isIn"))),
@@ -290,6 +293,24 @@ def test_question_in_select_asks_the_first_agent_who_knows_then_plans(planner_na
     assert result.steps() == [("OpenDrawer", (J, "DRAWER2")), ("Take", (J, "KEY"))]
     assert objective(result) == [(1, 3)] and result.cost == 3 and result.makespan == 2
     assert all(p.communication is None for p in result.primitives)
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
+def test_a_question_asked_again_after_its_answer_stops_the_rounds(planner_name):
+    # HideKey makes KEY.isIn unknown to myself again in every round (S12 plans again from
+    # the initial state), so the second round asks the same question: the driver stops there
+    # instead of asking it until the round limit
+    from translator.driver import run_rounds
+    domain = load("question_after_hiding.hatp")
+    lines: list[str] = []
+    result = run_rounds(domain, planner_name, PlanOptions(), interactive=False, max_rounds=5,
+                        echo=lines.append)
+    assert [r["report"] for r in result.rounds] == ["QUESTION", "QUESTION"]
+    asked = {"agent": "BOB", "entity": "KEY", "attribute": "isIn"}
+    assert [r["question"] for r in result.rounds] == [asked, asked]
+    assert result.rounds[0]["answer"] == "DRAWER2" and "answer" not in result.rounds[1]
+    assert result.report == "QUESTION"
+    assert any(line.startswith("stopped: round 1 answered this question") for line in lines)
 
 
 @pytest.mark.parametrize("planner_name", PLANNERS)

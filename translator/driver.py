@@ -42,8 +42,18 @@ def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: 
             rounds.append(entry)
             break
         q = result.question
-        value = _answer(domain, q, interactive, ask_user)
         entry["question"] = {"agent": q.agent, "entity": q.entity, "attribute": q.attribute}
+        earlier = next((r for r in rounds if r.get("question") == entry["question"]), None)
+        if earlier is not None:
+            # S12 plans again from the initial state with the answer: asked again, the
+            # question is about a variable an effect made unknown, and no answer can help
+            rounds.append(entry)
+            echo(f"stopped: round {earlier['round']} answered this question already; planning "
+                 f"again from the initial state asks it again, since an effect makes "
+                 f"{q.entity}.{q.attribute} unknown to myself")
+            result.rounds = rounds
+            return result
+        value = _answer(domain, q, interactive, ask_user)
         entry["answer"] = value_to_json(value)
         rounds.append(entry)
         echo(f"  answer: {q.entity}.{q.attribute} = {value_to_json(value)} (from "

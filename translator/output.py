@@ -174,8 +174,11 @@ def text(domain: Domain, result: PlanResult) -> str:
     lines: list[str] = []
     for r in result.rounds:
         q = r.get("question")
-        extra = (f", asked {q['agent']} about {q['entity']}.{q['attribute']}, answer {r.get('answer')}"
-                 if q else "")
+        extra = ""
+        if q:
+            answered = (f"answer {r['answer']}" if "answer" in r
+                        else "asked again, not answered")
+            extra = f", asked {q['agent']} about {q['entity']}.{q['attribute']}, {answered}"
         lines.append(f"round {r.get('round')}: {r.get('report')}{extra} ({r.get('time_s')} s)")
     if result.report == "NO_PLAN":
         lines.append(report_line(result))

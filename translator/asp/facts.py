@@ -65,6 +65,7 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
                      StrVal, Subtask, UndesirableSequence, UndesirableState, Var, WastedTime,
                      NOPOS)
 from ..options import PlanOptions
+from .knowledge import may_become_unknown
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
 _UNDECIDED = object()    # static_term: the value depends on the state
@@ -1750,7 +1751,18 @@ class Reifier:
                         self.emit(f"commact({kind},{q(p)},{q(o.name)},{self.val(t)},{sym}).")
         name = d.comm_action("question")
         if name is not None and d.action(name) is not None:
-            for (e, an), vs in self.answerable.items():
+            # the variables a question can be about: those myself does not know initially
+            # (answerable: the answer is an external) and those an effect may make unknown
+            # to myself (an answer about one of these rebuilds the program)
+            ground = [(d.action(gt.name), gt.args) for gt in list(self.tasks.values())
+                      if gt.primitive and d.action(gt.name) is not None]
+            variables = [(e, a.name) for e, a in self.vars]
+            lost = may_become_unknown(self.me, ground, self.answerable, variables)
+            askable = dict(self.answerable)
+            for e, an in variables:
+                if (e, an) in lost and (e, an) not in askable:
+                    askable[(e, an)] = self.var(e, an)
+            for (e, an), vs in askable.items():
                 for p in others:
                     sym = self.use_task(name, (self.me, p, e, AttrName(an)))
                     self.tasks[sym].comm = "question"
