@@ -25,10 +25,9 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Optional, Union
 
-from lark import Lark, Token, Transformer
-from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
-
 from .errors import HatpError
+from .lark_import import (Lark, Token, Transformer, UnexpectedEOF, UnexpectedInput,
+                          UnexpectedToken)
 from .persistence import MethodInfo, persistent_preconditions
 from .symmetry import with_classes
 from .model import (AGENT, ATTRIBUTE, ENTITY, PRIMITIVE_TYPES, TRUE, Action, And, Assign,

@@ -70,6 +70,11 @@ class _Special:
     def __repr__(self) -> str:
         return self.name.upper()
 
+    def __reduce__(self) -> str:
+        # the two values are singletons (compared with `is`): a pickle names them
+        # (translator/parse_cache.py keeps models as pickles)
+        return self.name.upper()
+
 
 UNKNOWN = _Special("unknown")
 KNOWN = _Special("known")
@@ -476,6 +481,21 @@ class Problem:
     world: tuple[InitialValue, ...] = ()
     goal: Optional[And] = None
     pos: Pos = field(default=NOPOS, compare=False)
+
+
+class BmEntry(tuple):
+    """A `(kind, commAction name)` pair of Domain.belief_management that also remembers where
+    it was written (`.pos`), so that checks can point at it. It compares as a plain tuple."""
+
+    pos: Pos
+
+    def __new__(cls, kind: str, name: str, pos: Pos):
+        obj = super().__new__(cls, (kind, name))
+        obj.pos = pos
+        return obj
+
+    def __reduce__(self):
+        return (BmEntry, (self[0], self[1], self.pos))
 
 
 @dataclass(frozen=True)

@@ -19,13 +19,11 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Iterable, Optional, Union
 
-from lark import Lark, Token, Tree
-from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
-from lark.lexer import PatternStr
-
 from .errors import HatpError
+from .lark_import import (Lark, PatternStr, Token, Tree, UnexpectedCharacters,
+                          UnexpectedInput, UnexpectedToken)
 from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
-                    Assign, AttrRef, Attribute, BeliefLit, BinOp, Binding, Call, Compare,
+                    Assign, BmEntry, AttrRef, Attribute, BeliefLit, BinOp, Binding, Call, Compare,
                     Decomposition, Domain, EffortBalancing, EntityType, ForallEff, IfEff,
                     InitialValue, IntricateLinks, Lit, Member, Method, Myself, Not, Obj, ObjRef,
                     Or, Param, PatternStep, Pos, Problem, Quant, SetAdd, SetRemove, Size, StrVal,
@@ -47,21 +45,6 @@ _TERMINAL_WORDS = {
     "RULE_KIND": "'effortBalancing', 'wastedTime' or 'intricateLinks'",
     "$END": "the end of the file",
 }
-
-
-class BmEntry(tuple):
-    """A `(kind, commAction name)` pair of Domain.belief_management that also remembers where
-    it was written (`.pos`), so that checks can point at it. It compares as a plain tuple."""
-
-    pos: Pos
-
-    def __new__(cls, kind: str, name: str, pos: Pos):
-        obj = super().__new__(cls, (kind, name))
-        obj.pos = pos
-        return obj
-
-    def __reduce__(self):
-        return (BmEntry, (self[0], self[1], self.pos))
 
 
 # --------------------------------------------------------------------------- public interface
