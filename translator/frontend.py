@@ -11,6 +11,7 @@ from typing import Optional
 from .checks import check_domain
 from .errors import HatpError, HatpWarning
 from .model import Domain, Pos, Problem
+from .parse_cache import parsed
 
 TASK_FILE = "<--task>"
 
@@ -33,8 +34,9 @@ def load_scenario(paths: tuple[str, ...], costs: Optional[str] = None,
         if len(paths) != 1:
             raise HatpError(Pos(paths[1], 1, 1), f"a HATP scenario is one file, got "
                                                  f"{len(paths)} files")
-        from .parser import parse_hatp  # lark and the grammar: not for HDDL
-        domain = parse_hatp(texts[0], paths[0])
+        # the model kept from an earlier run of the same text (parse_cache.py), else parsed:
+        # lark and the grammar are imported only then (and never for HDDL)
+        domain = parsed(texts[0], paths[0], _parse_hatp)
     if costs is not None:
         if not os.path.isfile(costs):
             raise HatpError(Pos(costs, 1, 1), "costs module not found: expected a Python file")
@@ -42,6 +44,11 @@ def load_scenario(paths: tuple[str, ...], costs: Optional[str] = None,
     if task is not None:
         domain = with_task(domain, task)
     return domain, check_domain(domain)
+
+
+def _parse_hatp(text: str, path: str) -> Domain:
+    from .parser import parse_hatp
+    return parse_hatp(text, path)
 
 
 def read_source(path: str) -> str:
