@@ -16,6 +16,7 @@ Prints three tables, each measured in process with the planner's own session (so
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import collections
 import os
 import re
@@ -53,14 +54,19 @@ def main(argv=None) -> int:
     ap.add_argument("paths", nargs="+", help="a .hatp file, or an HDDL domain and problem")
     ap.add_argument("--horizon", type=int, help="ground to this tick (default: the first horizon)")
     ap.add_argument("--top", type=int, default=0, help="the N costliest statements at an empty tick")
+    ap.add_argument("--costs", help="the scenario's cost functions (a Python file, as cli.py's)")
+    ap.add_argument("--max-steps", type=int, help="as cli.py's (default: PlanOptions')")
+    ap.add_argument("--max-depth", type=int, help="as cli.py's (default: PlanOptions')")
     a = ap.parse_args(argv)
+    bounds = {k: v for k, v in (("max_steps", a.max_steps), ("max_depth", a.max_depth))
+              if v is not None}
+    t0 = time.perf_counter()
     try:
-        domain, _ = load_scenario(a.paths)
+        domain, _ = load_scenario(a.paths, costs=a.costs)
+        sess = S.AspSession(domain, dataclasses.replace(PlanOptions(), **bounds))
     except HatpError as err:
         print(err, file=sys.stderr)
         return 2
-    t0 = time.perf_counter()
-    sess = S.AspSession(domain, PlanOptions())
     base_s = time.perf_counter() - t0
     h = a.horizon or min(sess.facts.min_ticks, sess.facts.horizon)
     calls = _timed_calls(sess)

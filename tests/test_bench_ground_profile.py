@@ -31,3 +31,14 @@ def test_the_calls_cover_the_ticks_four_at_a_time_and_sum_to_the_atoms(capsys):
 def test_bad_input_is_an_error_line_and_exit_2(capsys, tmp_path):
     assert ground_profile.main([str(tmp_path / "missing.hatp")]) == 2
     assert "error:" in capsys.readouterr().err
+
+
+def test_cost_functions_and_bounds_are_the_command_lines(capsys):
+    # fetch_deliver.hatp's costs are functions of a Python file: without it, an error line
+    path = str(ROOT / "scenarios" / "fetch_deliver.hatp")
+    assert ground_profile.main([path]) == 2
+    assert "cost function" in capsys.readouterr().err
+    costs = str(ROOT / "scenarios" / "fetch_deliver_costs.py")
+    assert ground_profile.main([path, "--costs", costs, "--max-steps", "12"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("base: ") and "| total |" in out
