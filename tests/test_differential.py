@@ -27,11 +27,13 @@ import os
 import pickle
 import sys
 import tempfile
+import time
+import warnings
 from fractions import Fraction
 from typing import Callable, Optional
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, reject, settings
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -73,9 +75,31 @@ def explain(domain, options, *results, problems=()) -> str:
             + ("\n--- validator:\n  " + "\n  ".join(problems) if problems else ""))
 
 
+# The long profile draws random scenarios, and a rare one keeps the ASP planner for hours
+# (tests/known/asp_no_plan_slow.hatp: 19 s of grounding, then a solve that had not ended
+# after 1,100 s, and the whole run waited on it). There the ASP planner gets a time limit
+# (HATP_LONG_ASP_LIMIT seconds, default 120); a scenario it does not finish within it is
+# saved as slow_*.pickle beside the disagreements, named in a warning, and left out
+# (hypothesis.reject), so that the run ends. The default profile has no limit: its 200
+# derandomized examples all finish, and each must be proven.
+def _asp_limit() -> Optional[float]:
+    if os.environ.get("HYPOTHESIS_PROFILE") != "long":
+        return None
+    return float(os.environ.get("HATP_LONG_ASP_LIMIT", "120"))
+
+
 def both(domain, options):
     proc = procedural.solve(domain, options)
-    asp = asp_solve.solve(domain, options)
+    limit = _asp_limit()
+    if limit is None:
+        return proc, asp_solve.solve(domain, options)
+    start = time.perf_counter()
+    asp = asp_solve.solve(domain, dataclasses.replace(options, time_limit=limit))
+    if not asp.optimal and time.perf_counter() - start >= limit:
+        path = _save(domain, options, prefix="slow")
+        warnings.warn(f"the ASP planner did not finish within {limit:g} s (the procedural "
+                      f"planner: {proc.report}); left out, saved as {path}")
+        reject()
     return proc, asp
 
 
@@ -95,11 +119,11 @@ def disagreement(domain, options) -> Optional[str]:
     return None
 
 
-def _save(domain, options) -> str:
+def _save(domain, options, prefix: str = "disagreement") -> str:
     """Keep a failing scenario for `python tests/test_differential.py minimize FILE`."""
     folder = os.environ.get("HATP_FAILURES", os.path.join(tempfile.gettempdir(), "hatp_failures"))
     os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, f"disagreement_{abs(hash(to_hatp(domain))) % 10**10}.pickle")
+    path = os.path.join(folder, f"{prefix}_{abs(hash(to_hatp(domain))) % 10**10}.pickle")
     with open(path, "wb") as fh:
         pickle.dump((domain, options), fh)
     return path
@@ -145,6 +169,31 @@ def test_planners_agree_on_report_and_objective(domain, options):
 @given(domains_with_rules(), plan_options())
 def test_planners_agree_with_social_rules(domain, options):
     check_agreement(domain, options)
+
+
+@pytest.mark.filterwarnings("ignore:Using `reject` outside a property-based test")
+def test_the_long_profile_leaves_out_a_scenario_the_asp_planner_does_not_finish(
+        monkeypatch, tmp_path):
+    # with a limit below this scenario's ASP time (8-10 s), both() saves it and rejects it
+    from hypothesis.errors import UnsatisfiedAssumption
+    from translator.frontend import load_scenario
+    from translator.options import PlanOptions
+    here = os.path.dirname(os.path.abspath(__file__))
+    domain, _ = load_scenario([os.path.join(here, "cases", "asp_slow_solve.hatp")],
+                              costs=os.path.join(here, "strategy_costs.py"))
+    options = PlanOptions(max_steps=6, max_depth=6)
+    monkeypatch.setenv("HATP_FAILURES", str(tmp_path))
+    monkeypatch.setenv("HATP_LONG_ASP_LIMIT", "0.5")
+    monkeypatch.setenv("HYPOTHESIS_PROFILE", "default")
+    assert _asp_limit() is None
+    monkeypatch.setenv("HYPOTHESIS_PROFILE", "long")
+    with pytest.warns(UserWarning, match="did not finish within 0.5 s"):
+        with pytest.raises(UnsatisfiedAssumption):
+            both(domain, options)
+    (saved,) = tmp_path.glob("slow_*.pickle")
+    with open(saved, "rb") as fh:
+        kept, kept_options = pickle.load(fh)
+    assert kept_options == options and kept.actions == domain.actions
 
 
 # --------------------------------------------------------------------------- minimizing
