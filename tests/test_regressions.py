@@ -48,6 +48,34 @@ def test_question_then_complete_plan(planner, text, question):
     assert result.report == "OK" and [p.name for p in result.primitives] == ["Do"]
 
 
+# A set copied from another agent's belief into myself's state (S16 copies unknown as it
+# is): a later read asks, and only the procedural planner did before session 18, where the
+# ASP planner had question actions for what myself did not know initially (NO_PLAN)
+SET_COPIED_FROM_A_BELIEF = """
+factdatabase { define entityType Item;
+  define entityAttributes Item { dynamic set Agent seenBy; }
+  R = myself; H1 = new Agent; H2 = new Agent; ITEM0 = new Item;
+  ITEM0.seenBy <<= H1; ITEM0(H1).seenBy = unknown; ITEM0(H2).seenBy = known; }
+HTN { action Forget(Agent A, Item X) { effects { X(myself).seenBy = X(A).seenBy; }; cost { 1 }; }
+  action Do(Agent A, Item X) { preconditions { H1 in X.seenBy; }; cost { 1 }; }
+  commAction Inform(Agent A, Agent B, Entity E, Attribute T) { cost { 1 }; }
+  commAction Ask(Agent A, Agent B, Entity E, Attribute T) { cost { 1 }; }
+  beliefManagement { information { Inform; }; question { Ask; }; } }
+problem { tasks { 1: Forget(H1, ITEM0); 2: Do(R, ITEM0) > 1; }; }
+"""
+
+
+@pytest.mark.parametrize("planner", ["asp", "procedural"])
+def test_a_set_copied_from_an_unknown_belief_asks(planner):
+    from translator.asp.solve import solve as asp
+    from translator.procedural import solve as procedural
+    domain = parse_hatp(SET_COPIED_FROM_A_BELIEF, "<regression>")
+    result = (asp if planner == "asp" else procedural)(domain, PlanOptions(max_steps=4))
+    assert result.report == "QUESTION"
+    q = result.question
+    assert (q.agent, q.entity, q.attribute) == ("H2", "ITEM0", "seenBy")
+
+
 # --------------------------------------------------------------------------- the horizon cap
 # The ASP horizon is capped at 4 * max_steps + 64 ticks (translator/asp/facts.py). At the cap
 # solve.py asks whether any branch still runs past it (trunc): if none does, the search was
