@@ -179,7 +179,7 @@ def test_the_long_profile_leaves_out_a_scenario_the_asp_planner_does_not_finish(
     from translator.frontend import load_scenario
     from translator.options import PlanOptions
     here = os.path.dirname(os.path.abspath(__file__))
-    domain, _ = load_scenario([os.path.join(here, "cases", "asp_slow_solve.hatp")],
+    domain, _ = load_scenario([os.path.join(here, "known", "asp_slow_solve.hatp")],
                               costs=os.path.join(here, "strategy_costs.py"))
     options = PlanOptions(max_steps=6, max_depth=6)
     monkeypatch.setenv("HATP_FAILURES", str(tmp_path))
