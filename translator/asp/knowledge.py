@@ -42,12 +42,17 @@ def may_become_unknown(me: str, actions: Iterable[tuple[Action, tuple]],
         if found == unknown:
             break
         unknown = found
-    return {v for v in variables if _matches(unknown, v)}
+    return {(e, a) for e, a in variables if _overlaps(unknown, e, a)}
 
 
-def _matches(pairs, var) -> bool:
-    e, a = var
-    return any(pe in (ANY, e) and pa in (ANY, a) for pe, pa in pairs)
+def _same(x, y) -> bool:
+    """Whether two names (either may be ANY) may stand for the same thing."""
+    return x is ANY or y is ANY or x == y
+
+
+def _overlaps(pairs, entity, attr) -> bool:
+    """Whether (entity, attribute), either part ANY, may be one of the pairs."""
+    return any(_same(pe, entity) and _same(pa, attr) for pe, pa in pairs)
 
 
 def _writes_of_unknown(action: Action, args: tuple, env: dict, me: str, unknown):
@@ -80,7 +85,7 @@ def _leaves(effects, env, me, unknown):
                 # E(X).T = E(Y).T with T NULL: once per attribute (S16), each from its own
                 entity_read = _entity(value.base, env, me)
                 for pe, pa in list(unknown):
-                    if entity_read is ANY or pe in (ANY, entity_read):
+                    if _same(pe, entity_read):
                         yield entity, pa
             elif _may_be_unknown(value, env, me, unknown):
                 yield entity, _attr(tgt.attr, env)
@@ -114,10 +119,7 @@ def _may_be_unknown(term, env, me, unknown) -> bool:
         agent = _name(term.agent, env, me)
         if agent != me:
             return True      # another agent's belief (or an agent not known here)
-    entity = _entity(term.base, env, me)
-    attr = _attr(term.attr, env)
-    return any((entity is ANY or pe in (ANY, entity)) and (attr is ANY or pa in (ANY, attr))
-               for pe, pa in unknown)
+    return _overlaps(unknown, _entity(term.base, env, me), _attr(term.attr, env))
 
 
 def _name(term, env, me) -> Optional[str]:
