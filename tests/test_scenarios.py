@@ -314,6 +314,28 @@ def test_a_question_asked_again_after_its_answer_stops_the_rounds(planner_name):
 
 
 @pytest.mark.parametrize("planner_name", PLANNERS)
+def test_the_same_variable_asked_of_another_agent_stops_the_rounds_too(planner_name):
+    # ANNA hides the key (a plain-target write: myself and the participant ANNA no longer
+    # know); BOB and CARL know. Round 1 asks BOB, the first who knows, who then holds the
+    # answer, not `known`; round 2 asks CARL about the same variable, which the answer of
+    # round 1 could not keep known either: the rounds stop there
+    from translator.driver import run_rounds
+    from translator.parser import parse_hatp
+    text = (SCENARIOS / "question_after_hiding.hatp").read_text().replace(
+        "K(myself).isIn = unknown; K(ANNA).isIn = unknown; K(H).isIn = known;",
+        "K(myself).isIn = unknown;").replace(
+        "BOB = new Agent;", "BOB = new Agent;\n  CARL = new Agent;").replace(
+        "KEY.isIn = DRAWER1;", "KEY.isIn = DRAWER1; KEY(BOB).isIn = known; KEY(CARL).isIn = known;"
+    ).replace("1: HideKey(BOB, KEY);", "1: HideKey(ANNA, KEY);")
+    domain = parse_hatp(text, "hiding_from_myself.hatp")
+    result = run_rounds(domain, planner_name, PlanOptions(), interactive=False, max_rounds=5,
+                        echo=lambda s: None)
+    assert [r["question"]["agent"] for r in result.rounds] == ["BOB", "CARL"]
+    assert [r["report"] for r in result.rounds] == ["QUESTION", "QUESTION"]
+    assert "answer" not in result.rounds[1]
+
+
+@pytest.mark.parametrize("planner_name", PLANNERS)
 def test_fetch_deliver_with_the_task_on_the_command_line(planner_name):
     import json
     from click.testing import CliRunner

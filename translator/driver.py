@@ -43,10 +43,13 @@ def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: 
             break
         q = result.question
         entry["question"] = {"agent": q.agent, "entity": q.entity, "attribute": q.attribute}
-        earlier = next((r for r in rounds if r.get("question") == entry["question"]), None)
+        variable = (q.entity, q.attribute)
+        earlier = next((r for r in rounds if "question" in r and
+                        (r["question"]["entity"], r["question"]["attribute"]) == variable), None)
         if earlier is not None:
-            # S12 plans again from the initial state with the answer: asked again, the
-            # question is about a variable an effect made unknown, and no answer can help
+            # S12 plans again from the initial state with the answer, so myself knows the
+            # variable from the start: asked about again (of whichever agent), an effect made
+            # it unknown, and that happens again after any answer
             rounds.append(entry)
             echo(f"stopped: round {earlier['round']} answered this question already; planning "
                  f"again from the initial state asks it again, since an effect makes "
