@@ -13,7 +13,9 @@ def action(effects, params=(Param("H", AGENT),), comm=False):
 
 
 def lost(effects, args=(ANNA,), initially=(), params=(Param("H", AGENT),), comm=False):
-    return may_become_unknown(ME, [(action(effects, params, comm), args)], set(initially), VARS)
+    a = action(effects, params, comm)
+    env = {p.name: v for p, v in zip(a.params, args)}
+    return may_become_unknown(ME, [(a, args, env)], set(initially), VARS)
 
 
 def test_unknown_assigned_to_myself_is_lost_and_to_another_agent_is_not():

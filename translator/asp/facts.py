@@ -1754,8 +1754,7 @@ class Reifier:
             # the variables a question can be about: those myself does not know initially
             # (answerable: the answer is an external) and those an effect may make unknown
             # to myself (an answer about one of these rebuilds the program)
-            ground = [(d.action(gt.name), gt.args) for gt in list(self.tasks.values())
-                      if gt.primitive and d.action(gt.name) is not None]
+            ground = [(a, gt.args, env) for _, gt, a, env in self._ground_actions()]
             variables = [(e, a.name) for e, a in self.vars]
             lost = may_become_unknown(self.me, ground, self.answerable, variables)
             askable = dict(self.answerable)

@@ -26,17 +26,17 @@ NOT_ME = object()  # an agent variable that is never myself (a FORALL filter say
 _UNBOUND = object()
 
 
-def may_become_unknown(me: str, actions: Iterable[tuple[Action, tuple]],
+def may_become_unknown(me: str, actions: Iterable[tuple[Action, tuple, dict]],
                        initially: Iterable[tuple[str, str]],
                        variables: Iterable[tuple[str, str]]) -> set[tuple[str, str]]:
     """The variables (E, a) among `variables` whose myself-value may be UNKNOWN at some tick,
-    given those UNKNOWN initially and the ground actions (action, arguments) that may run."""
+    given those UNKNOWN initially and the ground actions (action, arguments, parameter
+    environment) that may run."""
     actions = list(actions)
     unknown: set[tuple[Optional[str], Optional[str]]] = set(initially)
     while True:
         found = set(unknown)
-        for action, args in actions:
-            env = {p.name: a for p, a in zip(action.params, args)}
+        for action, args, env in actions:
             for target in _writes_of_unknown(action, args, env, me, unknown):
                 found.add(target)
         if found == unknown:
