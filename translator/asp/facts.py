@@ -176,6 +176,7 @@ class Reifier:
         self.partial_id = 0
         self.dls = {}
         self.dec_task = {}
+        self.full_decs: dict[int, tuple] = {}   # full partial -> (task, subtasks, total, conds)
         self.task_children: dict[str, list[list[str]]] = {}   # for the horizon bound
         self._fewest: Optional[dict[str, int]] = None             # fewest_ticks, once computed
         self._fewacts: Optional[dict[str, int]] = None            # fewest_actions, once computed
@@ -703,7 +704,7 @@ class Reifier:
                 continue        # never a branch: its preconditions or an action never hold
             p0 = self.new_partial()
             self.emit(f"alt({gt.sym},{p0},{ai},{self.cond(dec.preconditions, env)}).")
-            self.bindings(gt, ai, dec, 0, p0, env, kids_all, static is True)
+            self.bindings(gt, ai, dec, 0, p0, env, kids_all, static is True, ((dec.preconditions, env),))
         self.task_children[gt.sym] = kids_all
 
     # ------------------------------------------------------------------ static filters
@@ -783,7 +784,7 @@ class Reifier:
         actions for the other participants (S10) whatever myself's value is."""
         return None if self.bm else self.static_value(c, env, strict=True)
 
-    def static_value(self, c, env, strict: bool = False) -> Optional[bool]:
+    def static_value(self, c, env, strict: bool = False, values: Optional[dict] = None) -> Optional[bool]:
         """The truth of condition c in every state, when what decides it reads only static
         attributes (static_state) and takes only the plain forms decided here; None when the
         solver has to decide it. `==`/`!=` between NULL, booleans and object names
@@ -794,7 +795,11 @@ class Reifier:
         object of a FORALL/EXIST: S8), so that reifying c as its truth loses no read that a
         causal link or the precedence of the schedule could rest on (S19-S20); otherwise a
         false conjunct decides a conjunction whatever else it reads, which is what pruning
-        needs. Memoised on (c, env): a precondition is asked for under every binding."""
+        needs. Memoised on (c, env): a precondition is asked for under every binding.
+        values: decide c in these values instead of static_state's (projection.py gives the
+        static ones and one variable's value), not memoised."""
+        if values is not None:
+            return self._static_value(c, env, strict, values)
         if self.static_values is None:
             return None
         if self.bm:
@@ -814,9 +819,10 @@ class Reifier:
             self._static_memo[key] = (c, v)     # c kept alive, so that its id is not reused
         return v
 
-    def _static_value(self, c, env, strict: bool) -> Optional[bool]:
+    def _static_value(self, c, env, strict: bool, values: Optional[dict] = None) -> Optional[bool]:
         if isinstance(c, (And, Or, Not)):
-            vals = [self.static_value(x, env, strict) for x in (c.items if not isinstance(c, Not) else (c.item,))]
+            vals = [self.static_value(x, env, strict, values)
+                    for x in (c.items if not isinstance(c, Not) else (c.item,))]
             if strict and None in vals:
                 return None
             if isinstance(c, Not):
@@ -825,13 +831,13 @@ class Reifier:
         if isinstance(c, Compare):
             if c.op not in ("==", "!="):
                 return None
-            l, r = self.static_term(c.left, env), self.static_term(c.right, env)
+            l, r = self.static_term(c.left, env, values), self.static_term(c.right, env, values)
             if not (_plain(l) and _plain(r)):
                 return None
             eq = type(l) is type(r) and l == r
             return eq if c.op == "==" else not eq
         if isinstance(c, Member):
-            x, st = self.static_term(c.elem, env), self.static_term(c.set_ref, env)
+            x, st = self.static_term(c.elem, env, values), self.static_term(c.set_ref, env, values)
             if type(x) is not str or not isinstance(st, frozenset):
                 return None
             return (x in st) != c.negated
@@ -841,9 +847,9 @@ class Reifier:
             for o in self.objects_of(c.type):
                 e2 = dict(env)
                 e2[c.var] = o.name
-                f = self.static_value(c.filter, e2, strict)
+                f = self.static_value(c.filter, e2, strict, values)
                 # a false filter decides the object's part, except where its body's reads count
-                b = None if f is False and not strict else self.static_value(c.body, e2, strict)
+                b = None if f is False and not strict else self.static_value(c.body, e2, strict, values)
                 if strict and (f is None or b is None):
                     return None
                 if c.kind == "forall":
@@ -857,8 +863,10 @@ class Reifier:
             return _and3(parts) if c.kind == "forall" else _or3(parts)
         return None
 
-    def static_term(self, t, env):
+    def static_term(self, t, env, values: Optional[dict] = None):
         """A term's value in every state (see static_value), or _UNDECIDED."""
+        if values is None:
+            values = self.static_values
         if isinstance(t, Lit):
             return t.value
         if isinstance(t, ObjRef):
@@ -866,10 +874,10 @@ class Reifier:
         if isinstance(t, Var):
             return env.get(t.name, _UNDECIDED)
         if isinstance(t, AttrRef) and t.agent is None and isinstance(t.attr, str):
-            e = self.static_term(t.base, env)
-            if type(e) is not str or self.object(e) is None or self.static_values is None:
+            e = self.static_term(t.base, env, values)
+            if type(e) is not str or self.object(e) is None or values is None:
                 return _UNDECIDED
-            return self.static_values.get((e, t.attr), _UNDECIDED)
+            return values.get((e, t.attr), _UNDECIDED)
         return _UNDECIDED
 
     def truth(self, v: bool) -> int:
@@ -917,9 +925,10 @@ class Reifier:
             r = self._orderings[id(dec)] = (after, total, [] if total else same_orderings(after, len(ids)))
         return r
 
-    def bindings(self, gt, ai, dec, bi, p, env, kids_all, free: bool = False) -> None:
+    def bindings(self, gt, ai, dec, bi, p, env, kids_all, free: bool = False, conds: tuple = ()) -> None:
         # free: every condition on the way to this decomposition holds in every state, so
-        # whether it is a branch does not depend on the state (nests())
+        # whether it is a branch does not depend on the state (nests()); conds: those
+        # conditions, each with its environment (projection.py)
         if bi == len(dec.bindings):
             self.emit(f"full({p}).")
             subs = [self.use_task(s.task, self.ground_args(s, env), s.pos) for s in dec.subtasks]
@@ -927,6 +936,7 @@ class Reifier:
             self.dls[p] = (ai, p, tuple(subs))
             self.emit(f"dlen({p},{len(subs)}).")
             after, total, same = self.orderings(dec)
+            self.full_decs[p] = (gt.sym, tuple(subs), total, conds)
             if total:
                 self.emit(f"dtotal({p}).")
             for j, sym in enumerate(subs, 1):
@@ -971,7 +981,8 @@ class Reifier:
                     self.emit(f"bneed({qn},{self.val(before)}).")
             else:
                 self.emit(f"bonce({p},{qn},{rank},{r}).")
-            self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all, free and static is True)
+            self.bindings(gt, ai, dec, bi + 1, qn, e2, kids_all, free and static is True,
+                          conds + ((b.filter, e2),))
 
     # ------------------------------------------------------------------ interchangeable objects
     # The j-th member of a class (from 0) can be given to a subtask only once the j before it
