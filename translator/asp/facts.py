@@ -66,6 +66,7 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
                      NOPOS)
 from ..options import PlanOptions
 from .knowledge import may_become_unknown
+from . import projection
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
 _UNDECIDED = object()    # static_term: the value depends on the state
@@ -2323,6 +2324,9 @@ class Reifier:
         self.least_costs()
         self.social()
         self.nests()
+        for p, (e, a), x in projection.preferences(self):
+            kind = "hprefm" if a in self.set_attrs else "hpref"
+            self.emit(f"{kind}({p},{self.var(e, a)},{self.val(x)}).")
         self.h = self.horizon()
         import sys
         old = sys.getrecursionlimit()
