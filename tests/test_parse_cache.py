@@ -114,3 +114,27 @@ def test_a_kept_model_loads_without_lark(tmp_path):
     runs = [subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True,
                            text=True, check=True).stdout.split() for _ in range(2)]
     assert runs == [["True", "True"], ["False", "False"]]
+
+
+def test_the_least_recently_used_models_are_removed_beyond_the_bound(cache_dir, monkeypatch):
+    from translator import cache_files
+    monkeypatch.setattr(cache_files, "KEEP", 3)
+    text = SCENARIO.read_text()
+    parse, calls = counting_parse()
+    for t, name in enumerate(["a.hatp", "b.hatp", "c.hatp"], 1):
+        before = set(cache_dir.glob("model-*.pickle")) if cache_dir.exists() else set()
+        parse_cache.parsed(text, name, parse)
+        (new,) = set(cache_dir.glob("model-*.pickle")) - before
+        os.utime(new, (t * 100, t * 100))         # used in this order (file times are coarse)
+    calls.clear()
+    parse_cache.parsed(text, "a.hatp", parse)     # a hit: a is now the most recently used
+    assert calls == []
+    parse_cache.parsed(text, "d.hatp", parse)     # a miss: written, and the oldest removed
+    assert calls == ["d.hatp"]
+    assert len(list(cache_dir.glob("model-*.pickle"))) == 3
+    calls.clear()
+    for name in ("a.hatp", "c.hatp", "d.hatp"):
+        parse_cache.parsed(text, name, parse)
+    assert calls == []                            # still kept
+    parse_cache.parsed(text, "b.hatp", parse)
+    assert calls == ["b.hatp"]                    # b, the least recently used, was removed

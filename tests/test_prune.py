@@ -67,6 +67,30 @@ def test_the_statement_table_is_kept_and_read_back_the_same(tmp_path, monkeypatc
     assert P.statements(PROGRAM) == first
 
 
+def test_the_kept_files_of_a_kind_are_bounded(tmp_path, monkeypatch):
+    from translator import cache_files
+    monkeypatch.setattr(disk_cache.tempfile, "gettempdir", lambda: str(tmp_path))
+    monkeypatch.setattr(cache_files, "KEEP", 2)
+    computed = []
+
+    def run(text):
+        return disk_cache.cached("test", __file__, text, lambda t: computed.append(t) or t,
+                                 lambda r: r, lambda r: r)
+    for t, text in enumerate(["one", "two"], 1):
+        run(text)
+        (path,) = [p for p in tmp_path.glob("hatp-asp-test-*.json") if os.stat(p).st_mtime > 1000]
+        os.utime(path, (t * 100, t * 100))
+    run("one")                          # a hit: "one" is now the most recently used
+    run("three")                        # written; "two", the least recently used, removed
+    assert len(list(tmp_path.glob("hatp-asp-test-*.json"))) == 2
+    computed.clear()
+    run("one")
+    run("three")
+    run("two")
+    assert computed == ["two"]
+    assert len(list(tmp_path.glob("hatp-asp-*.json"))) == 2
+
+
 def _session(name, **kw):
     domain, _ = load_scenario([os.path.join(ROOT, "scenarios", name)])
     return S.AspSession(domain, PlanOptions(**kw))

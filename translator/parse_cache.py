@@ -9,7 +9,8 @@ parses anew. Only a successful parse is kept; errors are always reported by the 
 
 A pickle runs code when it is loaded, so the directory is one of this user's own that no one
 else can write (created with mode 0700; anything else is not used, and the text is parsed).
-`HATP_ASP_PARSE_CACHE=0` turns the cache off.
+`HATP_ASP_PARSE_CACHE=0` turns the cache off. At most cache_files.KEEP models are kept, the
+least recently used removed first.
 """
 
 from __future__ import annotations
@@ -22,12 +23,13 @@ import tempfile
 from pathlib import Path
 from typing import Callable, Optional
 
+from . import cache_files
 from .model import Domain
 
 _HERE = Path(__file__).resolve().parent
 # what the pickled model depends on: the parser and its grammar, the model's classes
 _SOURCES = ("parser.py", "grammar.lark", "model.py", "errors.py", "lark_import.py",
-            "parse_cache.py")
+            "parse_cache.py", "cache_files.py")
 
 
 def parsed(text: str, path: str, parse: Callable[[str, str], Domain]) -> Domain:
@@ -44,6 +46,7 @@ def parsed(text: str, path: str, parse: Callable[[str, str], Domain]) -> Domain:
         with open(file, "rb") as fh:
             domain = pickle.load(fh)
         if isinstance(domain, Domain):
+            cache_files.used(file)
             return domain
     except Exception:          # missing, truncated, or from classes that changed: parse
         pass
@@ -53,6 +56,7 @@ def parsed(text: str, path: str, parse: Callable[[str, str], Domain]) -> Domain:
         with open(tmp, "wb") as fh:
             _Pickler(fh, protocol=pickle.HIGHEST_PROTOCOL).dump(domain)
         os.replace(tmp, file)
+        cache_files.trim(directory, "model-*.pickle")
     except (OSError, pickle.PicklingError, RecursionError):
         pass
     return domain

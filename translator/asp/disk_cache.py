@@ -1,7 +1,8 @@
 """What is computed from a program text and kept between processes in the temporary
 directory, as lark keeps its parser: the per-tick rewriting (ticks.py) and the table of
 statements (prune.py). The key is the hash of the text and of the module that computes the
-result, so that a change to either computes it anew."""
+result, so that a change to either computes it anew. At most cache_files.KEEP files of a kind
+are kept, the least recently used removed first."""
 
 from __future__ import annotations
 
@@ -10,6 +11,8 @@ import json
 import os
 import tempfile
 from typing import Any, Callable, TypeVar
+
+from .. import cache_files
 
 T = TypeVar("T")
 
@@ -24,7 +27,9 @@ def cached(kind: str, module_file: str, text: str, compute: Callable[[str], T],
     path = os.path.join(tempfile.gettempdir(), f"hatp-asp-{kind}-{key}.json")
     try:
         with open(path) as fh:
-            return decode(json.load(fh))
+            result = decode(json.load(fh))
+        cache_files.used(path)
+        return result
     except (OSError, ValueError, KeyError, TypeError):
         pass
     result = compute(text)
@@ -33,6 +38,7 @@ def cached(kind: str, module_file: str, text: str, compute: Callable[[str], T],
         with open(tmp, "w") as fh:
             json.dump(encode(result), fh)
         os.replace(tmp, path)
+        cache_files.trim(tempfile.gettempdir(), f"hatp-asp-{kind}-*.json")
     except OSError:
         pass
     return result
