@@ -29,6 +29,8 @@ from ..model import (AttrRef, And, Assign, Compare, ForallEff, IfEff, Member, No
 MAX_VALUES = 12         # a variable with more values reachable in the projection is not used
 MAX_CHOICES = 100       # a task with more decompositions is left to the solver's own order
 MAX_WORK = 300_000      # compositions over all variables; beyond, the rest are not used
+ANY = ("*", "*")        # a read or write the translator cannot name: another agent's belief,
+                        # or an attribute variable (E.T)
 
 
 class _GiveUp(Exception):
@@ -160,7 +162,7 @@ class _Network:
                 self._cond(m.goal, {q.name: v for q, v in zip(m.params, gt.args)}, reads)
             self.cond_reads[g] = reads
         self.work = 0                          # compositions so far (_Projection._then)
-        self.any_write = any(("*", "*") in ws for ws in self.prim_writes.values())
+        self.any_write = any(ANY in ws for ws in self.prim_writes.values())
         self._writers: dict[str, list[str]] = {}
         self._writers_of: dict[tuple, list[str]] = {}
         for sym, ws in self.prim_writes.items():
@@ -180,7 +182,7 @@ class _Network:
         write var."""
         any_e = ("*", var[1])
         for vs in (self.prim_reads.get(sym), self.prim_writes.get(sym), self.cond_reads.get(sym)):
-            if vs and (var in vs or any_e in vs):
+            if vs and (var in vs or any_e in vs or ANY in vs):
                 return True
         return False
 
@@ -219,7 +221,7 @@ class _Network:
 
     def _var(self, t, env) -> tuple[str, str]:
         if t.agent is not None or not isinstance(t.attr, str):
-            return ("*", "*")
+            return ANY
         e = self.r.static_term(t.base, env, self.base)
         return (e, t.attr) if type(e) is str else ("*", t.attr)
 
@@ -398,7 +400,7 @@ class _Projection:
             view, v, any_e = self.views[x], self.var, ("*", self.var[1])
             ok = self._possible[(p, x)] = not any(
                 self.r.static_value(c, env, values=view) is False
-                for c, env, rs in self.net.dec_conds[p] if v in rs or any_e in rs)
+                for c, env, rs in self.net.dec_conds[p] if v in rs or any_e in rs or ANY in rs)
         if not ok:
             return None
         if not total:
