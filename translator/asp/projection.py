@@ -255,8 +255,8 @@ class _Projection:
         self.is_set = var[1] in self.r.set_attrs
         self.followed = self._followed(tops)
         prims = [s for s in net.prims if s in self.followed]
+        self.views: dict = {}       # value -> the static values and V's (_view)
         self.values = self._reachable(prims)
-        self.views = {x: {**net.base, var: x} for x in self.values}
         self.steps = {sym: self._step(*net.prims[sym]) for sym in prims}
         self._possible: dict[tuple[int, object], bool] = {}
 
@@ -273,10 +273,16 @@ class _Projection:
                     todo.append(q)
         return out
 
+    def _view(self, x) -> dict:
+        view = self.views.get(x)
+        if view is None:
+            view = self.views[x] = {**self.net.base, self.var: x}
+        return view
+
     # -- one action
     def _after(self, a, env, x) -> Optional[frozenset]:
         """The values V can have after action a from value x; None: a cannot run from x."""
-        view = {**self.net.base, self.var: x}
+        view = self._view(x)
         if self.r.static_value(a.preconditions, env, values=view) is False:
             return None
         return frozenset(self._effects(a.effects, env, view, {x}))
@@ -397,7 +403,7 @@ class _Projection:
         if ok is None:
             # a condition that does not read V is decided as in every state: the
             # translator kept the decomposition, so it may hold
-            view, v, any_e = self.views[x], self.var, ("*", self.var[1])
+            view, v, any_e = self._view(x), self.var, ("*", self.var[1])
             ok = self._possible[(p, x)] = not any(
                 self.r.static_value(c, env, values=view) is False
                 for c, env, rs in self.net.dec_conds[p] if v in rs or any_e in rs or ANY in rs)
@@ -421,7 +427,7 @@ class _Projection:
         out = {}
         for x in self.values:
             best: dict = {}
-            goal = None if m.goal is None else self.r.static_value(m.goal, env, values=self.views[x])
+            goal = None if m.goal is None else self.r.static_value(m.goal, env, values=self._view(x))
             if m.goal is not None and goal is not False:
                 best[x] = 1                 # the goal may hold: skipped in one tick
             if goal is not True:
