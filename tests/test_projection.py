@@ -18,8 +18,8 @@ IPC = Path("/work/shared/data/ipc2020-total-order")
 TRANSPORT = IPC / "Transport"
 
 
-def reifier(paths, **opts):
-    domain, _ = load_scenario([str(p) for p in paths])
+def reifier(paths, costs=None, **opts):
+    domain, _ = load_scenario([str(p) for p in paths], costs=costs)
     r = F.Reifier(domain, PlanOptions(**opts))
     r.run()
     return domain, r
@@ -110,15 +110,23 @@ def plan_ticks(result) -> int:
     return len(result.primitives) + len(result.compounds)
 
 
+ROOT = Path(__file__).resolve().parent.parent
+FETCH = [ROOT / "scenarios" / "fetch_deliver.hatp"], ROOT / "scenarios" / "fetch_deliver_costs.py"
+
+
 @pytest.mark.parametrize("domain_dir,problem", [
     ("Transport", "pfile01"), ("Transport", "pfile02"), ("Rover-GTOHP", "p01"),
-    ("Satellite-GTOHP", "p01"), ("Robot", "pfile_01_001"), ("Blocksworld-GTOHP", "p01")])
+    ("Satellite-GTOHP", "p01"), ("Robot", "pfile_01_001"), ("Blocksworld-GTOHP", "p01"),
+    ("HATP", "fetch_deliver")])
 def test_projected_ticks_never_exceed_a_plans_ticks(domain_dir, problem):
     """The projection is a relaxation: from the initial value, the fewest projected ticks of
-    the root tasks, in the plan's order, are at most the ticks of a real plan."""
-    d = IPC / domain_dir
-    paths = [d / "domain.hddl", d / f"{problem}.hddl"]
-    domain, r = reifier(paths)
+    the root tasks, in the plan's order, are at most the ticks of a real plan. (HATP: a domain
+    without `myself` whose variables are atoms, JIDO.holding and the like.)"""
+    if domain_dir == "HATP":
+        domain, r = reifier(*FETCH)
+    else:
+        d = IPC / domain_dir
+        domain, r = reifier([d / "domain.hddl", d / f"{problem}.hddl"])
     result = procedural_plan(domain, PlanOptions(first=True))
     assert result.report == "OK"
     ticks = plan_ticks(result)
@@ -170,3 +178,16 @@ def test_the_solver_tries_the_preferred_ways_first():
     conf = s.ctl.configuration.solve
     conf.models, conf.solve_limit = "1", "100"
     assert s.ctl.solve().satisfiable is True
+
+
+def test_an_atom_variable_gets_hpref_facts_and_the_heuristic_reads_them():
+    """fetch_deliver has no `myself`: HERAKLES.holding is an atom variable, so its
+    preferences are hpref facts, and the heuristic statement that reads them with holds/3 is
+    among the statements ground for it (prune.py keeps only those that can fire)."""
+    from translator.asp.solve import AspSession
+    domain, _ = load_scenario([str(p) for p in FETCH[0]], costs=str(FETCH[1]))
+    s = AspSession(domain, PlanOptions())
+    prefs = [line for line in s.facts.text.splitlines() if line.startswith("hpref(")]
+    assert prefs and all('"holding"' in line for line in prefs)
+    kept = [st.text for st in s.statements if "hpref(" in st.text]
+    assert len(kept) == 1 and "holds(" in kept[0]
