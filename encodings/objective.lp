@@ -7,7 +7,21 @@
 #program step(k).
 :~ ask(k,_), top(T). [1@T+1, asked]
 :~ qaction(k,G), cost(G,C), top(T). [C@T, question]
-:~ occurs(k,G), cost(G,C). [C@1, k]
+:~ occurs(k,G), cost(G,C), not prepaid(k). [C@1, k]
+
+% costs paid in advance (prepay, facts.py: no question can be asked, no cost is negative):
+% each entry of the task list is charged its least cost (leastcost/2) when it is made: the
+% roots' at the start (rootcost/1), a decomposition's subtasks when it is chosen, less the
+% least cost of the task they replace (dextra/2, never negative). An action taken from the
+% list was paid for then; an inserted communication action is charged when it occurs. Over a
+% complete plan the charges add up to its actions' costs; along a branch to its cost so far
+% plus the least cost of its list, a lower bound that only grows, so the optimization cuts a
+% branch as soon as it reaches the best plan's cost instead of when its actions do.
+prepaid(k) :- prepay, frontp(k,G), occurs(k,G).
+:~ choose(k,P), dextra(P,C). [C@1, k, dec]
+
+#program base.
+:~ rootcost(C). [C@1, roots]
 
 #program horizon(h).
 % the work left of a branch the proof solve cuts after h ticks (trunc(h+1), solve.py): each
@@ -19,4 +33,5 @@
 % its entry counts no more (counted twice, a cut branch looked dearer than it is, and a
 % cheaper plan past h was missed: tests/cases/front_runs_at_the_cut.hatp).
 ran(h+1,P) :- trunc(h+1), lfront(h+1,P,G), occurs(h+1,G).
-:~ trunc(h+1), ltask(h+1,P,G), leastcost(G,C), not ran(h+1,P). [C@1, left, P, G]
+% With costs paid in advance the list is paid for already (above).
+:~ trunc(h+1), ltask(h+1,P,G), leastcost(G,C), not ran(h+1,P), not prepay. [C@1, left, P, G]

@@ -2041,6 +2041,39 @@ class Reifier:
             c = val.get(sym, 0)
             if 0 < c < float("inf"):
                 self.emit(f"leastcost({sym},{int(c)}).")
+        if val is not None and not self.questions:
+            self.prepaid_costs(val)
+
+    def prepaid_costs(self, val: dict) -> None:
+        """prepay, rootcost/1, dextra/2: the objective charges each entry of the task list its
+        least cost when the entry is made, and a full decomposition P of G the least costs of
+        its subtasks less G's (dextra(P,C), C >= 0 by the fixpoint), so an action taken from
+        the list has been paid for already (objective.lp, "costs paid in advance"). Over a
+        complete plan the charges add up to its actions' costs exactly; along a branch they
+        are its cost so far plus the least cost of its list, which only grows, so clasp's
+        optimization cuts a branch as soon as that bound reaches the best plan's cost, as the
+        procedural planner's branch and bound does. Only where no question can be asked: a
+        question ends its branch with entries unpaid for, and the lower levels break ties
+        between questions by their actions' costs alone (S11)."""
+        inf = float("inf")
+
+        def least(sym) -> int:
+            c = val.get(sym, 0)
+            return 0 if c == inf else int(c)
+
+        for sym, gt in self.tasks.items():
+            if gt.primitive and sym in self.costs:
+                # an action's least cost is its cost: taken from the list, it adds nothing
+                assert least(sym) == int(Fraction(self.costs[sym]) * self.unit), sym
+        self.emit("prepay.")
+        roots = sum(least(r) for r in self.root_syms)
+        if roots:
+            self.emit(f"rootcost({roots}).")
+        for p, (task, subs, _total, _conds) in self.full_decs.items():
+            # a decomposition with a subtask that never finishes is in no plan: clipped at 0
+            extra = max(0, sum(least(s) for s in subs) - least(task))
+            if extra:
+                self.emit(f"dextra({p},{extra}).")
 
     def min_ticks(self) -> int:
         """The fewest ticks any complete branch takes (the first horizon tried)."""
