@@ -2041,8 +2041,6 @@ class Reifier:
             c = val.get(sym, 0)
             if 0 < c < float("inf"):
                 self.emit(f"leastcost({sym},{int(c)}).")
-        if val is not None and not self.questions:
-            self.prepaid_costs(val)
 
     def prepaid_costs(self, val: dict) -> None:
         """prepay, rootcost/1, dextra/2: the objective charges each entry of the task list its
@@ -2052,9 +2050,12 @@ class Reifier:
         complete plan the charges add up to its actions' costs exactly; along a branch they
         are its cost so far plus the least cost of its list, which only grows, so clasp's
         optimization cuts a branch as soon as that bound reaches the best plan's cost, as the
-        procedural planner's branch and bound does. Only where no question can be asked: a
+        procedural planner's branch and bound does. Only where no question can be asked (a
         question ends its branch with entries unpaid for, and the lower levels break ties
-        between questions by their actions' costs alone (S11)."""
+        between questions by their actions' costs alone, S11) and no social rule is kept: with
+        the rules' penalties in the same sum the searches took more conflicts (clean-table
+        with unordered roots, 4 and 5 tapes, three seeds each: 0.9-1.8 times as many; ct5u
+        17.4-22.7 s against 13.5-17.3 s side by side; the 16-tape family the same time)."""
         inf = float("inf")
 
         def least(sym) -> int:
@@ -2356,6 +2357,9 @@ class Reifier:
             self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
         self.least_costs()
         self.social()
+        if not self.o.first and self.least_cost_of is not None and not self.questions \
+                and not self.kept_rules:
+            self.prepaid_costs(self.least_cost_of)
         self.nests()
         for p, (e, a), x in projection.preferences(self):
             kind = "hprefm" if a in self.set_attrs else "hpref"

@@ -1,0 +1,113 @@
+"""Costs paid in advance (translator/asp/facts.py `prepaid_costs`, encodings/objective.lp): each
+entry of the task list is charged its least cost when it is made, so that the objective of a
+branch is its cost so far plus its list's least cost while the solver searches."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+from translator.asp.solve import AspSession
+from translator.frontend import load_scenario
+from translator.options import PlanOptions
+
+from strategies import domains
+
+ROOT = Path(__file__).resolve().parent.parent
+SCEN = ROOT / "scenarios"
+TRANSPORT = Path("/work/shared/data/ipc2020-total-order/Transport")
+
+PREPAID = [
+    ([SCEN / "clean_table_7.hatp"], None),
+    ([SCEN / "clean_table_6_1.hatp"], None),
+    ([SCEN / "recursion.hatp"], None),
+    ([SCEN / "fetch_deliver.hatp"], SCEN / "fetch_deliver_costs.py"),
+    ([SCEN / "second_decomposition.hatp"], None),
+    ([TRANSPORT / "domain.hddl", TRANSPORT / "pfile01.hddl"], None),
+]
+
+
+def _optimum_as_clasp_counts_it(session: AspSession, horizon: int) -> int:
+    """The level-1 cost clasp gives the best plan within `horizon` ticks."""
+    session._set_mode(horizon, "complete")
+    costs = []
+    session.ctl.solve(on_model=lambda m: costs.append(dict(zip(m.priority, m.cost))))
+    return costs[-1].get(1, 0)
+
+
+def _level_one(result) -> int:
+    return dict(result.objective).get(1, 0)
+
+
+@pytest.mark.parametrize("paths,costs", PREPAID, ids=lambda p: p[-1].stem if isinstance(p, list) else "")
+def test_the_charges_add_up_to_the_plans_cost(paths, costs):
+    """Over a complete plan the charges (the roots' least costs, each decomposition's extra,
+    the inserted communication actions) are its actions' costs and penalties exactly: the
+    cost clasp minimizes is the objective the plan is reported with. A charge missing or
+    counted twice (an action taken from the list charged again, the roots left out) makes
+    them differ."""
+    domain, _ = load_scenario([str(p) for p in paths], costs=str(costs) if costs else None)
+    session = AspSession(domain, PlanOptions())
+    assert "prepay." in session.facts.text
+    result = session.solve()
+    assert result.report == "OK" and result.optimal
+    horizon = result.stats["horizons"][-1]
+    assert _optimum_as_clasp_counts_it(session, horizon) == _level_one(result) * session.facts.unit
+
+
+def test_no_prepayment_where_a_question_can_be_asked():
+    """A question ends its branch with entries of its list unpaid for, and the lower levels of
+    a question's objective break ties by the costs of its actions alone (S11): 6.2 asks."""
+    domain, _ = load_scenario([str(SCEN / "clean_table_6_2.hatp")])
+    session = AspSession(domain, PlanOptions())
+    assert "qact(" in session.facts.text
+    assert "prepay." not in session.facts.text
+    assert session.solve().report == "QUESTION"
+
+
+def test_no_prepayment_where_a_social_rule_is_kept():
+    """With the rules' penalties in the same sum the searches took more conflicts
+    (facts.py, prepaid_costs): effort_balancing keeps its rule, and prepays once it is off."""
+    domain, _ = load_scenario([str(SCEN / "effort_balancing.hatp")])
+    assert domain.social_rules
+    assert "prepay." not in AspSession(domain, PlanOptions()).facts.text
+    off = frozenset(r.name for r in domain.social_rules)
+    assert "prepay." in AspSession(domain, PlanOptions(disabled_rules=off)).facts.text
+
+
+def test_no_prepayment_for_a_first_plan():
+    """--first proves nothing about cost: no least costs are emitted, and no prepayment."""
+    domain, _ = load_scenario([str(SCEN / "clean_table_7.hatp")])
+    assert "prepay." not in AspSession(domain, PlanOptions(first=True)).facts.text
+
+
+def test_the_proof_solve_sees_the_bound_while_it_searches():
+    """Transport pfile02: the best plan within 45 ticks costs 19; the proof solve asks for a
+    branch still running after 45 ticks that costs at most 18. With its list paid for as it
+    is made, a branch is cut as soon as its cost so far and its list's least cost reach 19,
+    and the question is refuted within 500 conflicts. Charged only at the cut (tick 46), the
+    list's cost came too late to cut anything: more than 5,000 conflicts and no answer
+    (measured at cb06e6e), and the whole optimization was not proven in 60 s."""
+    domain, _ = load_scenario([str(TRANSPORT / "domain.hddl"), str(TRANSPORT / "pfile02.hddl")])
+    s = AspSession(domain, PlanOptions())
+    s._ground_to(45)
+    s._set_mode(45, "trunc")
+    conf = s.ctl.configuration.solve
+    conf.models, conf.opt_mode, conf.solve_limit = "1", "opt,18", "500"
+    res = s.ctl.solve()
+    assert res.unsatisfiable is True
+
+
+@settings(max_examples=100, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(domains())
+def test_generated_domains_report_the_cost_clasp_minimized(domain):
+    """The same on generated domains: where the translator prepays, the optimum clasp finds
+    at the last horizon is the reported objective."""
+    session = AspSession(domain, PlanOptions(max_steps=8))
+    result = session.solve()
+    if "prepay." not in session.facts.text or result.report != "OK" or not result.optimal:
+        return
+    horizon = result.stats["horizons"][-1]
+    assert _optimum_as_clasp_counts_it(session, horizon) == _level_one(result) * session.facts.unit
