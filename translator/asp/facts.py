@@ -2051,11 +2051,12 @@ class Reifier:
         are its cost so far plus the least cost of its list, which only grows, so clasp's
         optimization cuts a branch as soon as that bound reaches the best plan's cost, as the
         procedural planner's branch and bound does. Only where no question can be asked (a
-        question ends its branch with entries unpaid for, and the lower levels break ties
-        between questions by their actions' costs alone, S11) and no social rule is kept: with
+        question ends its branch with entries unpaid for, which would change only which of
+        equally costly questions is asked, S11; not measured) and no social rule is kept: with
         the rules' penalties in the same sum the searches took more conflicts (clean-table
         with unordered roots, 4 and 5 tapes, three seeds each: 0.9-1.8 times as many; ct5u
-        17.4-22.7 s against 13.5-17.3 s side by side; the 16-tape family the same time)."""
+        17.4-22.7 s against 13.5-17.3 s side by side; the 16-tape family the same time).
+        docs/architecture.md, "Costs paid in advance"."""
         inf = float("inf")
 
         def least(sym) -> int:
