@@ -56,14 +56,25 @@ def test_the_charges_add_up_to_the_plans_cost(paths, costs):
     assert _optimum_as_clasp_counts_it(session, horizon) == _level_one(result) * session.facts.unit
 
 
-def test_no_prepayment_where_a_question_can_be_asked():
-    """A question ends its branch with entries of its list unpaid for, and the lower levels of
-    a question's objective break ties by the costs of its actions alone (S11): 6.2 asks."""
+def test_a_question_scenario_asks_the_same_and_its_plan_costs_what_clasp_minimized():
+    """With question actions the charges are made too: a question branch keeps them unpaid,
+    which only changes the lowest levels of its objective, below the level that prefers
+    every complete plan. 6.2 still asks the human where the black tape is, and after the
+    world block's answer the plan of the same ground program (externals) costs 6, which is
+    the cost clasp minimized."""
+    from translator.driver import world_value
     domain, _ = load_scenario([str(SCEN / "clean_table_6_2.hatp")])
     session = AspSession(domain, PlanOptions())
-    assert "qact(" in session.facts.text
-    assert "prepay." not in session.facts.text
-    assert session.solve().report == "QUESTION"
+    assert "qact(" in session.facts.text and "prepay." in session.facts.text
+    first = session.solve()
+    assert first.report == "QUESTION" and first.optimal
+    q = first.question
+    assert (q.agent, q.entity, q.attribute) == ("HERAKLES_HUMAN", "BLACK_TAPE", "isIn")
+    session.answer(q.entity, q.attribute, world_value(domain, q.entity, q.attribute), q.agent)
+    second = session.solve()
+    assert second.report == "OK" and second.optimal and _level_one(second) == 6
+    horizon = second.stats["horizons"][-1]
+    assert _optimum_as_clasp_counts_it(session, horizon) == 6 * session.facts.unit
 
 
 def test_no_prepayment_where_a_social_rule_is_kept():

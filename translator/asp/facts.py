@@ -2050,9 +2050,11 @@ class Reifier:
         complete plan the charges add up to its actions' costs exactly; along a branch they
         are its cost so far plus the least cost of its list, which only grows, so clasp's
         optimization cuts a branch as soon as that bound reaches the best plan's cost, as the
-        procedural planner's branch and bound does. Only where no question can be asked (a
-        question ends its branch with entries unpaid for, which would change only which of
-        equally costly questions is asked, S11; not measured) and no social rule is kept: with
+        procedural planner's branch and bound does. A question ends its branch with entries
+        unpaid for: that changes only the lowest levels of a question branch, which break ties
+        between questions of the same cost (any of which S11 allows); a complete plan is
+        preferred at the level above, so a question's charges never decide between it and a
+        plan. Not where a social rule is kept: with
         the rules' penalties in the same sum the searches took more conflicts (clean-table
         with unordered roots, 4 and 5 tapes, three seeds each: 0.9-1.8 times as many; ct5u
         17.4-22.7 s against 13.5-17.3 s side by side; the 16-tape family the same time).
@@ -2358,8 +2360,7 @@ class Reifier:
             self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
         self.least_costs()
         self.social()
-        if not self.o.first and self.least_cost_of is not None and not self.questions \
-                and not self.kept_rules:
+        if not self.o.first and self.least_cost_of is not None and not self.kept_rules:
             self.prepaid_costs(self.least_cost_of)
         self.nests()
         for p, (e, a), x in projection.preferences(self):
