@@ -174,7 +174,7 @@ def test_planners_agree_with_social_rules(domain, options):
 @pytest.mark.filterwarnings("ignore:Using `reject` outside a property-based test")
 def test_the_long_profile_leaves_out_a_scenario_the_asp_planner_does_not_finish(
         monkeypatch, tmp_path):
-    # with a limit below this scenario's ASP time (8-10 s), both() saves it and rejects it
+    # with a limit below this scenario's ASP time (about 6 s), both() saves it and rejects it
     from hypothesis.errors import UnsatisfiedAssumption
     from translator.frontend import load_scenario
     from translator.options import PlanOptions
