@@ -16,7 +16,9 @@
 % list was paid for then; an inserted communication action is charged when it occurs. Over a
 % complete plan the charges add up to its actions' costs; along a branch to its cost so far
 % plus the least cost of its list, a lower bound that only grows, so the optimization cuts a
-% branch as soon as it reaches the best plan's cost instead of when its actions do.
+% branch as soon as it reaches the best plan's cost instead of when its actions do. A branch
+% that ends with a question keeps its charges: they only break ties between questions of one
+% cost (level 1 is below the levels of the question, S11).
 prepaid(k) :- prepay, frontp(k,G), occurs(k,G).
 :~ choose(k,P), dextra(P,C). [C@1, k, dec]
 

@@ -2054,11 +2054,10 @@ class Reifier:
         unpaid for: that changes only the lowest levels of a question branch, which break ties
         between questions of the same cost (any of which S11 allows); a complete plan is
         preferred at the level above, so a question's charges never decide between it and a
-        plan. Not where a social rule is kept: with
-        the rules' penalties in the same sum the searches took more conflicts (clean-table
-        with unordered roots, 4 and 5 tapes, three seeds each: 0.9-1.8 times as many; ct5u
-        17.4-22.7 s against 13.5-17.3 s side by side; the 16-tape family the same time).
-        docs/architecture.md, "Costs paid in advance"."""
+        plan. Not where a social rule is kept: with the rules' penalties in the same sum the
+        searches took more conflicts (clean-table with unordered roots, 4 and 5 tapes, three
+        seeds each: 0.9-1.8 times as many; ct5u 17.4-22.7 s against 13.5-17.3 s side by side;
+        the 16-tape family the same time). docs/architecture.md, "Costs paid in advance"."""
         inf = float("inf")
 
         def least(sym) -> int:
