@@ -2042,8 +2042,9 @@ class Reifier:
             if 0 < c < float("inf"):
                 self.emit(f"leastcost({sym},{int(c)}).")
 
-    def prepaid_costs(self, val: dict) -> None:
-        """prepay, rootcost/1, dextra/2: the objective charges each entry of the task list its
+    def prepaid_costs(self) -> None:
+        """prepay, rootcost/1, dextra/2 (after social(): not where a rule is kept, nor for
+        --first or with a negative cost, as leastcost/2): the objective charges each entry of the task list its
         least cost when the entry is made, and a full decomposition P of G the least costs of
         its subtasks less G's (dextra(P,C), C >= 0 by the fixpoint), so an action taken from
         the list has been paid for already (objective.lp, "costs paid in advance"). Over a
@@ -2058,6 +2059,9 @@ class Reifier:
         searches took more conflicts (clean-table with unordered roots, 4 and 5 tapes, three
         seeds each: 0.9-1.8 times as many; ct5u 17.4-22.7 s against 13.5-17.3 s side by side;
         the 16-tape family the same time). docs/architecture.md, "Costs paid in advance"."""
+        val = None if self.o.first or self.kept_rules else self.least_cost_of
+        if val is None:
+            return
         inf = float("inf")
 
         def least(sym) -> int:
@@ -2359,8 +2363,7 @@ class Reifier:
             self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
         self.least_costs()
         self.social()
-        if not self.o.first and self.least_cost_of is not None and not self.kept_rules:
-            self.prepaid_costs(self.least_cost_of)
+        self.prepaid_costs()
         self.nests()
         for p, (e, a), x in projection.preferences(self):
             kind = "hprefm" if a in self.set_attrs else "hpref"
