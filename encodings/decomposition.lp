@@ -158,15 +158,12 @@ occurs(k,G) :- execok(k,G), not ifasks(k).
 :- checkc(k,G), not commtick(k), pre(G,R), not ctrue(R,k).
 % a communication action given as a task or inserted (beliefs.lp): its preconditions must
 % hold (never a question). A non-communication action's preconditions are evaluated through
-% qctx already: deriving them from occurs/2 as well makes an executed action support the
+% qctx already: deriving them from occurs/2 as well made an executed action support the
 % evaluation of its own preconditions, a positive loop (docs/architecture.md, "Positive
-% loops"). That rule is ground only with belief management, where inserted communication
-% actions close such loops anyway and leaving it out sent the 16-tape clean-table search
-% down a slower path (61 s to 142 s); without, leaving it out made Transport pfile04's
-% first plan come at 38 s instead of 63 s.
+% loops"). With belief management the inserted actions' trees are nodes of their own
+% (facts.py), so without that rule the program is tight there as well.
 occurs(k,G) :- frontp(k,G), comm(G,T).
-ctx(R,k) :- occurs(k,G), pre(G,R), bm.
-ctx(R,k) :- occurs(k,G), comm(G,T), pre(G,R), not bm.
+ctx(R,k) :- occurs(k,G), comm(G,T), pre(G,R).
 :- occurs(k,G), comm(G,T), pre(G,R), not ctrue(R,k).
 
 % ---------------------------------------------------------------------------- end (S18)

@@ -80,3 +80,20 @@ def test_without_belief_management_the_program_is_tight(domain, problem, horizon
                                       horizon=horizon)
     assert h == horizon
     assert found == [], f"{len(found)} loops, the largest {max(map(len, found))} atoms"
+
+
+@pytest.mark.parametrize("scenario,horizon", [
+    ("clean_table_6_1.hatp", 6),
+    ("clean_table_6_2.hatp", 6),            # a question action
+    ("clean_table_7.hatp", 12),             # information and contradiction inserted
+    ("question_after_hiding.hatp", None),
+    ("wasted_time.hatp", None),
+])
+def test_with_belief_management_the_program_is_tight(scenario, horizon):
+    # an inserted communication action's preconditions are nodes of their own (facts.py,
+    # stage "comm") and no executed action derives its own preconditions' contexts
+    # (decomposition.lp). Before (session 20) clean_table_7 to 9 ticks had 10 loops of
+    # 4,318 atoms: the inserted action's evaluation supported the reads that insert it
+    h, found = tightness.ground_loops([str(ROOT / "scenarios" / scenario)], horizon=horizon)
+    assert horizon is None or h == horizon
+    assert found == [], f"{len(found)} loops, the largest {max(map(len, found))} atoms"

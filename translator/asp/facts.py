@@ -295,8 +295,8 @@ class Reifier:
         self.out.append(s)
 
     # ------------------------------------------------------------------ nodes (hash-consed)
-    # Without belief management (in_stage) nodes are shared between condition trees of one stage
-    # only (session 10). A tick evaluates its conditions in stages: a front task's goal, the
+    # Nodes are shared between condition trees of one stage only (in_stage; session 10, and
+    # with belief management since session 21). A tick evaluates its conditions in stages: a front task's goal, the
     # preconditions of its alternatives or of the action (stage 0); the filters of its i-th
     # binding (stage i), reached when a context of the stage before it passed; an executed
     # action's effects ("e"). A node shared by two stages made the ground program non-tight: the
@@ -397,13 +397,12 @@ class Reifier:
 
     @contextlib.contextmanager
     def in_stage(self, stage):
-        """Reify with the nodes of `stage` (node()). Only without belief management: there the
-        stages make the program tight; with it, loops through the reads that decide the
-        communication actions remain, and the stages only moved the search (the 16-tape
-        clean-table: 85 s of search to 102 s, session 10), so its nodes stay shared."""
+        """Reify with the nodes of `stage` (node()). With belief management as well since
+        session 21: there the communication actions' preconditions are a stage of their own
+        ("comm", action()), so the program is tight there too (docs/architecture.md,
+        "Positive loops")."""
         old = self.stage
-        if not self.bm:
-            self.stage = stage
+        self.stage = stage
         try:
             yield
         finally:
@@ -1111,7 +1110,13 @@ class Reifier:
         env = {p.name: v for p, v in zip(a.params, gt.args)}
         sym = gt.sym
         self.emit(f"prim({sym}).")
-        pre = self.cond(a.preconditions, env)
+        # with belief management an inserted communication action's preconditions are nodes
+        # of their own: shared with the front action's, their evaluation (which the inserted
+        # action's occurrence demands) supported the reads that decide the insertion
+        # (occurs -> ctx -> need -> reads -> gread -> incons -> commneed -> occurs), a loop
+        # of about 100 atoms per tick in clean_table_7 (4,318 atoms at 9 ticks)
+        with self.in_stage("comm" if a.is_comm and self.bm else self.stage):
+            pre = self.cond(a.preconditions, env)
         self.emit(f"pre({sym},{pre}).")
         # without belief management the reads of the preconditions matter only to the plan's
         # links (stepread): when they are static, they are facts (conditions.lp, show.lp)
