@@ -46,9 +46,21 @@ def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symme
                        symmetry=not no_symmetry)
 
 
+# What the process built and never frees: run_and_exit ends it with os._exit, and the
+# operating system takes the memory back at once. Dropped at the end of the planner's call,
+# the ASP session freed its ground program before the plan was printed: 9 ms of
+# clean_table_7's 0.29 s, 0.18 s after the 16-tape clean-table's 3.4 s (session 21).
+_RETAINED: list = []
+
+
 def _planner(name: str):
     if name == "asp":
-        from translator.asp.solve import solve
+        from translator.asp.solve import AspSession
+
+        def solve(domain, options):
+            session = AspSession(domain, options)
+            _RETAINED.append(session)
+            return session.solve()
     else:
         from translator.procedural import solve
     return solve
@@ -135,7 +147,8 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
     domain = _load(paths, costs, task)
     opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry)
     result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
-                        echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo)
+                        echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo,
+                        retain=_RETAINED.append)
     _print(domain, result, fmt)
     sys.exit(0 if result.report == "OK" else 1)
 

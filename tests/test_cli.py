@@ -77,3 +77,16 @@ def test_help_names_every_command():
     out = invoke("--help")
     for command in ("check", "translate", "solve", "run", "compare", "render", "validate"):
         assert command in out.stdout
+
+
+@pytest.mark.parametrize("command", ["solve", "run"])
+def test_the_asp_session_lives_until_the_process_ends(command, monkeypatch):
+    # run_and_exit ends the process with os._exit so that nothing is freed; the ground
+    # program is not freed before the plan is printed either: the session is retained
+    retained = []
+    monkeypatch.setattr(cli, "_RETAINED", retained)
+    result = invoke(command, str(SCENARIOS / "clean_table_6_1.hatp"))
+    assert result.exit_code == 0, result.output
+    from translator.asp.solve import AspSession
+    assert len(retained) == 1 and isinstance(retained[0], AspSession)
+    assert len(retained[0].ctl.symbolic_atoms) > 0      # its ground program, not freed

@@ -25,10 +25,15 @@ AskUser = Callable[[str, list[str]], str]
 
 def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: bool = False,
                max_rounds: int = 10, echo: Echo = print,
-               ask_user: Optional[AskUser] = None) -> PlanResult:
-    """Plan until a complete plan, no plan, or `max_rounds`; the last result gets `rounds`."""
+               ask_user: Optional[AskUser] = None,
+               retain: Optional[Callable[[object], None]] = None) -> PlanResult:
+    """Plan until a complete plan, no plan, or `max_rounds`; the last result gets `rounds`.
+    `retain` is given the planning session, for a caller that keeps it alive (cli.py: the
+    process ends without freeing its ground program)."""
     started = time.perf_counter()
     session = _session(domain, planner, options)   # grounding counts in the first round
+    if retain is not None:
+        retain(session)
     rounds: list[dict] = []
     result: Optional[PlanResult] = None
     for number in range(1, max_rounds + 1):
