@@ -103,6 +103,7 @@ class _Checker:
         self.check_comm_needed()
         self.check_cost_functions()
         self.collect_usage_warnings()
+        self.collect_endless_warnings()
 
     # ------------------------------------------------------------------ declarations
 
@@ -607,6 +608,29 @@ class _Checker:
             if task.name not in reached and task.name not in warned:
                 self.warn(task, f"task {task.name} is not reachable from the problem's tasks")
 
+    def collect_endless_warnings(self) -> None:
+        """Methods that can never finish: every alternative needs a task that never finishes
+        (a recursion without a base case), and there is no goal to skip them by. Decided on
+        names, preconditions and bindings ignored, so such a method has no finite
+        decomposition for any arguments, and a problem task that uses one has no plan. The
+        planners find that out by exhausting their bounds; the ASP planner grounds every tick
+        up to its horizon cap first."""
+        endless = _endless_methods(self.d)
+        roots = [st.task for st in self.d.problem.tasks] if self.d.problem else None
+        # only where it matters: the tasks the problem reaches (every used one without a
+        # problem block); a method never used is warned about as such already
+        used = {st.task for m in self.d.methods for alt in m.alternatives for st in alt.subtasks}
+        relevant = _reachable(self.d, roots) if roots is not None else used
+        for m in self.d.methods:
+            if m.name in endless and m.name in relevant:
+                why = ("each of its alternatives needs a task that never finishes (a recursion "
+                       "without a base case?)" if m.alternatives else "it has no alternative")
+                self.warn(m, f"method {m.name} can never finish: {why}")
+        for st in self.d.problem.tasks if self.d.problem else ():
+            if st.task in endless:
+                self.warn(st, f"problem task {st.id} ({st.task}) can never finish: no complete "
+                              f"plan exists")
+
 
 # --------------------------------------------------------------------------- helpers
 
@@ -649,6 +673,24 @@ def _find_cycle(after: dict[int, tuple[int, ...]]) -> list[int]:
             if found:
                 return found
     return []
+
+
+def _endless_methods(domain: Domain) -> set[str]:
+    """The methods with no finite decomposition: the complement of the least fixpoint of
+    "finishes" (an action; a method with a goal, which may be skipped; a method with an
+    alternative all of whose subtasks finish, no subtasks included)."""
+    finishes = {a.name for a in domain.actions}
+    changed = True
+    while changed:
+        changed = False
+        for m in domain.methods:
+            if m.name in finishes:
+                continue
+            if m.goal is not None or any(all(st.task in finishes for st in alt.subtasks)
+                                         for alt in m.alternatives):
+                finishes.add(m.name)
+                changed = True
+    return {m.name for m in domain.methods} - finishes
 
 
 def _reachable(domain: Domain, roots: list[str]) -> set[str]:
