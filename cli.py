@@ -49,7 +49,7 @@ def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symme
 # What the process built and never frees: run_and_exit ends it with os._exit, and the
 # operating system takes the memory back at once. Dropped at the end of the planner's call,
 # the ASP session freed its ground program before the plan was printed: 9 ms of
-# clean_table_7's 0.29 s, 0.18 s after the 16-tape clean-table's 3.4 s (session 21).
+# clean_table_7's 0.29 s, 0.18 s of the 16-tape clean-table's 3.4 s (session 21).
 _RETAINED: list = []
 
 

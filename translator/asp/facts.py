@@ -296,8 +296,9 @@ class Reifier:
 
     # ------------------------------------------------------------------ nodes (hash-consed)
     # Nodes are shared between condition trees of one stage only (in_stage; session 10, and
-    # with belief management since session 21). A tick evaluates its conditions in stages: a front task's goal, the
-    # preconditions of its alternatives or of the action (stage 0); the filters of its i-th
+    # with belief management since session 21). A tick evaluates its conditions in stages: a
+    # front task's goal, the preconditions of its alternatives or of the action (stage 0), of
+    # an inserted communication action ("comm", belief management); the filters of its i-th
     # binding (stage i), reached when a context of the stage before it passed; an executed
     # action's effects ("e"). A node shared by two stages made the ground program non-tight: the
     # passing of a context of one stage opens a branch whose context of a later stage needs the
