@@ -431,42 +431,44 @@ def _endless(warnings):
     return sorted(w.message for w in warnings if "never finish" in w.message)
 
 
-def test_a_recursion_without_a_base_case_is_a_warning(tmp_path):
-    # Loop -> Take, Loop has no way out, and Ping <-> Pong only call each other: no finite
-    # decomposition for any arguments. The problem task that uses one has no plan.
-    text = htn("method Loop() { { subtasks { 1: Take(ME, CUP); 2: Loop() > 1; }; } }\n"
-               "  method Ping() { { subtasks { 1: Pong(); }; } }\n"
-               "  method Pong() { { subtasks { 1: Ping(); }; } { subtasks { 1: Pong(); 2: Take(ME, CUP); }; } }\n"
-               "  method Root() { { subtasks { 1: Ping(); }; } }",
-               extra="problem { tasks { 1: Take(ME, CUP); 2: Loop() > 1; 3: Root() > 2; }; }")
+def _why_endless(name):
+    return (f"method {name} can never finish: each of its alternatives needs a task that never "
+            f"finishes (a recursion without a base case?)")
+
+
+# Loop -> Take, Loop has no way out, and Ping <-> Pong only call each other: no finite
+# decomposition for any arguments, and Root, which needs Ping, has none either
+ENDLESS = htn("method Loop() { { subtasks { 1: Take(ME, CUP); 2: Loop() > 1; }; } }\n"
+              "  method Ping() { { subtasks { 1: Pong(); }; } }\n"
+              "  method Pong() { { subtasks { 1: Ping(); }; } { subtasks { 1: Pong(); 2: Take(ME, CUP); }; } }\n"
+              "  method Root() { { subtasks { 1: Ping(); }; } }",
+              extra="problem { tasks { 1: Take(ME, CUP); 2: Loop() > 1; 3: Root() > 2; }; }")
+# an empty alternative, an alternative of actions, or a goal (the task may be skipped) lets
+# each recursion end, whatever the preconditions say
+ENDING = htn("method Empty() { { subtasks { 1: Take(ME, CUP); 2: Empty() > 1; }; } { subtasks { }; } }\n"
+             "  method Acts() { { subtasks { 1: Acts(); }; } { subtasks { 1: Take(ME, CUP); }; } }\n"
+             "  method Goal() { goal { ME.holding == CUP; }; { subtasks { 1: Goal(); }; } }\n"
+             "  method Root() { { subtasks { 1: Empty(); 2: Acts() > 1; 3: Goal() > 2; }; } }",
+             extra="problem { tasks { 1: Root(); }; }")
+
+
+@pytest.mark.parametrize("text,expected", [
+    (ENDLESS, [_why_endless(m) for m in ("Loop", "Ping", "Pong", "Root")]
+              + ["problem task 2 (Loop) can never finish: no complete plan exists",
+                 "problem task 3 (Root) can never finish: no complete plan exists"]),
+    (ENDING, []),
+], ids=["endless", "ending"])
+def test_a_recursion_without_a_base_case_is_a_warning(tmp_path, text, expected):
     (domain, warnings), path = load_text(tmp_path, text)
-    assert _endless(warnings) == [
-        "method Loop can never finish: each of its alternatives needs a task that never "
-        "finishes (a recursion without a base case?)",
-        "method Ping can never finish: each of its alternatives needs a task that never "
-        "finishes (a recursion without a base case?)",
-        "method Pong can never finish: each of its alternatives needs a task that never "
-        "finishes (a recursion without a base case?)",
-        "method Root can never finish: each of its alternatives needs a task that never "
-        "finishes (a recursion without a base case?)",
-        "problem task 2 (Loop) can never finish: no complete plan exists",
-        "problem task 3 (Root) can never finish: no complete plan exists"]
+    assert _endless(warnings) == expected
+
+
+def test_the_endless_warnings_point_at_the_method_and_the_problem_task(tmp_path):
+    (domain, warnings), path = load_text(tmp_path, ENDLESS)
     loop = next(w for w in warnings if w.message.startswith("method Loop"))
-    assert loop.pos.line == text.count("\n", 0, text.index("method Loop")) + 1
+    assert loop.pos.line == ENDLESS.count("\n", 0, ENDLESS.index("method Loop")) + 1
     task = next(w for w in warnings if w.message.startswith("problem task 2"))
-    assert task.pos.line == text.count("\n", 0, text.index("problem {")) + 1
-
-
-def test_a_base_case_or_a_goal_ends_a_recursion(tmp_path):
-    # an empty alternative, an alternative of actions, or a goal (the task may be skipped)
-    # lets the recursion end: no warning, whatever the preconditions say
-    text = htn("method Empty() { { subtasks { 1: Take(ME, CUP); 2: Empty() > 1; }; } { subtasks { }; } }\n"
-               "  method Acts() { { subtasks { 1: Acts(); }; } { subtasks { 1: Take(ME, CUP); }; } }\n"
-               "  method Goal() { goal { ME.holding == CUP; }; { subtasks { 1: Goal(); }; } }\n"
-               "  method Root() { { subtasks { 1: Empty(); 2: Acts() > 1; 3: Goal() > 2; }; } }",
-               extra="problem { tasks { 1: Root(); }; }")
-    (domain, warnings), path = load_text(tmp_path, text)
-    assert _endless(warnings) == []
+    assert task.pos.line == ENDLESS.count("\n", 0, ENDLESS.index("problem {")) + 1
 
 
 def test_the_scenarios_and_the_cases_have_no_endless_task():
