@@ -103,7 +103,6 @@ class _Checker:
         self.check_comm_needed()
         self.check_cost_functions()
         self.collect_usage_warnings()
-        self.collect_endless_warnings()
 
     # ------------------------------------------------------------------ declarations
 
@@ -601,26 +600,25 @@ class _Checker:
         for m in unused:
             self.warn(m, f"method {m.name} is never used as a subtask or a problem task")
         if self.d.problem is None:
+            self.collect_endless_warnings(used)
             return
         reached = _reachable(self.d, roots)
         warned = {m.name for m in unused}
         for task in list(self.d.methods) + [a for a in self.d.actions if not a.is_comm]:
             if task.name not in reached and task.name not in warned:
                 self.warn(task, f"task {task.name} is not reachable from the problem's tasks")
+        self.collect_endless_warnings(reached)
 
-    def collect_endless_warnings(self) -> None:
+    def collect_endless_warnings(self, relevant: set[str]) -> None:
         """Methods that can never finish: every alternative needs a task that never finishes
         (a recursion without a base case), and there is no goal to skip them by. Decided on
         names, preconditions and bindings ignored, so such a method has no finite
-        decomposition for any arguments, and a problem task that uses one has no plan. The
-        planners find that out by exhausting their bounds; the ASP planner grounds every tick
-        up to its horizon cap first."""
+        decomposition for any arguments, and a problem task that uses one has no complete
+        plan. The planners find that out by exhausting their bounds; the ASP planner grounds
+        every tick up to its horizon cap first. Only the `relevant` methods are warned about:
+        those the problem reaches (every used one without a problem block); a method never
+        used is warned about as such already."""
         endless = _endless_methods(self.d)
-        roots = [st.task for st in self.d.problem.tasks] if self.d.problem else None
-        # only where it matters: the tasks the problem reaches (every used one without a
-        # problem block); a method never used is warned about as such already
-        used = {st.task for m in self.d.methods for alt in m.alternatives for st in alt.subtasks}
-        relevant = _reachable(self.d, roots) if roots is not None else used
         for m in self.d.methods:
             if m.name in endless and m.name in relevant:
                 why = ("each of its alternatives needs a task that never finishes (a recursion "
