@@ -94,11 +94,14 @@ TRANSPORT = Path("/work/shared/data/ipc2020-total-order/Transport")
 def test_the_time_limit_stops_a_search_that_has_no_plan_yet():
     # Transport pfile05: the driver finds no first plan in minutes (README, HDDL). With
     # --time-limit the run stops at the limit, as the procedural planner's does: NO_PLAN,
-    # optimal false (a limit, not a proof), and no larger horizon is ground past it.
+    # optimal false (a limit, not a proof), and no larger horizon is ground past it. The
+    # limit passes while the first horizon (45 ticks) is ground, which takes 0.3-0.9 s: with
+    # a limit of 1 s the machine in a fast phase refuted 45 ticks within it and rightly went
+    # on to 67 (session 21), which this test is not about.
     import time
     d = load_scenario((str(TRANSPORT / "domain.hddl"), str(TRANSPORT / "pfile05.hddl")))[0]
     t0 = time.perf_counter()
-    r = S.solve(d, PlanOptions(first=True, time_limit=1.0))
+    r = S.solve(d, PlanOptions(first=True, time_limit=0.05))
     elapsed = time.perf_counter() - t0
     assert r.report == "NO_PLAN" and r.optimal is False
     assert len(r.stats["horizons"]) == 1
