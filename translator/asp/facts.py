@@ -2050,10 +2050,11 @@ class Reifier:
 
     def prepaid_costs(self) -> None:
         """prepay, rootcost/1, dextra/2 (after social(): not where a rule is kept, nor for
-        --first or with a negative cost, as leastcost/2): the objective charges each entry of the task list its
-        least cost when the entry is made, and a full decomposition P of G the least costs of
-        its subtasks less G's (dextra(P,C), C >= 0 by the fixpoint), so an action taken from
-        the list has been paid for already (objective.lp, "costs paid in advance"). Over a
+        --first or with a negative cost, as leastcost/2): the objective charges each entry of
+        the task list its least cost when the entry is made, and a full decomposition P of G
+        the least costs of its subtasks less G's (dextra(P,C), C >= 0 by the fixpoint), so an
+        action taken from the list has been paid for already (objective.lp, "costs paid in
+        advance"). Over a
         complete plan the charges add up to its actions' costs exactly; along a branch they
         are its cost so far plus the least cost of its list, which only grows, so clasp's
         optimization cuts a branch as soon as that bound reaches the best plan's cost, as the
