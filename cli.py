@@ -40,10 +40,20 @@ def _load(paths: tuple[str, ...], costs: Optional[str], task: Optional[str]):
     return domain
 
 
-def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry) -> PlanOptions:
+# Progress lines (translator/progress.py): with --progress from the start; by default only
+# when stderr is a terminal, and once the run has lasted this long, so quick runs stay quiet
+PROGRESS_AFTER = 1.0
+
+
+def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry,
+             progress=False) -> PlanOptions:
+    if progress is None:
+        progress = PROGRESS_AFTER if sys.stderr.isatty() else None
+    else:
+        progress = 0.0 if progress else None
     return PlanOptions(max_steps=max_steps, max_depth=max_depth, time_limit=time_limit,
                        threads=threads, first=first, disabled_rules=frozenset(no_rule),
-                       symmetry=not no_symmetry)
+                       symmetry=not no_symmetry, progress=progress)
 
 
 # What the process built and never frees: run_and_exit ends it with os._exit, and the
@@ -80,6 +90,14 @@ plan_args = [
     click.option("--no-rule", multiple=True, help="Switch a social rule off by name (repeatable)."),
     click.option("--no-symmetry", is_flag=True,
                  help="Try every renaming of interchangeable objects (HDDL; docs/hddl.md)."),
+]
+# for the commands that plan: how the search is going, on stderr
+progress_args = [
+    click.option("--progress/--no-progress", default=None,
+                 help="Report the search on stderr as it goes: each horizon's result, each "
+                      "better plan, and every 5 s a line saying it is still searching. "
+                      "Default: only when stderr is a terminal, and once the run has lasted "
+                      "1 s. With --time-limit each better plan is reported in any case."),
 ]
 
 
@@ -121,31 +139,33 @@ def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, fir
 
 
 @main.command()
-@_with(scenario_args + plan_args)
+@_with(scenario_args + plan_args + progress_args)
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
 @_fail_on_input_errors
-def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, planner, fmt):
+def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
+          planner, fmt):
     """Plan once. Exit 0 with a plan or a question, 1 with no plan."""
     domain = _load(paths, costs, task)
-    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
+    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
+                                                no_symmetry, progress))
     _print(domain, result, fmt)
     sys.exit(0 if result.report in ("OK", "QUESTION") else 1)
 
 
 @main.command()
-@_with(scenario_args + plan_args)
+@_with(scenario_args + plan_args + progress_args)
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
 @click.option("--interactive", is_flag=True, help="Answer questions at a prompt instead of from the world block.")
 @click.option("--max-rounds", default=10, show_default=True, help="Stop after this many planning rounds.")
 @_fail_on_input_errors
-def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, planner, fmt,
-        interactive, max_rounds):
+def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
+        planner, fmt, interactive, max_rounds):
     """Plan, ask, re-plan until a complete plan or no plan; every round is reported."""
     from translator.driver import run_rounds
     domain = _load(paths, costs, task)
-    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry)
+    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress)
     result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
                         echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo,
                         retain=_RETAINED.append)
@@ -177,27 +197,30 @@ def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, firs
 
 
 @main.command()
-@_with(scenario_args + plan_args)
+@_with(scenario_args + plan_args + progress_args)
 @_fail_on_input_errors
-def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry):
+def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress):
     """Run both planners on one scenario: plans, objectives, times, and whether they agree."""
     from translator.compare import compare_planners
     domain = _load(paths, costs, task)
-    text, agree = compare_planners(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
+    text, agree = compare_planners(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
+                                                    no_symmetry, progress))
     click.echo(text)
     sys.exit(0 if agree else 1)
 
 
 @main.command()
-@_with(scenario_args + plan_args)
+@_with(scenario_args + plan_args + progress_args)
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="plan.svg or plan.html")
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @_fail_on_input_errors
-def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, output, planner):
+def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
+           output, planner):
     """Draw the agents' streams on a time axis (SVG, or HTML with the decomposition tree)."""
     from translator.render import render_file
     domain = _load(paths, costs, task)
-    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
+    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
+                                                no_symmetry, progress))
     render_file(domain, result, output)
     click.echo(f"wrote {output}")
 

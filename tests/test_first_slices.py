@@ -32,10 +32,10 @@ def calls(monkeypatch):
         mode["now"] = (h, m)
         return orig_set(self, h, m)
 
-    def once(self, deadline, verbose, start, complete=True, give_up=None):
+    def once(self, deadline, h, complete=True, give_up=None):
         if mode["now"][1] == "complete":
             seen.append((mode["now"][0], give_up is not None))
-        return orig_once(self, deadline, verbose, start, complete=complete, give_up=give_up)
+        return orig_once(self, deadline, h, complete=complete, give_up=give_up)
     monkeypatch.setattr(S.AspSession, "_set_mode", set_mode)
     monkeypatch.setattr(S.AspSession, "_solve_once", once)
     return seen
@@ -45,10 +45,10 @@ def calls(monkeypatch):
 def slices_run_out(monkeypatch):
     orig = S.AspSession._solve_once
 
-    def once(self, deadline, verbose, start, complete=True, give_up=None):
+    def once(self, deadline, h, complete=True, give_up=None):
         if complete and give_up is not None:
             return {"models": 0, "finished": True, "gave_up": True, "exhausted": False, "sat": False}
-        return orig(self, deadline, verbose, start, complete=complete, give_up=give_up)
+        return orig(self, deadline, h, complete=complete, give_up=give_up)
     monkeypatch.setattr(S.AspSession, "_solve_once", once)
 
 

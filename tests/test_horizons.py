@@ -69,10 +69,10 @@ def test_the_proof_solve_asks_for_one_branch_below_the_plan(monkeypatch, tmp_pat
     seen = []
     orig = S.AspSession._solve_once
 
-    def once(self, deadline, verbose, start, complete=True, give_up=None):
+    def once(self, deadline, h, complete=True, give_up=None):
         conf = self.ctl.configuration.solve
         mode, models = conf.opt_mode, conf.models
-        run = orig(self, deadline, verbose, start, complete=complete, give_up=give_up)
+        run = orig(self, deadline, h, complete=complete, give_up=give_up)
         seen.append((complete, mode, models, run.get("cost")))
         return run
     monkeypatch.setattr(S.AspSession, "_solve_once", once)

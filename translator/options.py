@@ -16,6 +16,8 @@ class PlanOptions:
     disabled_rules: frozenset[str] = field(default_factory=frozenset)  # --no-rule NAME
     symmetry: bool = True               # keep one plan of each renaming of interchangeable
                                         # objects (Domain.interchangeable; --no-symmetry)
+    progress: Optional[float] = None    # seconds after which progress lines go to stderr
+                                        # (translator/progress.py); None: none
     tick_names: Optional[int] = None    # ASP: the first tick ground with per-tick predicate
                                         # names (asp/ticks.py); 0: none; None: decided
                                         # while grounding (solve.py, _tick_names_from)

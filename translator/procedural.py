@@ -68,6 +68,7 @@ from .model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName,
                     Or, Quant, SetAdd, SetRemove, Size, Subtask, UndesirableSequence,
                     UndesirableState, Value, Var, WastedTime)
 from .options import PlanOptions
+from .progress import Progress, number, objective_text
 from .plan import Compound, Link, PlanResult, Primitive, Question
 
 Number = Union[int, Fraction]
@@ -829,6 +830,9 @@ class Planner:
         self._dur_cache: dict = {}
         self.deadline = (time.monotonic() + options.time_limit
                          if options.time_limit is not None else None)
+        # each better plan on stderr (always with --time-limit: the anytime mode's report),
+        # and a line now and then while none comes (translator/progress.py)
+        self.progress = Progress("procedural", options.progress)
         self.min_actions = self._min_actions()
         self.min_cost = self._min_costs()
         self.questions_possible = self._questions_possible()
@@ -975,11 +979,21 @@ class Planner:
         tasks += [s.task for s in (w.domain.problem.tasks if w.domain.problem else ())]
         return found or any(t in comm for t in tasks)
 
+    def _best_text(self) -> str:
+        if self.best is not None:
+            levels = zip(self.scorer.priorities, self.best.objective)
+            return f"best plan objective {objective_text(levels)}"
+        if self.best_question is not None:
+            return f"best a question of cost {number(self.best_question.cost)}"
+        return "no plan yet"
+
     def new_uid(self) -> int:
         return next(self._uid)
 
     def tick(self) -> None:
         self.nodes += 1
+        if not self.nodes & 1023 and self.progress.quiet_for_long():
+            self.progress.say(f"still searching: {self.nodes} nodes, {self._best_text()}")
         if self.deadline is not None and time.monotonic() > self.deadline:
             self.timed_out = True
             raise _Stop()
@@ -1117,6 +1131,10 @@ class Planner:
         objective, penalties = self.scorer.final(prefix)
         if self.best is None or objective < self.best.objective:
             self.best = _Best(objective, penalties, prefix)
+            self.progress.say(f"better plan, objective "
+                              f"{objective_text(zip(self.scorer.priorities, objective))} "
+                              f"after {self.nodes} nodes",
+                              always=self.options.time_limit is not None)
         if self.options.first:
             raise _Stop()
 
@@ -1134,6 +1152,9 @@ class Planner:
         cost = self.cost(action, args)
         if self.best_question is None or cost < self.best_question.cost:
             self.best_question = _BestQuestion(cost, action, args, asked)
+            if self.best is None:
+                self.progress.say(f"better question, cost {number(cost)} after {self.nodes} "
+                                  f"nodes", always=self.options.time_limit is not None)
 
     def comm_action_named(self, name: str, kind: str) -> Action:
         action = self.w.actions.get(name)

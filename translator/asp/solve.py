@@ -26,6 +26,7 @@ import clingo
 from ..model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalancing, WastedTime, IntricateLinks, UndesirableState, UndesirableSequence
 from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
+from ..progress import Progress, number, objective_text
 from .facts import Facts, reify, q
 from . import disk_cache, prune
 from .ticks import SplitProgram, split_program
@@ -126,6 +127,7 @@ class AspSession:
         self.domain = domain
         self.options = options
         self.variants = tuple(variants)
+        self.progress = Progress("asp", None)      # solve() makes each round's
         t0 = time.perf_counter()
         self.facts: Facts = reify(domain, options, self.variants)
         self.translate_s = time.perf_counter() - t0
@@ -215,6 +217,8 @@ class AspSession:
                     parts.append((f"step_{k}", [clingo.Number(k)]))
                 self.ctl.ground(parts)
             self.grounded = ks[-1]
+            if self.progress.quiet_for_long() and self.grounded < h + 1:
+                self.progress.say(f"horizon {h}: grounding, {self.grounded} of {h + 1} ticks ground")
             if self.dead_after is None:
                 for k in ks:
                     if self.ctl.symbolic_atoms[clingo.Function("alive", [clingo.Number(k + 1)])] is None:
@@ -290,21 +294,23 @@ class AspSession:
         self.rebuilt = True
 
     # -- solving
-    def _solve_once(self, deadline, verbose, start, complete=True, give_up=None) -> dict:
+    def _solve_once(self, deadline, h, complete=True, give_up=None) -> dict:
         """One optimization run in the current mode: the best model's symbols and cost. At
-        `give_up` (a perf_counter time) the run stops whatever it has ("gave_up")."""
+        `give_up` (a perf_counter time) the run stops whatever it has ("gave_up"). The
+        complete solve's models go to the progress lines (always with --time-limit)."""
         best: dict[str, Any] = {"models": 0, "finished": True, "gave_up": False}
-
+        progress = self.progress
         floor = self.facts.cost_floor if complete else None
+        every_model = complete and self.options.time_limit is not None
 
         def on_model(m: clingo.Model):
             best["models"] += 1
             best["symbols"] = m.symbols(shown=True)
             best["cost"] = dict(zip(m.priority, m.cost))
             best["proven"] = m.optimality_proven
-            if verbose:
-                print(f"asp: model {best['models']} cost {list(m.cost)} at "
-                      f"{time.perf_counter() - start:.3f} s", file=sys.stderr)
+            if complete:
+                progress.say(f"horizon {h}: model {best['models']}, {self._cost_text(best['cost'])}",
+                             always=every_model)
             # a complete plan at the translator's cost floor: nothing anywhere costs less,
             # so the search stops here, proven (only the actions' costs are in the objective)
             if floor is not None and best["cost"].get(1, 0) == floor and \
@@ -314,7 +320,7 @@ class AspSession:
                 return False
             return True
 
-        if deadline is not None or give_up is not None:
+        if deadline is not None or give_up is not None or progress.on:
             # anytime: stop at the deadline, with the best plan so far or none (then NO_PLAN
             # with optimal false, as the procedural planner: a limit, not a proof)
             with self.ctl.solve(on_model=on_model, async_=True) as handle:
@@ -326,6 +332,14 @@ class AspSession:
                         break
                     if handle.wait(0.05 if deadline is None else max(0.0, min(0.05, deadline - now))):
                         break
+                    if progress.quiet_for_long():
+                        if complete:
+                            so_far = self._cost_text(best["cost"]) if "cost" in best else "none"
+                            progress.say(f"horizon {h}: still searching plans within {h} "
+                                         f"ticks; the best so far: {so_far}")
+                        else:
+                            progress.say(f"horizon {h}: still searching branches running "
+                                         f"past {h} ticks")
                     now = time.perf_counter()
                     if deadline is not None and now >= deadline:
                         handle.cancel()
@@ -340,10 +354,50 @@ class AspSession:
             best["gave_up"] = False      # it had finished (or found its model) all the same
         return best
 
+    # ----------------------------------------------------------------- progress lines
+
+    def _cost_text(self, cost: dict) -> str:
+        """A model's cost levels in the user's units: a question's cost, or a plan's
+        objective (objective.lp: level top+1 marks a question, level top holds its cost)."""
+        top = max([r.priority for r in self.facts.rules] + [1]) + 1
+        unit = self.facts.unit
+        if cost.get(top + 1, 0):
+            return f"a question of cost {number(Fraction(cost.get(top, 0), unit))}"
+        levels = [(p, Fraction(c, unit)) for p, c in sorted(cost.items(), reverse=True) if p < top]
+        return f"a plan of objective {objective_text(levels or [(1, 0)])}"
+
+    def _conflicts(self) -> str:
+        st = self.ctl.statistics
+        return (f"{int(st['problem']['lp']['atoms'])} atoms, "
+                f"{int(st['solving']['solvers']['conflicts'])} conflicts")
+
+    def _complete_text(self, run: dict, h: int) -> str:
+        if not run["finished"]:
+            found = self._cost_text(run["cost"]) if "symbols" in run else "nothing"
+            return f"stopped at the time limit; best within {h} ticks: {found}"
+        if run["gave_up"] and "symbols" not in run:
+            return f"no plan found within {h} ticks in the slice ({self._conflicts()})"
+        if "symbols" not in run:
+            return f"no plan within {h} ticks ({self._conflicts()})"
+        return f"best within {h} ticks: {self._cost_text(run['cost'])} ({self._conflicts()})"
+
+    def _proof_text(self, tr: dict, h: int, best, cost_matters: bool) -> str:
+        if tr["gave_up"]:
+            return f"undecided whether a branch runs past {h} ticks; the horizon grows"
+        if not tr["finished"]:
+            return "proof stopped at the time limit"
+        if not tr["sat"]:
+            what = "running past {h} ticks costs less" if cost_matters else "runs past {h} ticks"
+            return f"no branch {what.format(h=h)} ({self._conflicts()})"
+        if cost_matters and _geq(tr["cost"], best["cost"]):
+            return f"every branch running past {h} ticks costs as much or more ({self._conflicts()})"
+        return f"a branch runs past {h} ticks{' and may cost less' if cost_matters else ''} ({self._conflicts()})"
+
     def solve(self) -> PlanResult:
         opts = self.options
         self.rounds += 1
         start = time.perf_counter()
+        self.progress = Progress("asp", opts.progress, start=start)
         deadline = None if opts.time_limit is None else start + opts.time_limit
         ground0 = 0.0 if self.rebuilt else self.ground_s
         self.rebuilt = False
@@ -375,9 +429,10 @@ class AspSession:
             last = h >= H or (self.dead_after is not None and h >= self.dead_after)
             sliced = opts.first and not last and h != unsliced
             give_up = t0 + self._first_slice() if sliced else None
-            run = self._solve_once(deadline, opts.time_limit is not None, start, give_up=give_up)
+            run = self._solve_once(deadline, h, give_up=give_up)
             undecided = run["gave_up"] and "symbols" not in run
             complete_s = time.perf_counter() - t0
+            self.progress.say(f"horizon {h}: {self._complete_text(run, h)}")
             solve_s += complete_s
             models += run["models"]
             if "symbols" in run:
@@ -417,11 +472,12 @@ class AspSession:
             elif below is not None:
                 conf.models, conf.opt_mode = "1", f"opt,{below}"
             try:
-                tr = self._solve_once(deadline, False, start, complete=False, give_up=give_up)
+                tr = self._solve_once(deadline, h, complete=False, give_up=give_up)
             finally:
                 conf.models, conf.opt_mode = ("1" if opts.first else "0"), "opt"
             solve_s += time.perf_counter() - t0
             models += tr["models"]
+            self.progress.say(f"horizon {h}: {self._proof_text(tr, h, best, cost_matters)}")
             if tr["gave_up"]:
                 h = _next_horizon(h, H)
                 continue

@@ -1,0 +1,72 @@
+"""Progress lines on stderr while a planner runs, so that a long search is not silent.
+
+A search that takes minutes (the unordered clean-table with 7 tapes: 2-3 minutes in either
+planner) printed nothing until its plan. Each planner now tells its events as they happen
+(the ASP planner: each horizon, each better model, each proof; the procedural planner: each
+better plan), and, while nothing happens, a line every `every` seconds saying that it is
+still searching. Lines start only once the run has lasted `after` seconds (the CLI: 1 s
+when stderr is a terminal, 0 s with --progress), so a quick run stays quiet, and
+everything before then is summed up in the first line's time stamp.
+
+`always` lines are printed whatever the setting: --time-limit reports every improved plan
+on stderr as it is found (issue 6), as the ASP planner has done since then.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Optional, TextIO
+
+EVERY = 5.0        # seconds without a line before a "still searching" one
+
+
+@dataclass
+class Progress:
+    prefix: str                          # "asp" or "procedural"
+    after: Optional[float]               # seconds before the first line; None: no lines
+    every: float = field(default_factory=lambda: EVERY)
+    stream: TextIO = field(default_factory=lambda: sys.stderr)
+    start: float = field(default_factory=time.perf_counter)
+    last: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.last = self.start
+
+    @property
+    def on(self) -> bool:
+        return self.after is not None
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.start
+
+    def say(self, text: str, always: bool = False) -> None:
+        """One line, `PREFIX: TEXT at T s`, if lines are due (or `always`)."""
+        now = time.perf_counter()
+        if always or (self.after is not None and now - self.start >= self.after):
+            print(f"{self.prefix}: {text} at {now - self.start:.3f} s", file=self.stream,
+                  flush=True)
+            self.last = now
+
+    def quiet_for_long(self) -> bool:
+        """Whether a "still searching" line is due: lines are on, the run has lasted
+        `after`, and nothing was printed for `every` seconds."""
+        if self.after is None:
+            return False
+        now = time.perf_counter()
+        return now - self.start >= self.after and now - self.last >= self.every
+
+
+def number(x) -> str:
+    """A number as the text output prints it: an integer, else a short decimal."""
+    x = Fraction(x)
+    if x.denominator == 1:
+        return str(x.numerator)
+    return f"{float(x):.6g}"
+
+
+def objective_text(levels) -> str:
+    """[[priority, value], ...], highest priority first, as in the text output."""
+    return "[" + ", ".join(f"[{p}, {number(v)}]" for p, v in levels) + "]"
