@@ -15,8 +15,6 @@ schedule (S19-S21) from the reads and writes the model reports for each action.
 from __future__ import annotations
 
 import os
-import sys
-import threading
 import time
 from fractions import Fraction
 from typing import Any, Optional
