@@ -95,7 +95,7 @@ plan_args = [
 progress_args = [
     click.option("--progress/--no-progress", default=None,
                  help="Report the search on stderr as it goes: each horizon's result, each "
-                      "better plan, and every 5 s a line saying it is still searching. "
+                      "better plan, and after 5 s without news a line saying it is still searching. "
                       "Default: only when stderr is a terminal, and once the run has lasted "
                       "1 s. With --time-limit each better plan is reported in any case."),
 ]

@@ -116,3 +116,20 @@ def test_a_long_search_says_it_is_still_searching(monkeypatch, clean_table_4u, p
     monkeypatch.setattr(progress, "EVERY", 3600.0)
     _, lines = _solve(clean_table_4u, "--planner", planner, "--progress", "--format", "json")
     assert not any("still searching" in l for l in lines)
+
+
+def test_the_still_searching_lines_thin_out_as_the_run_goes_on(monkeypatch):
+    import time
+    monkeypatch.setattr(progress, "EVERY", 5.0)
+    p = progress.Progress("asp", 0.0)
+    now = time.perf_counter()
+    p.start, p.last = now - 60, now - 6          # a minute in: every 5 s
+    assert p.quiet_for_long()
+    p.start, p.last = now - 1000, now - 40       # 1,000 s in: every 50 s
+    assert not p.quiet_for_long()
+    p.last = now - 55
+    assert p.quiet_for_long()
+    p.start, p.last = now - 10 ** 5, now - 59    # never less often than every minute
+    assert not p.quiet_for_long()
+    p.last = now - 61
+    assert p.quiet_for_long()

@@ -3,8 +3,8 @@
 A search that takes minutes (the unordered clean-table with 7 tapes: 2-3 minutes in either
 planner) printed nothing until its plan. Each planner now tells its events as they happen
 (the ASP planner: each horizon, each better model, each proof; the procedural planner: each
-better plan), and, while nothing happens, a line every `every` seconds saying that it is
-still searching. Lines start only once the run has lasted `after` seconds (the CLI: 1 s
+better plan), and, while nothing happens, a line every `every` seconds (less often as the
+run goes on) saying that it is still searching. Lines start only once the run has lasted `after` seconds (the CLI: 1 s
 when stderr is a terminal, 0 s with --progress), so a quick run stays quiet, and
 everything before then is summed up in the first line's time stamp.
 
@@ -52,11 +52,15 @@ class Progress:
 
     def quiet_for_long(self) -> bool:
         """Whether a "still searching" line is due: lines are on, the run has lasted
-        `after`, and nothing was printed for `every` seconds."""
+        `after`, and nothing was printed for `every` seconds, or longer as the run goes on
+        (a twentieth of the run so far, at most a minute): a 15-minute search prints
+        about 20 such lines, not 180."""
         if self.after is None:
             return False
         now = time.perf_counter()
-        return now - self.start >= self.after and now - self.last >= self.every
+        run = now - self.start
+        quiet = min(60.0, self.every * max(1.0, run / (20 * self.every or 1)))
+        return run >= self.after and now - self.last >= quiet
 
 
 def number(x) -> str:
