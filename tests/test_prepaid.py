@@ -12,7 +12,7 @@ from translator.asp.solve import AspSession
 from translator.frontend import load_scenario
 from translator.options import PlanOptions
 
-from strategies import domains
+from strategies import domains, domains_with_rules
 
 ROOT = Path(__file__).resolve().parent.parent
 SCEN = ROOT / "scenarios"
@@ -24,6 +24,9 @@ PREPAID = [
     ([SCEN / "recursion.hatp"], None),
     ([SCEN / "fetch_deliver.hatp"], SCEN / "fetch_deliver_costs.py"),
     ([SCEN / "second_decomposition.hatp"], None),
+    # social rules kept (session 22): the penalties add to the same level-1 sum
+    ([SCEN / "effort_balancing.hatp"], None),
+    ([SCEN / "wasted_time.hatp"], None),
     ([TRANSPORT / "domain.hddl", TRANSPORT / "pfile01.hddl"], None),
 ]
 
@@ -77,12 +80,12 @@ def test_a_question_scenario_asks_the_same_and_its_plan_costs_what_clasp_minimiz
     assert _optimum_as_clasp_counts_it(session, horizon) == 6 * session.facts.unit
 
 
-def test_no_prepayment_where_a_social_rule_is_kept():
-    """With the rules' penalties in the same sum the searches took more conflicts
-    (facts.py, prepaid_costs): effort_balancing keeps its rule, and prepays once it is off."""
+def test_social_rules_are_prepaid_too():
+    """Since session 22 the charges are made where social rules are kept as well (facts.py,
+    prepaid_costs): effort_balancing prepays with its rule, as without it."""
     domain, _ = load_scenario([str(SCEN / "effort_balancing.hatp")])
     assert domain.social_rules
-    assert "prepay." not in AspSession(domain, PlanOptions()).facts.text
+    assert "prepay." in AspSession(domain, PlanOptions()).facts.text
     off = frozenset(r.name for r in domain.social_rules)
     assert "prepay." in AspSession(domain, PlanOptions(disabled_rules=off)).facts.text
 
@@ -122,3 +125,25 @@ def test_generated_domains_report_the_cost_clasp_minimized(domain):
         return
     horizon = result.stats["horizons"][-1]
     assert _optimum_as_clasp_counts_it(session, horizon) == _level_one(result) * session.facts.unit
+
+
+@settings(max_examples=100, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(domains_with_rules())
+def test_generated_domains_with_social_rules_report_what_clasp_minimized(domain):
+    """With random social rules of all five kinds, at random priorities: the objective
+    clasp finds at the last horizon, every level, is the reported objective vector (the
+    charges at level 1 add up to the actions' costs, the penalties are where they were)."""
+    session = AspSession(domain, PlanOptions(max_steps=8))
+    # the generated costs are never negative, so every domain prepays, rules and all
+    assert "prepay." in session.facts.text
+    result = session.solve()
+    if result.report != "OK" or not result.optimal:
+        return
+    horizon = result.stats["horizons"][-1]
+    session._set_mode(horizon, "complete")
+    costs = []
+    session.ctl.solve(on_model=lambda m: costs.append(dict(zip(m.priority, m.cost))))
+    unit = session.facts.unit
+    assert {p: c for p, c in costs[-1].items() if c} == \
+        {p: v * unit for p, v in result.objective if v}

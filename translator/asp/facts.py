@@ -2049,24 +2049,24 @@ class Reifier:
                 self.emit(f"leastcost({sym},{int(c)}).")
 
     def prepaid_costs(self) -> None:
-        """prepay, rootcost/1, dextra/2 (after social(): not where a rule is kept, nor for
-        --first or with a negative cost, as leastcost/2): the objective charges each entry of
-        the task list its least cost when the entry is made, and a full decomposition P of G
-        the least costs of its subtasks less G's (dextra(P,C), C >= 0 by the fixpoint), so an
-        action taken from the list has been paid for already (objective.lp, "costs paid in
-        advance"). Over a
-        complete plan the charges add up to its actions' costs exactly; along a branch they
-        are its cost so far plus the least cost of its list, which only grows, so clasp's
-        optimization cuts a branch as soon as that bound reaches the best plan's cost, as the
-        procedural planner's branch and bound does. A question ends its branch with entries
-        unpaid for: that changes only the lowest levels of a question branch, which break ties
-        between questions of the same cost (any of which S11 allows); a complete plan is
-        preferred at the level above, so a question's charges never decide between it and a
-        plan. Not where a social rule is kept: with the rules' penalties in the same sum the
-        searches took more conflicts (clean-table with unordered roots, 4 and 5 tapes, three
-        seeds each: 0.9-1.8 times as many; ct5u 17.4-22.7 s against 13.5-17.3 s side by side;
-        the 16-tape family the same time). docs/architecture.md, "Costs paid in advance"."""
-        val = None if self.o.first or self.kept_rules else self.least_cost_of
+        """prepay, rootcost/1, dextra/2 (not for --first or with a negative cost, as
+        leastcost/2): the objective charges each entry of the task list its least cost when
+        the entry is made, and a full decomposition P of G the least costs of its subtasks
+        less G's (dextra(P,C), C >= 0 by the fixpoint), so an action taken from the list has
+        been paid for already (objective.lp, "costs paid in advance"). Over a complete plan
+        the charges add up to its actions' costs exactly; along a branch they are its cost so
+        far plus the least cost of its list, which only grows, so clasp's optimization cuts a
+        branch as soon as that bound (with the social penalties so far, where rules are kept)
+        reaches the best plan's objective, as the procedural planner's branch and bound does.
+        A question ends its branch with entries unpaid for: that changes only the lowest
+        levels of a question branch, which break ties between questions of the same cost
+        (any of which S11 allows); a complete plan is preferred at the level above, so a
+        question's charges never decide between it and a plan. Where social rules are kept
+        too (since session 22): the unordered clean-table with 8 tapes was proven optimal in
+        307.5 s against 567.0 s side by side; session 20 had kept them apart when that made
+        the 4- and 5-tape searches slower, before session 21's tight program.
+        docs/architecture.md, "Costs paid in advance"."""
+        val = None if self.o.first else self.least_cost_of
         if val is None:
             return
         inf = float("inf")
