@@ -16,31 +16,29 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Optional, TextIO
 
 EVERY = 5.0        # seconds without a line before a "still searching" one
 
 
-@dataclass
 class Progress:
-    prefix: str                          # "asp" or "procedural"
-    after: Optional[float]               # seconds before the first line; None: no lines
-    every: float = field(default_factory=lambda: EVERY)
-    stream: TextIO = field(default_factory=lambda: sys.stderr)
-    start: float = field(default_factory=time.perf_counter)
-    last: float = field(init=False)
+    """The progress lines of one planner call. A plain class, not a dataclass: it is made
+    in every process that plans, and a dataclass costs about 1.3 ms to create at import
+    (the whole process of clean_table_7 takes 0.25-0.45 s, issue 6)."""
 
-    def __post_init__(self) -> None:
+    def __init__(self, prefix: str, after: Optional[float], every: Optional[float] = None,
+                 stream: Optional[TextIO] = None, start: Optional[float] = None):
+        self.prefix = prefix                  # "asp" or "procedural"
+        self.after = after                    # seconds before the first line; None: no lines
+        self.every = EVERY if every is None else every
+        self.stream = sys.stderr if stream is None else stream
+        self.start = time.perf_counter() if start is None else start
         self.last = self.start
 
     @property
     def on(self) -> bool:
         return self.after is not None
-
-    def elapsed(self) -> float:
-        return time.perf_counter() - self.start
 
     def say(self, text: str, always: bool = False) -> None:
         """One line, `PREFIX: TEXT at T s`, if lines are due (or `always`)."""
