@@ -133,3 +133,13 @@ def test_the_still_searching_lines_thin_out_as_the_run_goes_on(monkeypatch):
     assert not p.quiet_for_long()
     p.last = now - 61
     assert p.quiet_for_long()
+
+
+def test_run_reports_the_search_of_every_round():
+    # 6.2: round 1 asks, round 2 plans on the same ground program; each round's search is told
+    res = CliRunner().invoke(cli.main, ["run", str(ROOT / "scenarios" / "clean_table_6_2.hatp"),
+                                        "--progress"], catch_exceptions=False)
+    assert res.exit_code == 0, res.output
+    best = [l for l in res.stderr.splitlines() if ": best within " in l]
+    assert len(best) == 2
+    assert "a question of cost" in best[0] and "a plan of objective [[1, 6]]" in best[1]
