@@ -40,6 +40,12 @@ def num(x: Any) -> str:
     return str(x)
 
 
+def objective_text(levels) -> str:
+    """[[priority, value], ...], highest priority first: the objective as the text output
+    and the progress lines (translator/progress.py) print it."""
+    return "[" + ", ".join(f"[{p}, {num(v)}]" for p, v in levels) + "]"
+
+
 def param(v: Any) -> str:
     j = value_to_json(v)
     if isinstance(j, list):
@@ -113,7 +119,7 @@ def streams_table(domain: Domain, result: PlanResult) -> list[str]:
 def objective_lines(domain: Domain, result: PlanResult, options=None) -> list[str]:
     """The objective per priority, the cost and every penalty with how it was obtained."""
     rules = {r.name: r for r in domain.social_rules}
-    out = ["objective: [" + ", ".join(f"[{p}, {num(v)}]" for p, v in result.objective) + "]"
+    out = ["objective: " + objective_text(result.objective)
            + "  (lexicographic, highest priority first)"]
     for prio, value in result.objective:
         terms = [f"cost {num(result.cost)}"] if prio == 1 else []

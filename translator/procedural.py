@@ -68,7 +68,8 @@ from .model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName,
                     Or, Quant, SetAdd, SetRemove, Size, Subtask, UndesirableSequence,
                     UndesirableState, Value, Var, WastedTime)
 from .options import PlanOptions
-from .progress import Progress, number, objective_text
+from .output import num as show_number, objective_text
+from .progress import Progress
 from .plan import Compound, Link, PlanResult, Primitive, Question
 
 Number = Union[int, Fraction]
@@ -984,7 +985,7 @@ class Planner:
             levels = zip(self.scorer.priorities, self.best.objective)
             return f"best plan objective {objective_text(levels)}"
         if self.best_question is not None:
-            return f"best a question of cost {number(self.best_question.cost)}"
+            return f"best a question of cost {show_number(self.best_question.cost)}"
         return "no plan yet"
 
     def new_uid(self) -> int:
@@ -1153,7 +1154,7 @@ class Planner:
         if self.best_question is None or cost < self.best_question.cost:
             self.best_question = _BestQuestion(cost, action, args, asked)
             if self.best is None:
-                self.progress.say(f"better question, cost {number(cost)} after {self.nodes} "
+                self.progress.say(f"better question, cost {show_number(cost)} after {self.nodes} "
                                   f"nodes", always=self.options.time_limit is not None)
 
     def comm_action_named(self, name: str, kind: str) -> Action:

@@ -4,9 +4,10 @@ A search that takes minutes (the unordered clean-table with 7 tapes: 2-3 minutes
 planner) printed nothing until its plan. Each planner now tells its events as they happen
 (the ASP planner: each horizon, each better model, each proof; the procedural planner: each
 better plan), and, while nothing happens, a line every `every` seconds (less often as the
-run goes on) saying that it is still searching. Lines start only once the run has lasted `after` seconds (the CLI: 1 s
-when stderr is a terminal, 0 s with --progress), so a quick run stays quiet, and
-everything before then is summed up in the first line's time stamp.
+run goes on) saying that it is still searching. Lines start only once the run has lasted
+`after` seconds (the CLI: 1 s when stderr is a terminal, 0 s with --progress), so a quick
+run stays quiet, and everything before then is summed up in the first line's time stamp.
+The planners write numbers and objectives as the text output does (translator/output.py).
 
 `always` lines are printed whatever the setting: --time-limit reports every improved plan
 on stderr as it is found (issue 6), as the ASP planner has done since then.
@@ -16,7 +17,6 @@ from __future__ import annotations
 
 import sys
 import time
-from fractions import Fraction
 from typing import Optional, TextIO
 
 EVERY = 5.0        # seconds without a line before a "still searching" one
@@ -57,18 +57,6 @@ class Progress:
             return False
         now = time.perf_counter()
         run = now - self.start
-        quiet = min(60.0, self.every * max(1.0, run / (20 * self.every or 1)))
+        quiet = min(60.0, max(self.every, run / 20)) if self.every else 0.0
         return run >= self.after and now - self.last >= quiet
 
-
-def number(x) -> str:
-    """A number as the text output prints it: an integer, else a short decimal."""
-    x = Fraction(x)
-    if x.denominator == 1:
-        return str(x.numerator)
-    return f"{float(x):.6g}"
-
-
-def objective_text(levels) -> str:
-    """[[priority, value], ...], highest priority first, as in the text output."""
-    return "[" + ", ".join(f"[{p}, {number(v)}]" for p, v in levels) + "]"

@@ -24,7 +24,8 @@ import clingo
 from ..model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalancing, WastedTime, IntricateLinks, UndesirableState, UndesirableSequence
 from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
-from ..progress import Progress, number, objective_text
+from ..output import num, objective_text
+from ..progress import Progress
 from .facts import Facts, reify, q
 from . import disk_cache, prune
 from .ticks import SplitProgram, split_program
@@ -360,7 +361,7 @@ class AspSession:
         top = max([r.priority for r in self.facts.rules] + [1]) + 1
         unit = self.facts.unit
         if cost.get(top + 1, 0):
-            return f"a question of cost {number(Fraction(cost.get(top, 0), unit))}"
+            return f"a question of cost {num(Fraction(cost.get(top, 0), unit))}"
         levels = [(p, Fraction(c, unit)) for p, c in sorted(cost.items(), reverse=True) if p < top]
         return f"a plan of objective {objective_text(levels or [(1, 0)])}"
 
@@ -701,7 +702,7 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
     compounds: list[Compound] = []
     nid = len(primitives)
 
-    def number(node):
+    def num(node):
         nonlocal nid
         if node["kind"] == "c":
             nid += 1
@@ -709,13 +710,13 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
             compounds.append(None)
             idx = len(compounds) - 1
             for c in node["children"]:
-                number(c)
+                num(c)
             gt = facts.tasks[node["sym"]]
             compounds[idx] = Compound(id=node["id"], name=gt.name, parameters=tuple(gt.args),
                                       method=node["method"], children=[c["id"] for c in node["children"]],
                                       method_name=_method_name(domain, gt.name, node["method"]))
     for r in roots:
-        number(r)
+        num(r)
     result = PlanResult(report="OK", planner="asp", primitives=primitives, compounds=compounds,
                         root=[r["id"] for r in roots])
     schedule(domain, facts, result, {i: reads.get(tick_of[i], set()) for i in tick_of},
