@@ -386,8 +386,8 @@ class AspSession:
         if not tr["finished"]:
             return "proof stopped at the time limit"
         if not tr["sat"]:
-            what = "running past {h} ticks costs less" if cost_matters else "runs past {h} ticks"
-            return f"no branch {what.format(h=h)} ({self._conflicts()})"
+            what = f"running past {h} ticks costs less" if cost_matters else f"runs past {h} ticks"
+            return f"no branch {what} ({self._conflicts()})"
         if cost_matters and _geq(tr["cost"], best["cost"]):
             return f"every branch running past {h} ticks costs as much or more ({self._conflicts()})"
         return f"a branch runs past {h} ticks{' and may cost less' if cost_matters else ''} ({self._conflicts()})"
