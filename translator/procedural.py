@@ -980,10 +980,12 @@ class Planner:
         tasks += [s.task for s in (w.domain.problem.tasks if w.domain.problem else ())]
         return found or any(t in comm for t in tasks)
 
+    def _objective_text(self, objective: tuple) -> str:
+        return objective_text(zip(self.scorer.priorities, objective))
+
     def _best_text(self) -> str:
         if self.best is not None:
-            levels = zip(self.scorer.priorities, self.best.objective)
-            return f"best plan objective {objective_text(levels)}"
+            return f"best plan objective {self._objective_text(self.best.objective)}"
         if self.best_question is not None:
             return f"best a question of cost {show_number(self.best_question.cost)}"
         return "no plan yet"
@@ -1132,8 +1134,7 @@ class Planner:
         objective, penalties = self.scorer.final(prefix)
         if self.best is None or objective < self.best.objective:
             self.best = _Best(objective, penalties, prefix)
-            self.progress.say(f"better plan, objective "
-                              f"{objective_text(zip(self.scorer.priorities, objective))} "
+            self.progress.say(f"better plan, objective {self._objective_text(objective)} "
                               f"after {self.nodes} nodes",
                               always=self.options.time_limit is not None)
         if self.options.first:

@@ -137,6 +137,7 @@ class Facts:
     ansvals: dict[tuple[str, str], dict[str, Any]] = field(default_factory=dict)  # (E,a) -> {value sym: value}
     myself: str = NOMYSELF
     rules: list = field(default_factory=list)      # social rules kept (not disabled)
+    top: int = 2                       # top/1: questions at levels top and top + 1 (objective.lp)
     variant_externals: list = field(default_factory=list)   # per variant: the init atoms it sets
 
 
@@ -1800,7 +1801,8 @@ class Reifier:
         if self.needlinks:
             self.emit("needlinks.")
         prios = sorted({r.priority for r in self.kept_rules} | {1})
-        self.emit(f"top({max(prios) + 1}).")
+        self.top = max(prios) + 1
+        self.emit(f"top({self.top}).")
         for r in self.kept_rules:
             if isinstance(r, UndesirableState):
                 self.emit(f"ustate({q(r.name)},{self.cond(r.cond, {})},{self.w(r.penalty)},{r.priority}).")
@@ -2409,6 +2411,7 @@ class Reifier:
         f.ansvals = self.ansvals
         f.myself = self.me
         f.rules = self.kept_rules
+        f.top = self.top
         f.variant_externals = self.variant_externals
         return f
 

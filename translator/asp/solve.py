@@ -358,8 +358,7 @@ class AspSession:
     def _cost_text(self, cost: dict) -> str:
         """A model's cost levels in the user's units: a question's cost, or a plan's
         objective (objective.lp: level top+1 marks a question, level top holds its cost)."""
-        top = max([r.priority for r in self.facts.rules] + [1]) + 1
-        unit = self.facts.unit
+        top, unit = self.facts.top, self.facts.unit
         if cost.get(top + 1, 0):
             return f"a question of cost {num(Fraction(cost.get(top, 0), unit))}"
         levels = [(p, Fraction(c, unit)) for p, c in sorted(cost.items(), reverse=True) if p < top]
