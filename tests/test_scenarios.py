@@ -103,6 +103,9 @@ CASES = {
                   ("GiveInformationAbout", (JR, HH, "BLACK_TAPE", None)),
                   ("PickObject", (HH, "BLACK_TAPE")),
                   ("ThrowObject", (HH, "BLACK_TAPE", PINK))]),
+    "first_domain.hatp": dict(
+        report="QUESTION", objective=[(1, 1)], cost=1, makespan=1,
+        steps=[("Ask", ("ROBOT", "HUMAN", "CUP", AttrName("isOn")))]),
     "question_in_select.hatp": dict(
         report="QUESTION", objective=[(1, 1)], cost=1, makespan=1,
         steps=[("AskForInformation", (J, "BOB", "KEY", AttrName("isIn")))]),
