@@ -9,6 +9,7 @@ from __future__ import annotations
 # Each command imports what it needs when it runs (translator.validate, render, procedural,
 # hddl... are large): every process pays for its imports (issue 6, bench/startup.py).
 import functools
+import math
 import os
 import sys
 from typing import Callable, Optional
@@ -17,7 +18,7 @@ import click
 
 from translator.errors import HatpError
 from translator.model import Pos
-from translator.options import PlanOptions
+from translator.options import MAX_STEPS, MAX_THREADS, PlanOptions
 
 
 def _fail_on_input_errors(fn: Callable) -> Callable:
@@ -33,11 +34,32 @@ def _fail_on_input_errors(fn: Callable) -> Callable:
 
 
 def _load(paths: tuple[str, ...], costs: Optional[str], task: Optional[str]):
+    """The scenario's model, its warnings printed; the command's options that name something
+    in the domain (--no-rule) are checked against it here, where it first exists."""
     from translator.frontend import load_scenario
     domain, warnings = load_scenario(paths, costs=costs, task=task)
     for w in warnings:
         click.echo(str(w), err=True)
+    ctx = click.get_current_context(silent=True)
+    if ctx is not None:
+        _check_rule_names(domain, ctx.params.get("no_rule") or ())
     return domain
+
+
+def _check_rule_names(domain, names) -> None:
+    """`--no-rule NAME` switches off a rule the domain declares; any other name (a typo,
+    another letter case: names are case-sensitive) would leave every rule on unnoticed."""
+    declared = [rule.name for rule in domain.social_rules]
+    for name in names:
+        if name in declared:
+            continue
+        if not declared:
+            raise click.BadParameter(f"{name!r}: the domain declares no social rules.",
+                                     param_hint="'--no-rule'")
+        close = [d for d in declared if d.lower() == name.lower()]
+        hint = f" (names are case-sensitive: did you mean {close[0]!r}?)" if close else ""
+        raise click.BadParameter(f"{name!r} is not a social rule of the domain{hint}; it "
+                                 f"declares: {', '.join(declared)}.", param_hint="'--no-rule'")
 
 
 # Progress lines (translator/progress.py): with --progress from the start; by default only
@@ -81,13 +103,36 @@ scenario_args = [
     click.option("--task", help='Root task instead of the problem block, e.g. "Bring(TAPE, HUMAN)".'),
     click.option("--costs", type=click.Path(dir_okay=False), help="Python file with the cost and duration functions."),
 ]
+class _Seconds(click.FloatRange):
+    """A time limit: a finite number of seconds above 0 (click's FloatRange lets nan and inf
+    through, since no comparison with nan is true)."""
+    name = "seconds"
+
+    def __init__(self) -> None:
+        super().__init__(min=0, min_open=True)
+
+    def convert(self, value, param, ctx):
+        seconds = super().convert(value, param, ctx)
+        if not math.isfinite(seconds):
+            self.fail(f"{seconds} is not a finite number of seconds.", param, ctx)
+        return seconds
+
+
 plan_args = [
-    click.option("--max-steps", default=64, show_default=True, help="Bound on sequential actions (communication included)."),
-    click.option("--max-depth", type=int, default=None, help="Bound on decomposition depth (default: --max-steps)."),
-    click.option("--time-limit", type=float, default=None, help="Seconds; then report the best plan found so far, or NO_PLAN if there is none yet (optimal: false: not proven)."),
-    click.option("--threads", default=1, show_default=True, help="clingo solver threads."),
+    click.option("--max-steps", type=click.IntRange(1, MAX_STEPS), default=64, show_default=True,
+                 help="Bound on sequential actions (communication included)."),
+    click.option("--max-depth", type=click.IntRange(1, MAX_STEPS), default=None,
+                 help="Bound on decomposition depth (default: --max-steps)."),
+    click.option("--time-limit", type=_Seconds(), default=None,
+                 help="Seconds, a finite number (default: none); then report the best plan "
+                      "found so far, or NO_PLAN if there is none yet (optimal: false: not proven)."),
+    click.option("--threads", type=click.IntRange(1, MAX_THREADS), default=1, show_default=True,
+                 help=f"clingo solver threads, at most {MAX_THREADS} (clasp's limit); the procedural "
+                      "planner uses one."),
     click.option("--first", is_flag=True, help="Stop at the first plan (no optimality proof)."),
-    click.option("--no-rule", multiple=True, help="Switch a social rule off by name (repeatable)."),
+    click.option("--no-rule", multiple=True,
+                 help="Switch a social rule off by its name in the domain (case-sensitive; "
+                      "repeatable). A name the domain does not declare is an error."),
     click.option("--no-symmetry", is_flag=True,
                  help="Try every renaming of interchangeable objects (HDDL; docs/hddl.md)."),
 ]
@@ -158,7 +203,8 @@ def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, 
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
 @click.option("--interactive", is_flag=True, help="Answer questions at a prompt instead of from the world block.")
-@click.option("--max-rounds", default=10, show_default=True, help="Stop after this many planning rounds.")
+@click.option("--max-rounds", type=click.IntRange(min=1), default=10, show_default=True,
+              help="Stop after this many planning rounds, at least 1.")
 @_fail_on_input_errors
 def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
         planner, fmt, interactive, max_rounds):

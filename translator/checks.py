@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable, Optional, Union
 
+from . import printer
 from .errors import HatpError, HatpWarning
 from fractions import Fraction
 
@@ -560,8 +561,19 @@ class _Checker:
         for st in p.tasks:
             self.check_call(st.task, st.args, _Env({}), st)
         self.check_ordering(p.tasks, "the problem")
+        given: dict[tuple[str, str], InitialValue] = {}
         for iv in p.world:
             self.check_initial(iv, world=True)
+            if iv.op != "=":        # `<<=` adds to a set: any number of them
+                continue
+            first = given.setdefault((iv.entity, iv.attr), iv)
+            if first is not iv and printer.value(first.value) != printer.value(iv.value):
+                # the world block gives the one true value of each variable: two values are
+                # a mistake, and neither could be the answer to a question
+                raise self.fail(iv, f"{iv.entity}.{iv.attr} is given a second value in the "
+                                    f"world block: {printer.value(iv.value)} here, "
+                                    f"{printer.value(first.value)} at "
+                                    f"{_pos(first, self.d.pos)}")
         if p.goal is not None:
             self.check_cond(p.goal, _Env({}))
 

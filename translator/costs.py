@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import os
 from fractions import Fraction
 from types import ModuleType
 from typing import Mapping, Optional, Union
@@ -31,9 +32,35 @@ def load_costs_module(path: str) -> ModuleType:
         spec.loader.exec_module(module)
     except FileNotFoundError:
         raise HatpError(Pos(path, 1, 1), "costs module not found")
-    except Exception as exc:  # the user's module is arbitrary code
-        raise HatpError(Pos(path, 1, 1), f"the costs module failed to load: {exc}")
+    except (Exception, SystemExit, KeyboardInterrupt) as exc:  # the module is arbitrary code
+        raise HatpError(_raised_at(path, exc), f"the costs module failed to load: "
+                                               f"{_what_failed(exc)}")
     return module
+
+
+def _what_failed(exc: BaseException) -> str:
+    """What a costs module's exception says. SystemExit and KeyboardInterrupt are caught too:
+    raised by the module (sys.exit(7) while loading or inside a cost function), they would
+    otherwise end the planner with the module's exit code and no message. A real Ctrl-C never
+    arrives as one: cli.py's run_and_exit takes SIGINT away from the main thread."""
+    if isinstance(exc, SystemExit):
+        return f"it called sys.exit({exc.code!r})"
+    if isinstance(exc, KeyboardInterrupt):
+        return "it raised KeyboardInterrupt"
+    return str(exc) or type(exc).__name__
+
+
+def _raised_at(path: str, exc: BaseException) -> Pos:
+    """The line of the costs file where `exc` was raised (its innermost frame in that file),
+    or the file's first line."""
+    line = 1
+    target = os.path.realpath(path)
+    tb = exc.__traceback__
+    while tb is not None:
+        if os.path.realpath(tb.tb_frame.f_code.co_filename) == target:
+            line = tb.tb_lineno
+        tb = tb.tb_next
+    return Pos(path, line, 1)
 
 
 def to_number(x: object, pos: Pos, what: str) -> Number:
@@ -107,6 +134,12 @@ class CostEvaluator:
                                     + ("" if self.module else " (no --costs module given)"))
                 try:
                     self._cache[key] = fn(*args)
+                except (SystemExit, KeyboardInterrupt) as exc:
+                    # the module's error, at the line of the costs file that raised it
+                    path = self.domain.costs_module or getattr(self.module, "__file__", "")
+                    raise HatpError(_raised_at(path, exc),
+                                    f"cost function '{term.name}' failed: {_what_failed(exc)} "
+                                    f"(called at {term.pos})")
                 except Exception as exc:
                     raise HatpError(term.pos, f"cost function '{term.name}' failed: {exc}")
             return self._cache[key]
