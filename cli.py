@@ -1,7 +1,9 @@
 """HATP-ASP command line: check, translate, solve, run, compare, render (OUTPUT.md).
 
-Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage.
-Errors are printed as `FILE:LINE:COL: error: MESSAGE`, never as a traceback.
+Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage, 3 no
+answer at the `run --interactive` prompt (its input ended), 130 interrupted (Ctrl-C).
+Errors are printed as `FILE:LINE:COL: error: MESSAGE`, never as a traceback; an option's
+error is click's usage error (`Error: Invalid value for ...`), also exit 2.
 """
 
 from __future__ import annotations
@@ -60,6 +62,11 @@ def _check_rule_names(domain, names) -> None:
         hint = f" (names are case-sensitive: did you mean {close[0]!r}?)" if close else ""
         raise click.BadParameter(f"{name!r} is not a social rule of the domain{hint}; it "
                                  f"declares: {', '.join(declared)}.", param_hint="'--no-rule'")
+
+
+# Exit codes of their own (the others: 0 a plan, 1 no plan, 2 bad input or usage)
+EXIT_NO_ANSWER = 3          # run --interactive: the input ended at the prompt
+EXIT_INTERRUPTED = 130      # Ctrl-C: 128 + SIGINT's number, as shells report it
 
 
 # Progress lines (translator/progress.py): with --progress from the start; by default only
@@ -160,6 +167,14 @@ def main() -> None:
 
     A SCENARIO is a HATP file (factdatabase, HTN, optional socialrules and problem blocks), or
     an HDDL domain and problem pair. The format is told by the content, not the extension.
+
+    \b
+    Exit codes:
+      0    a plan (or a question, for solve); validate: the plan is valid
+      1    no plan; validate: the plan is not valid; compare: the planners disagree
+      2    bad input (FILE:LINE:COL: error: MESSAGE) or a bad option
+      3    run --interactive: the input ended at the prompt, no answer
+      130  interrupted (Ctrl-C)
     """
 
 
@@ -209,12 +224,17 @@ def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, 
 def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
         planner, fmt, interactive, max_rounds):
     """Plan, ask, re-plan until a complete plan or no plan; every round is reported."""
-    from translator.driver import run_rounds
+    from translator.driver import NoAnswer, run_rounds
     domain = _load(paths, costs, task)
     opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress)
-    result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
-                        echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo,
-                        retain=_RETAINED.append)
+    try:
+        result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
+                            echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo,
+                            retain=_RETAINED.append)
+    except NoAnswer as err:
+        click.echo("", nl=True)                 # end the prompt's line
+        click.echo(f"error: {err}", err=True)
+        sys.exit(EXIT_NO_ANSWER)
     _print(domain, result, fmt)
     sys.exit(0 if result.report == "OK" else 1)
 
@@ -283,11 +303,46 @@ def _print(domain, result, fmt: str) -> None:
         click.echo(output.text(domain, result))
 
 
+def _interrupted() -> None:
+    """End the process at once: one line on stderr, exit 130 (128 + SIGINT, as shells do)."""
+    os.write(2, b"interrupted\n")
+    os._exit(EXIT_INTERRUPTED)
+
+
+def _take_sigint() -> None:
+    """Make Ctrl-C end the process with `_interrupted`, wherever it comes.
+
+    Python's own handling raises KeyboardInterrupt in the main thread, and only when that
+    thread next runs Python code: during a clingo solve that is when the solve returns (a
+    long solve went on for 50 s after Ctrl-C), and raised inside one of clingo's callbacks it
+    makes clingo print "going to terminate" and exit 1. So SIGINT is blocked here, before
+    any other thread exists (clingo's solver threads inherit the mask), and one thread waits
+    for it with sigwait, which returns at once while the main thread is inside clingo. A
+    KeyboardInterrupt that code raises itself (a --costs module) is then not mistaken for
+    Ctrl-C. Where SIGINT is ignored (a background job), it stays ignored."""
+    import signal
+    import threading
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        return
+    if not hasattr(signal, "pthread_sigmask"):      # no POSIX threads' signal masks
+        signal.signal(signal.SIGINT, lambda _signum, _frame: _interrupted())
+        return
+
+    def wait() -> None:
+        signal.sigwait({signal.SIGINT})
+        _interrupted()
+
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    threading.Thread(target=wait, name="sigint", daemon=True).start()
+
+
 def run_and_exit() -> None:
     """Run the command line and end the process without freeing what it built. A large ground
     program takes seconds to free (Childsnack p04: 1.9 s between the plan printed and the
     process gone; measured in session 8), which the operating system does at once. Output is
-    flushed first; the exit code is click's."""
+    flushed first; the exit code is click's. Ctrl-C ends the process with exit 130
+    (`_take_sigint`)."""
+    _take_sigint()
     try:
         main()
         code = 0

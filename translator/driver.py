@@ -20,7 +20,14 @@ from .options import PlanOptions
 from .plan import PlanResult, Question, value_to_json
 
 Echo = Callable[[str], None]
+# asks the user: the prompt and the accepted answers (none: a free value) give the text typed;
+# EOFError means the input has ended
 AskUser = Callable[[str, list[str]], str]
+
+
+class NoAnswer(Exception):
+    """The input ended at the interactive prompt, so the question has no answer. Neither a
+    plan nor "no plan": the CLI exits with its own code (3)."""
 
 
 def run_rounds(domain: Domain, planner: str, options: PlanOptions, interactive: bool = False,
@@ -141,7 +148,11 @@ def _ask(domain: Domain, q: Question, ask_user: AskUser) -> Value:
     choices = answer_choices(domain, q.entity, q.attribute)
     prompt = f"{q.agent}, what is {q.entity}.{q.attribute}?"
     while True:
-        text = ask_user(prompt, list(choices)).strip()
+        try:
+            text = ask_user(prompt, list(choices)).strip()
+        except EOFError:
+            raise NoAnswer(f"end of input at the prompt: {q.agent}'s answer about "
+                           f"{q.entity}.{q.attribute} was not given") from None
         if choices:
             if text in choices:
                 return choices[text]
@@ -170,9 +181,18 @@ def _parse_free(domain: Domain, q: Question, text: str) -> Optional[Value]:
 
 
 def _click_prompt(prompt: str, choices: list[str]) -> str:
+    """click's prompt, with end of input as EOFError. click turns both end of input and
+    Ctrl-C into Abort; the exception it replaced tells which."""
     import click
     hint = f" [{' / '.join(choices)}]" if choices else ""
-    return click.prompt(prompt + hint, type=str)
+    try:
+        return click.prompt(prompt + hint, type=str)
+    except click.Abort as abort:
+        if isinstance(abort.__context__, EOFError):
+            raise EOFError from None
+        if isinstance(abort.__context__, KeyboardInterrupt):
+            raise KeyboardInterrupt from None
+        raise
 
 
 # --------------------------------------------------------------------------- sessions
