@@ -134,8 +134,9 @@ plan_args = [
                  help="Seconds, a finite number (default: none); then report the best plan "
                       "found so far, or NO_PLAN if there is none yet (optimal: false: not proven)."),
     click.option("--threads", type=click.IntRange(1, MAX_THREADS), default=1, show_default=True,
-                 help=f"clingo solver threads, at most {MAX_THREADS} (clasp's limit); the procedural "
-                      "planner uses one."),
+                 help=f"clingo solver threads, at most {MAX_THREADS} (from the 15th on, clasp's "
+                      "portfolio searches with lookahead, which the planner's heuristic "
+                      "cannot use); the procedural planner uses one."),
     click.option("--first", is_flag=True, help="Stop at the first plan (no optimality proof)."),
     click.option("--no-rule", multiple=True,
                  help="Switch a social rule off by its name in the domain (case-sensitive; "

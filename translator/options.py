@@ -15,8 +15,11 @@ from typing import Optional
 # maxsteps + 1, and ticks go up to 4 * maxsteps + 64. With 10,000, that sum stays below 2**31
 # for any list shorter than 200,000 entries, far beyond what can be ground.
 MAX_STEPS = 10_000
-# --threads: clasp accepts 1 to 64 solver threads (`-t 65` is refused by clingo)
-MAX_THREADS = 64
+# --threads. clasp takes up to 64 threads, each with a configuration of its portfolio; the
+# 15th of them searches with lookahead, which the planner's domain heuristic
+# (--heuristic=Domain, asp/solve.py) refuses ("Heuristic requires lookback strategy!"), so
+# 14 is the most the planner can run.
+MAX_THREADS = 14
 
 
 @dataclass(frozen=True)
