@@ -110,6 +110,8 @@ scenario_args = [
     click.option("--task", help='Root task instead of the problem block, e.g. "Bring(TAPE, HUMAN)".'),
     click.option("--costs", type=click.Path(dir_okay=False), help="Python file with the cost and duration functions."),
 ]
+
+
 class _Seconds(click.FloatRange):
     """A time limit: a finite number of seconds above 0 (click's FloatRange lets nan and inf
     through, since no comparison with nan is true)."""
@@ -323,8 +325,9 @@ def _take_sigint() -> None:
     Ctrl-C. Where SIGINT is ignored (a background job), it stays ignored."""
     import signal
     import threading
-    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
-        return
+    if (signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            or threading.current_thread() is not threading.main_thread()):
+        return                      # signals are the main thread's to handle
     if not hasattr(signal, "pthread_sigmask"):      # no POSIX threads' signal masks
         signal.signal(signal.SIGINT, lambda _signum, _frame: _interrupted())
         return

@@ -240,6 +240,20 @@ def test_end_of_input_at_the_interactive_prompt_exits_three():
     assert "QUESTION to HERAKLES_HUMAN about BLACK_TAPE.isIn" in done.stdout
 
 
+def test_the_driver_says_which_question_the_ended_input_left_open():
+    from translator.driver import NoAnswer, run_rounds
+    from translator.frontend import load_scenario
+    domain, _ = load_scenario((str(ROOT / CT62),))
+
+    def ended(prompt, choices):
+        assert "BLACK_TAPE.isIn" in prompt and "BLUE_TRASHBIN" in choices
+        raise EOFError
+
+    with pytest.raises(NoAnswer, match="HERAKLES_HUMAN's answer about BLACK_TAPE.isIn"):
+        run_rounds(domain, "procedural", PlanOptions(), interactive=True, echo=lambda s: None,
+                   ask_user=ended)
+
+
 def test_an_answer_at_the_prompt_plans():
     done = cli("run", CT62, "--interactive", stdin="BLUE_TRASHBIN\n")
     assert done.returncode == 0 and "report: OK" in done.stdout, done.stderr

@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable, Optional, Union
 
-from . import printer
 from .errors import HatpError, HatpWarning
 from fractions import Fraction
 
@@ -567,9 +566,11 @@ class _Checker:
             if iv.op != "=":        # `<<=` adds to a set: any number of them
                 continue
             first = given.setdefault((iv.entity, iv.attr), iv)
-            if first is not iv and printer.value(first.value) != printer.value(iv.value):
+            if first is not iv and first.value != iv.value:
                 # the world block gives the one true value of each variable: two values are
-                # a mistake, and neither could be the answer to a question
+                # a mistake, and neither could be the answer to a question. (The values have
+                # the attribute's type here, so == compares like with like.)
+                from . import printer
                 raise self.fail(iv, f"{iv.entity}.{iv.attr} is given a second value in the "
                                     f"world block: {printer.value(iv.value)} here, "
                                     f"{printer.value(first.value)} at "
