@@ -107,7 +107,9 @@ def _answer(domain: Domain, q: Question, interactive: bool, ask_user: Optional[A
 
 
 def world_value(domain: Domain, entity: str, attr: str) -> Value:
-    """The true value of E.a according to the problem's world block (sets: every `<<=`)."""
+    """The true value of E.a according to the problem's world block (sets: every `<<=`).
+    A parsed scenario gives an atom one value at most (checks.py refuses a second); of a
+    model built without the checks, the last `=` counts."""
     world = domain.problem.world if domain.problem else ()
     obj = domain.object(entity)
     attribute = domain.attribute(obj.type, attr) if obj else None
