@@ -1,7 +1,9 @@
 """HATP-ASP command line: check, translate, solve, run, compare, render (OUTPUT.md).
 
-Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage.
-Errors are printed as `FILE:LINE:COL: error: MESSAGE`, never as a traceback.
+Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage, 3 no
+answer at the `run --interactive` prompt (its input ended), 130 interrupted (Ctrl-C).
+Errors are printed as `FILE:LINE:COL: error: MESSAGE`, never as a traceback; an option's
+error is click's usage error (`Error: Invalid value for ...`), also exit 2.
 """
 
 from __future__ import annotations
@@ -9,6 +11,7 @@ from __future__ import annotations
 # Each command imports what it needs when it runs (translator.validate, render, procedural,
 # hddl... are large): every process pays for its imports (issue 6, bench/startup.py).
 import functools
+import math
 import os
 import sys
 from typing import Callable, Optional
@@ -17,7 +20,7 @@ import click
 
 from translator.errors import HatpError
 from translator.model import Pos
-from translator.options import PlanOptions
+from translator.options import MAX_STEPS, MAX_THREADS, PlanOptions
 
 
 def _fail_on_input_errors(fn: Callable) -> Callable:
@@ -33,11 +36,37 @@ def _fail_on_input_errors(fn: Callable) -> Callable:
 
 
 def _load(paths: tuple[str, ...], costs: Optional[str], task: Optional[str]):
+    """The scenario's model, its warnings printed; the command's options that name something
+    in the domain (--no-rule) are checked against it here, where it first exists."""
     from translator.frontend import load_scenario
     domain, warnings = load_scenario(paths, costs=costs, task=task)
     for w in warnings:
         click.echo(str(w), err=True)
+    ctx = click.get_current_context(silent=True)
+    if ctx is not None:
+        _check_rule_names(domain, ctx.params.get("no_rule") or ())
     return domain
+
+
+def _check_rule_names(domain, names) -> None:
+    """`--no-rule NAME` switches off a rule the domain declares; any other name (a typo,
+    another letter case: names are case-sensitive) would leave every rule on unnoticed."""
+    declared = [rule.name for rule in domain.social_rules]
+    for name in names:
+        if name in declared:
+            continue
+        if not declared:
+            raise click.BadParameter(f"{name!r}: the domain declares no social rules.",
+                                     param_hint="'--no-rule'")
+        close = [d for d in declared if d.lower() == name.lower()]
+        hint = f" (names are case-sensitive: did you mean {close[0]!r}?)" if close else ""
+        raise click.BadParameter(f"{name!r} is not a social rule of the domain{hint}; it "
+                                 f"declares: {', '.join(declared)}.", param_hint="'--no-rule'")
+
+
+# Exit codes of their own (the others: 0 a plan, 1 no plan, 2 bad input or usage)
+EXIT_NO_ANSWER = 3          # run --interactive: the input ended at the prompt
+EXIT_INTERRUPTED = 130      # Ctrl-C: 128 + SIGINT's number, as shells report it
 
 
 # Progress lines (translator/progress.py): with --progress from the start; by default only
@@ -81,13 +110,39 @@ scenario_args = [
     click.option("--task", help='Root task instead of the problem block, e.g. "Bring(TAPE, HUMAN)".'),
     click.option("--costs", type=click.Path(dir_okay=False), help="Python file with the cost and duration functions."),
 ]
+
+
+class _Seconds(click.FloatRange):
+    """A time limit: a finite number of seconds above 0 (click's FloatRange lets nan and inf
+    through, since no comparison with nan is true)."""
+    name = "seconds"
+
+    def __init__(self) -> None:
+        super().__init__(min=0, min_open=True)
+
+    def convert(self, value, param, ctx):
+        seconds = super().convert(value, param, ctx)
+        if not math.isfinite(seconds):
+            self.fail(f"{seconds} is not a finite number of seconds.", param, ctx)
+        return seconds
+
+
 plan_args = [
-    click.option("--max-steps", default=64, show_default=True, help="Bound on sequential actions (communication included)."),
-    click.option("--max-depth", type=int, default=None, help="Bound on decomposition depth (default: --max-steps)."),
-    click.option("--time-limit", type=float, default=None, help="Seconds; then report the best plan found so far, or NO_PLAN if there is none yet (optimal: false: not proven)."),
-    click.option("--threads", default=1, show_default=True, help="clingo solver threads."),
+    click.option("--max-steps", type=click.IntRange(1, MAX_STEPS), default=64, show_default=True,
+                 help="Bound on sequential actions (communication included)."),
+    click.option("--max-depth", type=click.IntRange(1, MAX_STEPS), default=None,
+                 help="Bound on decomposition depth (default: --max-steps)."),
+    click.option("--time-limit", type=_Seconds(), default=None,
+                 help="Seconds, a finite number (default: none); then report the best plan "
+                      "found so far, or NO_PLAN if there is none yet (optimal: false: not proven)."),
+    click.option("--threads", type=click.IntRange(1, MAX_THREADS), default=1, show_default=True,
+                 help=f"clingo solver threads, at most {MAX_THREADS} (from the 15th on, clasp's "
+                      "portfolio searches with lookahead, which the planner's heuristic "
+                      "cannot use); the procedural planner uses one."),
     click.option("--first", is_flag=True, help="Stop at the first plan (no optimality proof)."),
-    click.option("--no-rule", multiple=True, help="Switch a social rule off by name (repeatable)."),
+    click.option("--no-rule", multiple=True,
+                 help="Switch a social rule off by its name in the domain (case-sensitive; "
+                      "repeatable). A name the domain does not declare is an error."),
     click.option("--no-symmetry", is_flag=True,
                  help="Try every renaming of interchangeable objects (HDDL; docs/hddl.md)."),
 ]
@@ -115,6 +170,14 @@ def main() -> None:
 
     A SCENARIO is a HATP file (factdatabase, HTN, optional socialrules and problem blocks), or
     an HDDL domain and problem pair. The format is told by the content, not the extension.
+
+    \b
+    Exit codes:
+      0    a plan (or a question, for solve); validate: the plan is valid
+      1    no plan; validate: the plan is not valid; compare: the planners disagree
+      2    bad input (FILE:LINE:COL: error: MESSAGE) or a bad option
+      3    run --interactive: the input ended at the prompt, no answer
+      130  interrupted (Ctrl-C)
     """
 
 
@@ -158,17 +221,23 @@ def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, 
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
 @click.option("--interactive", is_flag=True, help="Answer questions at a prompt instead of from the world block.")
-@click.option("--max-rounds", default=10, show_default=True, help="Stop after this many planning rounds.")
+@click.option("--max-rounds", type=click.IntRange(min=1), default=10, show_default=True,
+              help="Stop after this many planning rounds, at least 1.")
 @_fail_on_input_errors
 def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
         planner, fmt, interactive, max_rounds):
     """Plan, ask, re-plan until a complete plan or no plan; every round is reported."""
-    from translator.driver import run_rounds
+    from translator.driver import NoAnswer, run_rounds
     domain = _load(paths, costs, task)
     opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress)
-    result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
-                        echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo,
-                        retain=_RETAINED.append)
+    try:
+        result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
+                            echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo,
+                            retain=_RETAINED.append)
+    except NoAnswer as err:
+        click.echo("", nl=True)                 # end the prompt's line
+        click.echo(f"error: {err}", err=True)
+        sys.exit(EXIT_NO_ANSWER)
     _print(domain, result, fmt)
     sys.exit(0 if result.report == "OK" else 1)
 
@@ -237,11 +306,47 @@ def _print(domain, result, fmt: str) -> None:
         click.echo(output.text(domain, result))
 
 
+def _interrupted() -> None:
+    """End the process at once: one line on stderr, exit 130 (128 + SIGINT, as shells do)."""
+    os.write(2, b"interrupted\n")
+    os._exit(EXIT_INTERRUPTED)
+
+
+def _take_sigint() -> None:
+    """Make Ctrl-C end the process with `_interrupted`, wherever it comes.
+
+    Python's own handling raises KeyboardInterrupt in the main thread, and only when that
+    thread next runs Python code: during a clingo solve that is when the solve returns (a
+    long solve went on for 50 s after Ctrl-C), and raised inside one of clingo's callbacks it
+    makes clingo print "going to terminate" and exit 1. So SIGINT is blocked here, before
+    any other thread exists (clingo's solver threads inherit the mask), and one thread waits
+    for it with sigwait, which returns at once while the main thread is inside clingo. A
+    KeyboardInterrupt that code raises itself (a --costs module) is then not mistaken for
+    Ctrl-C. Where SIGINT is ignored (a background job), it stays ignored."""
+    import signal
+    import threading
+    if (signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            or threading.current_thread() is not threading.main_thread()):
+        return                      # signals are the main thread's to handle
+    if not hasattr(signal, "pthread_sigmask"):      # no POSIX threads' signal masks
+        signal.signal(signal.SIGINT, lambda _signum, _frame: _interrupted())
+        return
+
+    def wait() -> None:
+        signal.sigwait({signal.SIGINT})
+        _interrupted()
+
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    threading.Thread(target=wait, name="sigint", daemon=True).start()
+
+
 def run_and_exit() -> None:
     """Run the command line and end the process without freeing what it built. A large ground
     program takes seconds to free (Childsnack p04: 1.9 s between the plan printed and the
     process gone; measured in session 8), which the operating system does at once. Output is
-    flushed first; the exit code is click's."""
+    flushed first; the exit code is click's. Ctrl-C ends the process with exit 130
+    (`_take_sigint`)."""
+    _take_sigint()
     try:
         main()
         code = 0
