@@ -87,8 +87,8 @@ def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symme
 
 # What the process built and never frees: run_and_exit ends it with os._exit, and the
 # operating system takes the memory back at once. Dropped at the end of the planner's call,
-# the ASP session freed its ground program before the plan was printed: 9 ms of
-# clean_table_7's 0.29 s, 0.18 s of the 16-tape clean-table's 3.4 s (session 21).
+# the ASP session would free its ground program before the plan is printed: 9 ms of
+# clean_table_7's 0.29 s, 0.18 s of the 16-tape clean-table's 3.4 s.
 _RETAINED: list = []
 
 
@@ -343,7 +343,7 @@ def _take_sigint() -> None:
 def run_and_exit() -> None:
     """Run the command line and end the process without freeing what it built. A large ground
     program takes seconds to free (Childsnack p04: 1.9 s between the plan printed and the
-    process gone; measured in session 8), which the operating system does at once. Output is
+    process gone), which the operating system does at once. Output is
     flushed first; the exit code is click's. Ctrl-C ends the process with exit 130
     (`_take_sigint`)."""
     _take_sigint()

@@ -28,8 +28,8 @@ prec(I,k) :- wr(k,X), wr(I,X), I < k.
 % once per possible value; thresholds are ground once per predecessor and value.)
 % lasts(k,D): the tick's action lasts D quanta. The ends are derived from it rather than from
 % occurs/2, whose actions at a tick are many and whose durations few (clean-table: two): from
-% occurs/2 every threshold was ground once per action that can be at the tick (session 13:
-% 88 k of the 8-tape clean-table's 720 k ground rules).
+% occurs/2 every threshold would be ground once per action that can be at the tick (88 k
+% of the 8-tape clean-table's 720 k ground rules).
 lasts(k,D) :- sched, occurs(k,G), tdur(G,D).
 begge(k,T) :- prec(I,k), endge(I,T).
 endge(k,T) :- lasts(k,D), T = 1..D.

@@ -49,8 +49,8 @@ def test_question_then_complete_plan(planner, text, question):
 
 
 # A set copied from another agent's belief into myself's state (S16 copies unknown as it
-# is): a later read asks, and only the procedural planner did before session 18, where the
-# ASP planner had question actions for what myself did not know initially (NO_PLAN)
+# is): a later read asks; an ASP planner with question actions only for what myself did not
+# know initially would answer NO_PLAN
 SET_COPIED_FROM_A_BELIEF = """
 factdatabase { define entityType Item;
   define entityAttributes Item { dynamic set Agent seenBy; }
@@ -121,8 +121,8 @@ def test_a_cycle_in_the_task_graph_does_not_inflate_the_fewest_ticks(planner):
 
 @pytest.mark.parametrize("planner", [asp_solve, procedural_solve], ids=["asp", "procedural"])
 def test_the_action_run_at_the_cut_counts_once_in_the_proof(planner):
-    # the ASP planner had the 3-action plan at 5 ticks proven optimal (session 15's work-left
-    # bound counted the action run at tick 6 twice); the optimum needs 6 ticks
+    # a work-left bound that counts the action run at tick 6 twice proves the 3-action plan
+    # at 5 ticks optimal; the optimum needs 6 ticks
     domain, _ = load_scenario([os.path.join(HERE, "cases", "front_runs_at_the_cut.hatp")], None, None)
     result = planner(domain, PlanOptions(max_steps=3, max_depth=6))
     assert (result.report, result.optimal, result.objective) == ("OK", True, [(1, 2)])
