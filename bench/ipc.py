@@ -21,7 +21,15 @@ optimum among plans within that depth; it is skipped when the first-plan
 run found none (it cannot do better in the same time). With `--mode optimal` alone the bound
 deepens as above: the optimal plan at the first bound that has a plan is optimal overall.
 
-  python bench/ipc.py --instances 5 --limit 30 --mode both --csv /tmp/ipc.csv
+The benchmark folder (DATA, the first argument) is the `total-order` folder of the IPC 2020
+domain repository, one folder per domain with its `domain.hddl` and problems. Without it the
+script reads tests/data/ipc2020-total-order, which holds only the problems the tests use (the
+first two of each domain and a few more); a domain it lacks, or fewer problems than
+`--instances` asks for, is an error that says to pass the folder, so that a run never reports
+fewer instances than were asked for without saying so.
+
+  python bench/ipc.py path/to/ipc2020-domains/total-order --instances 5 --limit 30 --mode both --csv ipc.csv
+  python bench/ipc.py --domains Transport --instances 2 --limit 30
 """
 
 from __future__ import annotations
@@ -44,7 +52,7 @@ from typing import Optional
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-DATA = "/work/shared/data/ipc2020-total-order"
+VENDORED = os.path.join(ROOT, "tests", "data", "ipc2020-total-order")
 DOMAINS = ["Transport", "Blocksworld-GTOHP", "Childsnack", "Satellite-GTOHP", "Rover-GTOHP",
            "Depots", "Barman-BDI", "Robot", "Towers"]
 # The goal to compare against (Aries, this machine, 30 s, first five instances).
@@ -74,6 +82,18 @@ class Run:
 def problems(domain: str, data: str) -> list[str]:
     return sorted(p for p in glob.glob(os.path.join(data, domain, "*.hddl"))
                   if os.path.basename(p) != "domain.hddl")
+
+
+def check_data(data: str, domains: list[str], instances: int) -> str:
+    """What the benchmark folder lacks for the run asked for ('' when nothing): a domain
+    folder without domain.hddl, or fewer problems than `instances`."""
+    for dom in domains:
+        if not os.path.isfile(os.path.join(data, dom, "domain.hddl")):
+            return f"no {dom}/domain.hddl under {data}"
+        found = len(problems(dom, data))
+        if found < instances:
+            return f"{os.path.join(data, dom)} has {found} problem(s), --instances asks for {instances}"
+    return ""
 
 
 # --------------------------------------------------------------------------- horizon
@@ -301,18 +321,24 @@ def main(argv: Optional[list[str]] = None) -> int:
                          "half for procedural)")
     ap.add_argument("--memory-mb", type=int, default=4096, help="address-space limit of a run (0: none)")
     ap.add_argument("--no-validate", action="store_true")
-    ap.add_argument("--data", default=DATA)
+    ap.add_argument("data", nargs="?", default=None, metavar="DATA",
+                    help="the IPC 2020 total-order folder (DOMAIN/domain.hddl, problems); "
+                         "default: the few problems vendored in tests/data")
     ap.add_argument("--csv", help="write one row per run to this file")
     a = ap.parse_args(argv)
+    domains = [d.strip() for d in a.domains.split(",") if d.strip()]
+    data = a.data if a.data is not None else VENDORED
+    missing = check_data(data, domains, a.instances)
+    if missing:
+        hint = ("pass the IPC 2020 total-order folder as DATA" if a.data is None
+                else "DATA must be the IPC 2020 total-order folder")
+        ap.error(f"{missing}; {hint}")
     planners = ["asp", "procedural"] if a.planner == "both" else [a.planner]
     modes = ["first", "optimal"] if a.mode == "both" else [a.mode]
     runs: list[Run] = []
     first_runs: dict[tuple[str, str], Run] = {}
-    for dom in [d.strip() for d in a.domains.split(",") if d.strip()]:
-        probs = problems(dom, a.data)[: a.instances]
-        if not probs:
-            print(f"{dom}: no problems under {a.data}", file=sys.stderr)
-            continue
+    for dom in domains:
+        probs = problems(dom, data)[: a.instances]
         for planner in planners:
             for mode in modes:
                 for p in probs:
@@ -329,7 +355,7 @@ def main(argv: Optional[list[str]] = None) -> int:
                             continue
                         steps = str(prev.steps if prev.steps else 1)
                         depth = a.max_depth if a.max_depth is not None else prev.horizon
-                    r = run_instance(dom, p, a.data, planner, mode, a.limit, steps,
+                    r = run_instance(dom, p, data, planner, mode, a.limit, steps,
                                      a.max_horizon, a.memory_mb, not a.no_validate, depth,
                                      a.slice if a.slice != "auto" else
                                      ("all" if planner == "asp" else "half"))

@@ -10,12 +10,32 @@ Tests override with `@settings(...)` only when they must, and scale with
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 from hypothesis import HealthCheck, settings
 
+# The vendored inputs (tests/data/README.md: their source and licence). Every test that reads
+# an IPC file names it through these, relative to this folder, so a fresh clone runs the same
+# tests; a missing file fails the test that opens it (no test checks for the folder and skips).
+DATA = Path(__file__).resolve().parent / "data"
+IPC = DATA / "ipc2020-total-order"          # IPC 2020 total-order domains, DOMAIN/domain.hddl
+FEATURES = DATA / "ipc2020-feature-tests"   # IPC 2020 feature tests, NAME-domain.hddl, NAME.hddl
+
+
+def ipc_files(domain: str, problem: str) -> list[Path]:
+    """[domain.hddl, PROBLEM] of an IPC domain folder (PROBLEM with or without `.hddl`);
+    raises FileNotFoundError, failing the test, when either is not vendored."""
+    name = problem if problem.endswith(".hddl") else problem + ".hddl"
+    paths = [IPC / domain / "domain.hddl", IPC / domain / name]
+    for path in paths:
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: not vendored (tests/data/README.md lists the inputs)")
+    return paths
+
+
 # CI draws the same examples at every run (derandomize): an unbounded optimality proof on
 # a rare hard example must not make CI's duration a matter of luck (one random draw of the
-# social-rules test ran for over 10 minutes in session 5). The long profile explores.
+# social-rules test once ran for over 10 minutes). The long profile explores.
 settings.register_profile("default", max_examples=50, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("long", max_examples=2000, deadline=None,

@@ -4,14 +4,13 @@ replays with the independent validator."""
 
 from __future__ import annotations
 
-import pytest
 from hypothesis import given, settings
 
 from translator.asp.solve import solve as asp_solve
 from translator.procedural import solve as proc_solve
+import translator.validate as validate_module
 
-strategies = pytest.importorskip("strategies")
-validate_module = pytest.importorskip("translator.validate")
+import strategies
 
 
 def _examples(n: int) -> int:

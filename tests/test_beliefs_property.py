@@ -22,7 +22,6 @@ import dataclasses
 import os
 import sys
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -31,11 +30,10 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from strategies import belief_configurations  # noqa: E402
 from translator.model import KNOWN, UNKNOWN, AttrName  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
-
-procedural = pytest.importorskip("translator.procedural")
-asp_solve = pytest.importorskip("translator.asp.solve")
-validate_mod = pytest.importorskip("translator.validate")
-parser = pytest.importorskip("translator.parser")
+import translator.asp.solve as asp_solve  # noqa: E402
+import translator.parser as parser  # noqa: E402
+import translator.procedural as procedural  # noqa: E402
+import translator.validate as validate_mod  # noqa: E402
 
 # ASP takes seconds per clean-table instance: a tenth of the profile's count (5 in CI, 200 long)
 _SETTINGS = settings(max_examples=max(4, settings.default.max_examples // 10), deadline=None,

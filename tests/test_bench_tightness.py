@@ -5,6 +5,8 @@ from pathlib import Path
 
 import pytest
 
+from conftest import ipc_files
+
 ROOT = Path(__file__).resolve().parent.parent
 spec = importlib.util.spec_from_file_location("tightness", ROOT / "bench" / "tightness.py")
 tightness = importlib.util.module_from_spec(spec)
@@ -42,24 +44,14 @@ def test_bad_input_is_an_error_line_and_exit_2(capsys, tmp_path):
     assert ": error: " in capsys.readouterr().err
 
 
-HDDL = [Path("/work/shared/data/ipc2020-total-order/Transport") / f
-        for f in ("domain.hddl", "pfile01.hddl")]    # where tests/test_hddl.py reads them
-
-
 def test_without_belief_management_no_action_supports_its_own_preconditions():
     # decomposition.lp derives the contexts of executed actions' preconditions for
     # communication actions only (and with belief management): an executed action then no
     # longer supports the evaluation of its own preconditions, so no loop holds occurs/2
-    import pytest
-    if not HDDL[0].exists():
-        pytest.skip("IPC data not present")
-    h, found = tightness.ground_loops([str(p) for p in HDDL], horizon=8)
+    h, found = tightness.ground_loops([str(p) for p in ipc_files("Transport", "pfile01")], horizon=8)
     assert h == 8
     in_loops = {s.name for comp in found for s in comp if s is not None}
     assert "occurs" not in in_loops and "execok" not in in_loops
-
-
-IPC = Path("/work/shared/data/ipc2020-total-order")
 
 
 @pytest.mark.parametrize("domain,problem,horizon", [
@@ -74,10 +66,7 @@ def test_without_belief_management_the_program_is_tight(domain, problem, horizon
     # longer supports a node an earlier stage rests on. With nodes shared across stages the
     # first problem of every IPC domain had loops (Transport pfile01 to 18 ticks: 43 of
     # 1,441 atoms; Rover p01 to 28 ticks: 24 of 11,286)
-    if not (IPC / domain / problem).exists():
-        pytest.skip("IPC data not present")
-    h, found = tightness.ground_loops([str(IPC / domain / "domain.hddl"), str(IPC / domain / problem)],
-                                      horizon=horizon)
+    h, found = tightness.ground_loops([str(p) for p in ipc_files(domain, problem)], horizon=horizon)
     assert h == horizon
     assert found == [], f"{len(found)} loops, the largest {max(map(len, found))} atoms"
 

@@ -40,9 +40,9 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from strategies import domains, domains_with_rules, plan_options, to_hatp  # noqa: E402
 
-procedural = pytest.importorskip("translator.procedural")
-asp_solve = pytest.importorskip("translator.asp.solve")
-validate_mod = pytest.importorskip("translator.validate")
+import translator.asp.solve as asp_solve  # noqa: E402
+import translator.procedural as procedural  # noqa: E402
+import translator.validate as validate_mod  # noqa: E402
 
 # 200 examples in CI (issue 3), the long profile's 2000 with HYPOTHESIS_PROFILE=long.
 _SETTINGS = settings(max_examples=max(200, settings.default.max_examples), deadline=None,

@@ -14,6 +14,8 @@ from translator.frontend import load_scenario
 from translator.options import PlanOptions
 from translator.validate import validate
 
+from conftest import ipc_files
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -87,19 +89,15 @@ def test_no_plan_still_proven_when_every_slice_runs_out(slices_run_out):
     assert r.report == "NO_PLAN" and r.optimal
 
 
-TRANSPORT = Path("/work/shared/data/ipc2020-total-order/Transport")
-
-
-@pytest.mark.skipif(not TRANSPORT.is_dir(), reason="IPC data not present")
 def test_the_time_limit_stops_a_search_that_has_no_plan_yet():
     # Transport pfile05: the driver finds no first plan in minutes (README, HDDL). With
     # --time-limit the run stops at the limit, as the procedural planner's does: NO_PLAN,
     # optimal false (a limit, not a proof), and no larger horizon is ground past it. The
     # limit passes while the first horizon (45 ticks) is ground, which takes 0.3-0.9 s: with
-    # a limit of 1 s the machine in a fast phase refuted 45 ticks within it and rightly went
-    # on to 67 (session 21), which this test is not about.
+    # a limit of 1 s a fast machine refutes 45 ticks within it and rightly goes on to 67,
+    # which this test is not about.
     import time
-    d = load_scenario((str(TRANSPORT / "domain.hddl"), str(TRANSPORT / "pfile05.hddl")))[0]
+    d = load_scenario([str(p) for p in ipc_files("Transport", "pfile05")])[0]
     t0 = time.perf_counter()
     r = S.solve(d, PlanOptions(first=True, time_limit=0.05))
     elapsed = time.perf_counter() - t0

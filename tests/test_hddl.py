@@ -1,8 +1,10 @@
 """The HDDL front end (translator/hddl.py): the IPC 2020 files, the feature tests as unit tests
 of the model they give, the predicate mapping, errors, and small plans checked by the validator.
 
-Fast by default (a few seconds): every domain file and the first problems of each IPC domain
-are parsed; `HDDL_ALL=1 pytest tests/test_hddl.py` parses every problem file (about 30 s).
+Fast by default (a few seconds): every domain file and the first two problems of each IPC domain
+(vendored in tests/data) are parsed; `HDDL_ALL=DIR pytest tests/test_hddl.py`, with DIR the
+`total-order` folder of the IPC 2020 domain repository, parses every problem file there (about
+30 s).
 """
 
 from __future__ import annotations
@@ -14,30 +16,35 @@ import re
 import pytest
 
 from translator.errors import HatpError
+from translator import output
+from translator.asp.solve import solve as asp_solve
 from translator.hddl import (HOLDS, WORLD, parse_hddl, read_sexps, read_sexps_lalr, tuple_attr,
                              tuple_type)
 from translator.model import (And, Assign, Binding, Compare, ForallEff, IfEff, Lit, Member, Not,
                               ObjRef, Quant, SetAdd, SetRemove, Var)
 from translator.options import PlanOptions
+from translator.procedural import solve as procedural_solve
+from translator.validate import validate
 
-DATA = "/work/shared/data"
-IPC = f"{DATA}/ipc2020-total-order"
-FEAT = f"{DATA}/ipc2020-feature-tests"
+import conftest
+
+IPC = str(conftest.IPC)
+FEAT = str(conftest.FEATURES)
 DOMAINS = ["Transport", "Blocksworld-GTOHP", "Childsnack", "Satellite-GTOHP", "Rover-GTOHP",
            "Depots", "Barman-BDI", "Robot", "Towers"]
 FEATURES = ["abort-iteration", "arguments", "constants", "empty-methods-empty-plan", "forall",
             "forall2", "only-primitive", "sortof", "synonymes"]
-
-needs_data = pytest.mark.skipif(not os.path.isdir(IPC), reason="IPC data not available")
-
 
 def read(path: str) -> str:
     with open(path, encoding="utf-8") as f:
         return f.read()
 
 
-def problems(domain: str) -> list[str]:
-    return sorted(p for p in glob.glob(f"{IPC}/{domain}/*.hddl") if not p.endswith("domain.hddl"))
+def problems(domain: str, ipc: str = IPC) -> list[str]:
+    """The problem files of an IPC domain folder, sorted; none is an error, not an empty loop."""
+    found = sorted(p for p in glob.glob(f"{ipc}/{domain}/*.hddl") if not p.endswith("domain.hddl"))
+    assert found, f"no problem files under {ipc}/{domain}"
+    return found
 
 
 def load(dom: str, prob: str | None, **kw):
@@ -59,10 +66,11 @@ def alt(d, task: str, i: int = 0):
 
 # --------------------------------------------------------------------------- the IPC files
 
-@needs_data
 @pytest.mark.parametrize("domain", DOMAINS)
 def test_ipc_domain_and_first_problems_parse(domain):
-    for prob in problems(domain)[:2]:
+    first = problems(domain)[:2]
+    assert len(first) == 2, first
+    for prob in first:
         d = load(f"{IPC}/{domain}/domain.hddl", prob)
         assert d.problem is not None and d.problem.tasks, prob
         assert d.myself is None
@@ -71,15 +79,16 @@ def test_ipc_domain_and_first_problems_parse(domain):
         assert list(d.objects_of("object")) == hddl_objs
 
 
-@needs_data
-@pytest.mark.skipif(not os.environ.get("HDDL_ALL"), reason="set HDDL_ALL=1 to parse every file")
+@pytest.mark.skipif(not os.environ.get("HDDL_ALL"),
+                    reason="set HDDL_ALL to the IPC 2020 total-order folder to parse every file")
 @pytest.mark.parametrize("domain", DOMAINS)
 def test_ipc_every_problem_parses(domain):
-    for prob in problems(domain):
-        load(f"{IPC}/{domain}/domain.hddl", prob)
+    ipc = os.environ["HDDL_ALL"]
+    assert os.path.isdir(ipc), f"HDDL_ALL={ipc}: not a folder (the IPC 2020 total-order folder)"
+    for prob in problems(domain, ipc):
+        load(f"{ipc}/{domain}/domain.hddl", prob)
 
 
-@needs_data
 def test_lexer_reader_agrees_with_the_lalr_grammar():
     for path in [f"{IPC}/Transport/domain.hddl", f"{IPC}/Rover-GTOHP/p01.hddl",
                  f"{FEAT}/synonymes-domain.hddl"]:
@@ -87,7 +96,6 @@ def test_lexer_reader_agrees_with_the_lalr_grammar():
         assert repr(read_sexps(text, path)) == repr(read_sexps_lalr(text, path))
 
 
-@needs_data
 def test_transport_model():
     d = load(f"{IPC}/Transport/domain.hddl", f"{IPC}/Transport/pfile01.hddl")
     types = {t.name: t.parent for t in d.types}
@@ -117,21 +125,18 @@ def test_transport_model():
 
 # --------------------------------------------------------------------------- the feature tests
 
-@needs_data
 @pytest.mark.parametrize("name", FEATURES + ["empty-methods2"])
 def test_every_feature_test_parses(name):
     d = feature(name)
     assert d.myself is None
 
 
-@needs_data
 def test_feature_only_primitive():
     d = feature("only-primitive")
     assert d.methods == () and [a.name for a in d.actions] == ["noop"]
     assert [(s.task, s.args) for s in d.problem.tasks] == [("noop", ())]
 
 
-@needs_data
 def test_feature_empty_methods():
     d = feature("empty-methods-empty-plan")
     dec = alt(d, "task1")
@@ -140,7 +145,6 @@ def test_feature_empty_methods():
     assert d2.problem.tasks == () and alt(d2, "task1").name == "donothing"
 
 
-@needs_data
 def test_feature_synonymes_and_orderings():
     d = feature("synonymes")
     for i in range(1, 5):
@@ -150,7 +154,6 @@ def test_feature_synonymes_and_orderings():
     assert [(s.id, s.after) for s in d.problem.tasks] == [(1, ()), (2, (1,)), (3, (2,)), (4, (3,))]
 
 
-@needs_data
 def test_feature_arguments_binding_filters():
     d = feature("arguments")
     foo = d.attribute("A", "foo")
@@ -163,7 +166,6 @@ def test_feature_arguments_binding_filters():
     assert all(b.filter == And(()) for b in alt(plain, "task1").bindings)
 
 
-@needs_data
 def test_feature_constants():
     d = feature("constants")
     assert [(o.name, o.type) for o in d.objects] == [("a", "A")]
@@ -171,7 +173,6 @@ def test_feature_constants():
     assert d.attribute("A", "foo").value_type == "bool" and not d.attribute("A", "foo").is_set
 
 
-@needs_data
 def test_feature_forall():
     d = feature("forall")
     pre = d.action("noop").preconditions.items
@@ -183,14 +184,12 @@ def test_feature_forall():
     assert [(b.var, b.type) for b in alt(d2, "task1").bindings] == [("?b", "B")]
 
 
-@needs_data
 def test_feature_sortof_narrows_the_binding():
     d = feature("sortof")
     assert {t.name: t.parent for t in d.types} == {"object": None, "B": "object", "A": "B"}
     assert [(b.var, b.type) for b in alt(d, "task1").bindings] == [("?b", "A")]
 
 
-@needs_data
 def test_feature_abort_iteration_recursion():
     d = feature("abort-iteration")
     names = [a.name for a in d.method("task1").alternatives]
@@ -424,7 +423,6 @@ def test_problem_errors(problem, where, message):
     assert message in err.message, err.message
 
 
-@needs_data
 def test_feature_tests_outside_the_subset():
     """No feature test needs a feature outside the subset (sortof is a method constraint we
     support); this list is where one would be named, with the reason."""
@@ -439,22 +437,7 @@ def test_feature_tests_outside_the_subset():
 
 # --------------------------------------------------------------------------- planning
 
-def _planners():
-    out = []
-    try:
-        from translator.procedural import solve as proc
-        out.append(("procedural", proc))
-    except ImportError:
-        pass
-    try:
-        from translator.asp.solve import solve as asp
-        out.append(("asp", asp))
-    except ImportError:
-        pass
-    return out
-
-
-PLANNERS = _planners()
+PLANNERS = [("procedural", procedural_solve), ("asp", asp_solve)]
 EXPECTED_STEPS = {
     "only-primitive": [("noop", ())], "forall": [("noop", ())], "forall2": [("noop", ("f",))],
     "sortof": [("noop", ("a",))], "empty-methods-empty-plan": [], "arguments": [("noop", ("b", "b"))],
@@ -463,41 +446,27 @@ EXPECTED_STEPS = {
 }
 
 
-def _validate(domain, result, options):
-    try:
-        from translator.validate import validate
-    except ImportError:
-        return []
-    return validate(domain, result, options)
-
-
-@needs_data
-@pytest.mark.parametrize("planner", [p for p, _ in PLANNERS] or ["none"])
+@pytest.mark.parametrize("planner", [p for p, _ in PLANNERS])
 @pytest.mark.parametrize("name", sorted(EXPECTED_STEPS))
 def test_feature_plans(planner, name):
-    if planner == "none":
-        pytest.skip("no planner yet")
     solve = dict(PLANNERS)[planner]
     d = feature(name)
     opts = PlanOptions(max_steps=8, time_limit=20)
     r = solve(d, opts)
     assert r.report == "OK"
     assert r.steps() == EXPECTED_STEPS[name]             # optimal: the fewest actions
-    assert _validate(d, r, opts) == []
+    assert validate(d, r, opts) == []
     assert all(c.method_name for c in r.compounds)
 
 
-@needs_data
 def test_transport_first_instance():
     """Procedural only: the ASP planner grounds for tens of seconds here (bench/ipc.py runs it)."""
-    solve = dict(PLANNERS).get("procedural")
-    if solve is None:
-        pytest.skip("no procedural planner yet")
+    solve = procedural_solve
     d = load(f"{IPC}/Transport/domain.hddl", f"{IPC}/Transport/pfile01.hddl")
     opts = PlanOptions(max_steps=10, first=True, time_limit=30)
     r = solve(d, opts)
     assert r.report == "OK" and 8 <= len(r.primitives) <= 10
-    assert _validate(d, r, opts) == []
+    assert validate(d, r, opts) == []
 
 
 # --------------------------------------------------------------------------- the IPC plan format
@@ -531,28 +500,20 @@ def read_ipc_plan(text: str):
     return [prim[i] for i in order], [tree(i) for i in root]
 
 
-@needs_data
 @pytest.mark.parametrize("name,plan", [("only-primitive", "only-primitive.plan"), ("forall", "forall.plan"),
                                        ("empty-methods-empty-plan", "empty-methods-empty-plan.plan"),
                                        ("sortof", "sortof.hddl")])
 def test_hddl_output_matches_the_feature_plans(name, plan):
-    if not PLANNERS:
-        pytest.skip("no planner yet")
-    output = pytest.importorskip("translator.output")
     d = feature(name)
     r = PLANNERS[0][1](d, PlanOptions(max_steps=8))
     ours = output.hddl_plan(d, r)
     assert read_ipc_plan(ours) == read_ipc_plan(read(f"{FEAT}/plans/{plan}"))
 
 
-@needs_data
 @pytest.mark.xfail(reason="output.py writes `id (name args)`; the IPC 2020 format (and the "
                           "feature tests' plans/) is `id name args` without parentheses; "
                           "pandaPIparser strips them, so the plans still verify", strict=False)
 def test_hddl_output_lines_have_no_parentheses():
-    if not PLANNERS:
-        pytest.skip("no planner yet")
-    output = pytest.importorskip("translator.output")
     d = feature("sortof")
     text = output.hddl_plan(d, PLANNERS[0][1](d, PlanOptions(max_steps=8)))
     lines = text.splitlines()
@@ -583,7 +544,6 @@ def test_cli_reports_hddl_errors_with_position(tmp_path):
     assert f"{dom}:5:52: error: unknown predicate 'q'" in res.output
 
 
-@needs_data
 def test_bench_lower_bound_on_the_plan_length():
     import importlib.util
     spec = importlib.util.spec_from_file_location("bench_ipc", os.path.join(
@@ -595,3 +555,26 @@ def test_bench_lower_bound_on_the_plan_length():
     # two deliveries, each at least drive-or-noop, pick up, drive-or-noop, drop
     assert bench.lower_bound(f"{IPC}/Transport/domain.hddl", f"{IPC}/Transport/pfile01.hddl") == 8
     assert bench.problems("Transport", IPC)[0].endswith("pfile01.hddl")
+
+
+def test_bench_says_to_pass_the_folder_it_lacks(capsys, tmp_path):
+    import sys
+    bench = sys.modules.get("bench_ipc")
+    if bench is None:
+        import importlib.util
+        spec = importlib.util.spec_from_file_location("bench_ipc", os.path.join(
+            os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "bench", "ipc.py"))
+        bench = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(bench)
+    # the vendored folder is the default and has the first two problems of every domain
+    assert bench.VENDORED == IPC
+    assert bench.check_data(IPC, DOMAINS, 2) == ""
+    with pytest.raises(SystemExit) as e:
+        bench.main(["--instances", "5"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "problem(s), --instances asks for 5; pass the IPC 2020 total-order folder as DATA" in err
+    with pytest.raises(SystemExit) as e:
+        bench.main([str(tmp_path), "--domains", "Transport"])
+    assert e.value.code == 2
+    assert f"no Transport/domain.hddl under {tmp_path}; DATA must be" in capsys.readouterr().err

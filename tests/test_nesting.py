@@ -8,15 +8,15 @@ from __future__ import annotations
 
 import os
 
-import pytest
-
 from translator.asp import facts as F
 from translator.asp.solve import AspSession
 from translator.frontend import load_scenario
 from translator.hddl import parse_hddl
 from translator.options import PlanOptions
 
-TRANSPORT = "/work/shared/data/ipc2020-total-order/Transport"
+from conftest import ipc_files
+
+TRANSPORT_DOMAIN, TRANSPORT_PFILE01 = (str(p) for p in ipc_files("Transport", "pfile01"))
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # one truck at l1, a self-loop road at l1 and a road each way to l2: `get_to t l1` can
@@ -81,11 +81,9 @@ problem {
 }
 """
 
-needs_ipc = pytest.mark.skipif(not os.path.isdir(TRANSPORT), reason="IPC data not present")
-
 
 def transport(problem: str):
-    with open(os.path.join(TRANSPORT, "domain.hddl")) as fh:
+    with open(TRANSPORT_DOMAIN) as fh:
         return parse_hddl(fh.read(), "domain.hddl", problem, "loop.hddl")
 
 
@@ -112,7 +110,6 @@ def is_subsequence(short: tuple, long: tuple) -> bool:
     return all(x in it for x in short)
 
 
-@needs_ipc
 def test_the_cut_removes_only_plans_a_kept_plan_shortens(monkeypatch):
     kept = all_plans(transport(LOOP), 16)
     monkeypatch.setattr(F.Reifier, "nests", lambda self: None)
@@ -128,9 +125,8 @@ def test_the_cut_removes_only_plans_a_kept_plan_shortens(monkeypatch):
     assert any(("drive t l1 l1", "drive t l1 l1", "pick_up t l1 p c0 c1") == p[:3] for p in every)
 
 
-@needs_ipc
 def test_left_recursive_tasks_are_marked():
-    d, _ = load_scenario([f"{TRANSPORT}/domain.hddl", f"{TRANSPORT}/pfile01.hddl"])
+    d, _ = load_scenario([TRANSPORT_DOMAIN, TRANSPORT_PFILE01])
     f = F.reify(d, PlanOptions())
     nestable = {line.split("(")[1].split(",")[0] for line in f.text.splitlines() if line.startswith("nestable(")}
     names = {f.tasks[g].name for g in nestable}
@@ -151,10 +147,9 @@ def test_the_cut_compares_atom_variables(monkeypatch, tmp_path):
     assert ("Move JIDO A A", "Move JIDO A B", "Arrive JIDO B") in every - kept
 
 
-@needs_ipc
 def test_no_cut_for_a_first_plan():
     # --first: no proof, and the cut slowed the first plan down (facts.py, nests)
-    d, _ = load_scenario([f"{TRANSPORT}/domain.hddl", f"{TRANSPORT}/pfile01.hddl"])
+    d, _ = load_scenario([TRANSPORT_DOMAIN, TRANSPORT_PFILE01])
     assert "\nnestable(" in "\n" + F.reify(d, PlanOptions()).text
     assert "\nnestable(" not in "\n" + F.reify(d, PlanOptions(first=True)).text
 

@@ -4,16 +4,11 @@ changes the optimum (checked against the plain translation, lift=False, with bot
 
 from __future__ import annotations
 
-import os
-
-import pytest
-
 from translator.hddl import parse_hddl
 from translator.model import AttrRef, Compare, Lit, Member, Var
 from translator.options import PlanOptions
 
-IPC = "/work/shared/data/ipc2020-total-order"
-needs_data = pytest.mark.skipif(not os.path.isdir(IPC), reason="IPC data not available")
+from conftest import ipc_files
 
 
 def read(path: str) -> str:
@@ -91,9 +86,8 @@ def test_the_pruned_branches_held_no_plan():
             assert r.steps() == [("make-ready", ("a",)), ("use", ("a", "p2"))]
 
 
-@needs_data
 def test_transport_deliver_binds_the_pickup_location_to_the_package():
-    dom, prob = f"{IPC}/Transport/domain.hddl", f"{IPC}/Transport/pfile01.hddl"
+    dom, prob = map(str, ipc_files("Transport", "pfile01"))
     d = parse_hddl(read(dom), dom, read(prob), prob)
     f = filters(d, "deliver")
     # pick_up (under load, after get_to) needs the package at ?l1; driving moves vehicles only
@@ -102,10 +96,9 @@ def test_transport_deliver_binds_the_pickup_location_to_the_package():
     assert all(member("?l1", "?v", "at") not in fs for fs in f.values())
 
 
-@needs_data
 def test_transport_optimum_unchanged():
     from translator.asp.solve import solve as asp
-    dom, prob = f"{IPC}/Transport/domain.hddl", f"{IPC}/Transport/pfile01.hddl"
+    dom, prob = map(str, ipc_files("Transport", "pfile01"))
     costs = []
     for lift in (True, False):
         d = parse_hddl(read(dom), dom, read(prob), prob, lift=lift)

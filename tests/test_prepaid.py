@@ -12,11 +12,12 @@ from translator.asp.solve import AspSession
 from translator.frontend import load_scenario
 from translator.options import PlanOptions
 
+from conftest import IPC
 from strategies import domains, domains_with_rules
 
 ROOT = Path(__file__).resolve().parent.parent
 SCEN = ROOT / "scenarios"
-TRANSPORT = Path("/work/shared/data/ipc2020-total-order/Transport")
+TRANSPORT = IPC / "Transport"
 
 PREPAID = [
     ([SCEN / "clean_table_7.hatp"], None),

@@ -51,10 +51,6 @@ def plan(d, **options):
     in one of the two)."""
     opts = PlanOptions(**options)
     result = solve(d, opts)
-    try:
-        from translator.validate import validate
-    except ImportError:          # the validator is another developer's module
-        return result
     if result.optimal or result.report != "NO_PLAN":
         assert validate(d, result, opts) == []
     return result

@@ -15,7 +15,9 @@ from translator.frontend import load_scenario
 from translator.options import PlanOptions
 from translator.procedural import Planner
 
-IPC = Path("/work/shared/data/ipc2020-total-order")
+import strategies
+from conftest import ipc_files
+
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
 
@@ -29,9 +31,7 @@ def plan(domain, options, dead_ends: bool, bounded: bool = True):
 
 
 def ipc(domain: str, problem: str):
-    if not (IPC / domain / problem).exists():
-        pytest.skip("IPC data not present")
-    d, _ = load_scenario([str(IPC / domain / "domain.hddl"), str(IPC / domain / problem)])
+    d, _ = load_scenario([str(p) for p in ipc_files(domain, problem)])
     return d
 
 
@@ -83,7 +83,6 @@ def test_no_plan_is_still_proven():
     assert with_.stats["nodes"] < without.stats["nodes"]
 
 
-strategies = pytest.importorskip("strategies")
 
 
 @settings(max_examples=max(5, min(60, settings.default.max_examples)))

@@ -7,14 +7,13 @@ from __future__ import annotations
 
 import dataclasses
 
-import pytest
 from hypothesis import given, settings
 
 from translator.options import PlanOptions
 from translator.procedural import solve
+import translator.validate as validate_module
 
-strategies = pytest.importorskip("strategies")
-validate_module = pytest.importorskip("translator.validate")
+import strategies
 
 
 def _examples(n: int) -> int:

@@ -7,13 +7,13 @@ from pathlib import Path
 
 import pytest
 
+from translator import frontend
 from translator.model import AttrName
 from translator.options import PlanOptions
 from translator.procedural import solve
+from translator.validate import validate
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
-
-frontend = pytest.importorskip("translator.frontend")
 
 
 def load(name, costs=None):
@@ -29,10 +29,6 @@ def steps(result):
 
 def checked(domain, options=PlanOptions()):
     result = solve(domain, options)
-    try:
-        from translator.validate import validate
-    except ImportError:
-        return result
     assert validate(domain, result, options) == []
     return result
 

@@ -14,7 +14,8 @@ from translator.frontend import load_scenario
 from translator.options import PlanOptions
 from translator.procedural import solve as procedural_plan
 
-IPC = Path("/work/shared/data/ipc2020-total-order")
+from conftest import IPC, ipc_files
+
 TRANSPORT = IPC / "Transport"
 
 
@@ -125,8 +126,7 @@ def test_projected_ticks_never_exceed_a_plans_ticks(domain_dir, problem):
     if domain_dir == "HATP":
         domain, r = reifier(*FETCH)
     else:
-        d = IPC / domain_dir
-        domain, r = reifier([d / "domain.hddl", d / f"{problem}.hddl"])
+        domain, r = reifier(ipc_files(domain_dir, problem))
     result = procedural_plan(domain, PlanOptions(first=True))
     assert result.report == "OK"
     ticks = plan_ticks(result)

@@ -138,11 +138,8 @@ SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp")))
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=os.path.basename)
 def test_every_scenario_renders(path, tmp_path):
-    frontend = pytest.importorskip("translator.frontend")
-    try:
-        from translator.procedural import solve
-    except ImportError:
-        pytest.skip("no planner yet")
+    from translator import frontend
+    from translator.procedural import solve
     costs = path[:-5] + "_costs.py"
     domain, _ = frontend.load_scenario((path,), costs=costs if os.path.exists(costs) else None)
     result = solve(domain)
@@ -152,15 +149,11 @@ def test_every_scenario_renders(path, tmp_path):
 
 
 def test_cli_render_writes_both_formats(tmp_path):
-    pytest.importorskip("translator.frontend")
-    pytest.importorskip("translator.procedural")
     from click.testing import CliRunner
     import sys
     sys.path.insert(0, ROOT)
     from cli import main
     scenario = os.path.join(ROOT, "scenarios", "clean_table_6_1.hatp")
-    if not os.path.exists(scenario):
-        pytest.skip("no paper scenario")
     for name in ("p.svg", "p.html"):
         out = tmp_path / name
         res = CliRunner().invoke(main, ["render", scenario, "-o", str(out), "--planner", "procedural"])

@@ -51,7 +51,7 @@ def test_whatever_parses_round_trips(source):
 
 # Random well-formed domains built directly as models (tests/strategies.py, written for the
 # planners' property tests): the printer must express them and the checks must accept them.
-strategies = pytest.importorskip("strategies")
+import strategies  # noqa: E402
 
 
 def _hatp_expressible(domain):

@@ -13,7 +13,6 @@ import sys
 import time
 from dataclasses import replace
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -21,23 +20,16 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from strategies import (belief_configurations, domains, domains_with_rules, plan_options,  # noqa: E402
                         static_features, to_hatp)
+from translator.checks import check_domain  # noqa: E402
+from translator.parser import parse_hatp  # noqa: E402
 
 _FAST = settings(max_examples=max(20, settings.default.max_examples), database=None,
                  deadline=None, suppress_health_check=list(HealthCheck))
 
 
-def _checks():
-    try:
-        from translator.checks import check_domain
-    except ImportError:
-        pytest.skip("translator.checks is not there yet")
-    return check_domain
-
-
 @_FAST
 @given(domains_with_rules())
 def test_generated_domains_pass_the_static_checks(domain):
-    check_domain = _checks()
     check_domain(domain)          # raises HatpError on anything ill-formed
 
 
@@ -45,10 +37,6 @@ def test_generated_domains_pass_the_static_checks(domain):
 @given(domains_with_rules())
 def test_generated_domains_round_trip_through_the_hatp_parser(domain):
     """The printed text parses back to the same model (a problem goal has no HATP syntax)."""
-    try:
-        from translator.parser import parse_hatp
-    except ImportError:
-        pytest.skip("translator.parser is not there yet")
     text = to_hatp(domain)
     parsed = parse_hatp(text, "generated.hatp")
     expected = replace(domain, source=parsed.source, costs_module=parsed.costs_module,
@@ -60,8 +48,6 @@ def test_generated_domains_round_trip_through_the_hatp_parser(domain):
           deadline=None, suppress_health_check=list(HealthCheck))
 @given(belief_configurations())
 def test_clean_table_configurations_pass_the_static_checks(config):
-    check_domain = _checks()
-    from translator.parser import parse_hatp
     check_domain(parse_hatp(config.hatp(), "clean_table.hatp"))
 
 
@@ -74,10 +60,7 @@ def measure(n: int, with_planner: bool = True) -> tuple[collections.Counter, int
     seen = [0]
     solve = None
     if with_planner:
-        try:
-            from translator.procedural import solve
-        except ImportError:
-            solve = None
+        from translator.procedural import solve
 
     @settings(max_examples=n, database=None, deadline=None, derandomize=True,
               suppress_health_check=list(HealthCheck))
@@ -117,7 +100,7 @@ def measure(n: int, with_planner: bool = True) -> tuple[collections.Counter, int
 def measure_in_a_fresh_process(n: int):
     """measure(n) in a new interpreter. In the full suite the derandomized examples drawn
     here came out different (fewer SELECTs and recursive methods: 57 and 64 of 200 against
-    86 and 74 alone, session 6): hypothesis state left by earlier tests changes what this
+    86 and 74 alone): hypothesis state left by earlier tests changes what this
     draws, so the distribution is measured where nothing ran before."""
     import json
     import subprocess
@@ -134,10 +117,6 @@ def measure_in_a_fresh_process(n: int):
 def test_the_distribution_is_not_trivial():
     """Minimum shares over 200 derandomized examples: about half of what 300 examples measure
     (`python tests/test_strategies.py 300`; the numbers are in the report of this work)."""
-    try:
-        import translator.procedural  # noqa: F401
-    except ImportError:
-        pytest.skip("the procedural planner is not there yet")
     counts, n, times = measure_in_a_fresh_process(200)
     share = {k: v / n for k, v in counts.items()}
     minimum = {

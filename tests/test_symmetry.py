@@ -4,17 +4,12 @@ and that this never changes the optimum (checked against --no-symmetry)."""
 
 from __future__ import annotations
 
-import os
-
-import pytest
-
 from translator.asp.facts import reify
 from translator.hddl import parse_hddl
 from translator.options import PlanOptions
 from translator.validate import validate
 
-IPC = "/work/shared/data/ipc2020-total-order"
-needs_data = pytest.mark.skipif(not os.path.isdir(IPC), reason="IPC data not available")
+from conftest import ipc_files
 
 
 def parse(domain: str, problem: str):
@@ -120,9 +115,8 @@ def test_the_translator_writes_no_candidate_that_cannot_be_named_in_time():
     assert "bneed(" in text and "tobj(" in text
 
 
-@needs_data
 def test_childsnack_sandwiches_breads_contents_and_trays():
-    dom, prob = f"{IPC}/Childsnack/domain.hddl", f"{IPC}/Childsnack/p01.hddl"
+    dom, prob = map(str, ipc_files("Childsnack", "p01"))
     with open(dom) as f1, open(prob) as f2:
         d = parse_hddl(f1.read(), dom, f2.read(), prob)
     kinds = {}

@@ -19,6 +19,7 @@ from hypothesis import HealthCheck, given, settings
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from conftest import ipc_files  # noqa: E402
 from strategies import domains_with_rules, plan_options  # noqa: E402
 from translator.asp import solve as asp_solve  # noqa: E402
 from translator.asp.facts import reify  # noqa: E402
@@ -28,7 +29,6 @@ from translator.options import PlanOptions  # noqa: E402
 from translator.validate import validate  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-IPC = "/work/shared/data/ipc2020-total-order"    # as tests/test_hddl.py
 
 PROGRAM = """
 #program base.
@@ -108,10 +108,7 @@ IPC_SMALL = [("Transport", "pfile01"), ("Robot", "pfile_02_001"), ("Towers", "pf
 
 def _paths(case):
     if isinstance(case, tuple):
-        d = os.path.join(IPC, case[0])
-        if not os.path.isdir(d):
-            pytest.skip(f"{d} not present")
-        return [os.path.join(d, "domain.hddl"), os.path.join(d, case[1] + ".hddl")]
+        return [str(p) for p in ipc_files(*case)]
     return [case]
 
 

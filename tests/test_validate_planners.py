@@ -10,8 +10,11 @@ import os
 import pytest
 
 from test_validate_fixtures import make_domain, ok_result
+from translator import frontend
+from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.plan import to_json
+from translator.procedural import solve as procedural_solve
 from translator.validate import result_from_json, validate
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -19,21 +22,13 @@ SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp")))
 
 
 def load(path):
-    frontend = pytest.importorskip("translator.frontend")
     costs = path[:-5] + "_costs.py"
     domain, _ = frontend.load_scenario((path,), costs=costs if os.path.exists(costs) else None)
     return domain
 
 
 def planner(name):
-    try:
-        if name == "asp":
-            from translator.asp.solve import solve
-        else:
-            from translator.procedural import solve
-    except ImportError:
-        pytest.skip(f"the {name} planner is not there yet")
-    return solve
+    return {"asp": asp_solve, "procedural": procedural_solve}[name]
 
 
 _RESULTS: dict = {}
@@ -73,8 +68,6 @@ def _fake(monkeypatch, asp_result, proc_result):
 
 
 def test_compare_agreeing_results(monkeypatch):
-    pytest.importorskip("translator.asp.solve")
-    pytest.importorskip("translator.procedural")
     from translator.compare import compare_planners
     _fake(monkeypatch, ok_result(), ok_result())
     text, agree = compare_planners(make_domain(), PlanOptions())
@@ -85,8 +78,6 @@ def test_compare_agreeing_results(monkeypatch):
 
 
 def test_compare_disagreeing_and_invalid_results(monkeypatch):
-    pytest.importorskip("translator.asp.solve")
-    pytest.importorskip("translator.procedural")
     from translator.compare import compare_planners
     worse = ok_result()
     worse.objective = [(2, 3), (1, 18)]
@@ -99,9 +90,6 @@ def test_compare_disagreeing_and_invalid_results(monkeypatch):
 
 def test_compare_real_planners_on_a_small_scenario():
     path = os.path.join(ROOT, "scenarios", "handover.hatp")
-    if not os.path.exists(path):
-        pytest.skip("no handover scenario")
-    planner("asp"), planner("procedural")
     from translator.compare import compare_planners
     text, agree = compare_planners(load(path), PlanOptions())
     assert agree, text

@@ -10,16 +10,14 @@ from __future__ import annotations
 
 import copy
 
-import pytest
 from hypothesis import assume, event, given, note
 from hypothesis import strategies as st
 
 from strategies import describe, domains_with_rules, plan_options
 from translator.errors import HatpError
 from translator.plan import PlanResult
+import translator.procedural as procedural
 from translator.validate import validate
-
-procedural = pytest.importorskip("translator.procedural")
 
 
 def solve(domain, options) -> PlanResult:
