@@ -133,6 +133,11 @@ def _rounds() -> dict:
     return cli_json("run", [os.path.join(ROOT, "scenarios", "clean_table_6_2.hatp")], "asp")
 
 
+def _no_plan() -> dict:
+    path = os.path.join(ROOT, "tests", "cases", "no_plan_past_several_horizons.hatp")
+    return cli_json("solve", [path], "procedural", "--max-steps", "12")
+
+
 def _first(data: dict, primitive: bool) -> dict:
     return next(t for t in data["tasks"] if t["primitive"] is primitive)
 
@@ -166,6 +171,8 @@ MUTATIONS = {
     "a question without its agent": (_question, lambda d: d["question"].pop("agent")),
     "procedural stats without nodes": (_question, lambda d: d["stats"].pop("nodes")),
     "no plan with tasks": (_plan, lambda d: d.update(report="NO_PLAN")),
+    "no plan with a cost": (_no_plan, lambda d: d.update(cost=3)),
+    "no plan with a stream": (_no_plan, lambda d: d["streams"].update(JIDO=[])),
     "an answered round without its question": (_rounds, lambda d: d["rounds"][0].pop("question")),
     "a complete round with a question": (_rounds, lambda d: d["rounds"][-1].update(
         question=d["rounds"][0]["question"])),
@@ -180,3 +187,28 @@ def test_a_broken_output_is_rejected(name):
     assert errors(data) == []           # the output as printed is valid ...
     mutate(data)
     assert errors(data), f"{name}: accepted"   # ... and broken in one place it is not
+
+
+# --------------------------------------------------------------------------- docs/output.md
+
+def test_output_md_names_every_command_option_and_json_field():
+    """docs/output.md documents the command line as cli.py defines it and the JSON as the
+    schema does: a command, option or field added without its documentation fails here."""
+    with open(os.path.join(ROOT, "docs", "output.md"), encoding="utf-8") as fh:
+        doc = fh.read()
+    missing = []
+    for name, command in main.commands.items():
+        if f"`{name}`" not in doc:
+            missing.append(name)
+        for param in command.params:
+            for opt in list(param.opts) + list(param.secondary_opts):
+                if opt.startswith("-") and opt not in ("-h", "--help") and f"`{opt}" not in doc:
+                    missing.append(f"{name} {opt}")
+    schema = _schema()
+    fields = list(schema["properties"])
+    for kind in ("primitive", "compound", "round"):
+        fields += list(schema["$defs"][kind]["properties"])
+    for kind in ("asp_stats", "procedural_stats"):
+        fields += list(schema["$defs"][kind]["properties"])
+    missing += [f for f in fields if f"`{f}`" not in doc]
+    assert missing == []
