@@ -15,6 +15,7 @@ from translator.model import (KNOWN, UNKNOWN, AttrName, Call, Compare, EffortBal
                               Var, WastedTime)
 from translator.options import PlanOptions
 from translator.procedural import solve
+from translator.validate import validate
 
 from test_procedural_helpers import (ASK, BM, CONTRADICT, INFORM, Not_, Or_, T, action, add,
                                      alt, assign, attr, cmp, conds, domain, eq, forall,
