@@ -212,3 +212,12 @@ def test_output_md_names_every_command_option_and_json_field():
         fields += list(schema["$defs"][kind]["properties"])
     missing += [f for f in fields if f"`{f}`" not in doc]
     assert missing == []
+
+
+def test_the_json_example_of_output_md_matches_the_schema():
+    import re
+    with open(os.path.join(ROOT, "docs", "output.md"), encoding="utf-8") as fh:
+        blocks = re.findall(r"```json\n(.*?)```", fh.read(), re.S)
+    assert blocks
+    for block in blocks:
+        assert errors(json.loads(block)) == []
