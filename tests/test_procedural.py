@@ -77,7 +77,7 @@ def test_alternatives_cheapest_applicable_one():
     assert (c.id, c.name, c.method, c.children) == (3, "M", 1, [1, 2])
     assert r.root == [3]
     assert [(p.begin, p.end) for p in r.primitives] == [(0, 1), (1, 2)] and r.makespan == 2
-    assert r.streams == {"R": [1, 2], "H": []}          # every agent (OUTPUT.md)
+    assert r.streams == {"R": [1, 2], "H": []}          # every agent (docs/semantics.md, S21)
     assert r.stats["nodes"] > 0 and "solve_s" in r.stats
 
 
