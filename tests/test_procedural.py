@@ -15,6 +15,7 @@ from translator.model import (KNOWN, UNKNOWN, AttrName, Call, Compare, EffortBal
                               Var, WastedTime)
 from translator.options import PlanOptions
 from translator.procedural import solve
+from translator.validate import validate
 
 from test_procedural_helpers import (ASK, BM, CONTRADICT, INFORM, Not_, Or_, T, action, add,
                                      alt, assign, attr, cmp, conds, domain, eq, forall,
@@ -51,10 +52,6 @@ def plan(d, **options):
     in one of the two)."""
     opts = PlanOptions(**options)
     result = solve(d, opts)
-    try:
-        from translator.validate import validate
-    except ImportError:          # the validator is another developer's module
-        return result
     if result.optimal or result.report != "NO_PLAN":
         assert validate(d, result, opts) == []
     return result
@@ -80,7 +77,7 @@ def test_alternatives_cheapest_applicable_one():
     assert (c.id, c.name, c.method, c.children) == (3, "M", 1, [1, 2])
     assert r.root == [3]
     assert [(p.begin, p.end) for p in r.primitives] == [(0, 1), (1, 2)] and r.makespan == 2
-    assert r.streams == {"R": [1, 2], "H": []}          # every agent (OUTPUT.md)
+    assert r.streams == {"R": [1, 2], "H": []}          # every agent (docs/semantics.md, S21)
     assert r.stats["nodes"] > 0 and "solve_s" in r.stats
 
 
