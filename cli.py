@@ -1,4 +1,4 @@
-"""HATP-ASP command line: check, translate, solve, run, compare, render (OUTPUT.md).
+"""HATP-ASP command line: check, translate, solve, run, compare, render (docs/output.md).
 
 Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage, 3 no
 answer at the `run --interactive` prompt (its input ended), 130 interrupted (Ctrl-C).

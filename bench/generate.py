@@ -1,4 +1,4 @@
-"""Seeded scenario generators: write benchmark scenarios as HATP text (LANGUAGE.md).
+"""Seeded scenario generators: write benchmark scenarios as HATP text (docs/language.md).
 
     python bench/generate.py clean-table --tapes N --agents A --seed S [--divergences K]
                              [--roots ordered|unordered] -o file.hatp

@@ -1,4 +1,4 @@
-"""The command line as a user meets it: exit codes, `validate`, `run`, help (OUTPUT.md)."""
+"""The command line as a user meets it: exit codes, `validate`, `run`, help (docs/output.md)."""
 
 from __future__ import annotations
 

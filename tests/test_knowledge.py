@@ -57,7 +57,7 @@ COMM = (Param("A", AGENT), Param("B", AGENT), Param("E", "Entity"), Param("T", "
 
 
 def test_a_communication_action_telling_myself_copies_the_speakers_belief():
-    # the implicit effect E(B).T = E(A).T (LANGUAGE.md section 7)
+    # the implicit effect E(B).T = E(A).T (docs/language.md section 7)
     assert lost([], args=(ANNA, ME, "KEY", AttrName("isIn")), params=COMM, comm=True) == {
         ("KEY", "isIn")}
     assert lost([], args=(ANNA, ME, "KEY", None), params=COMM, comm=True) == {

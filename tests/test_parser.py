@@ -1,4 +1,4 @@
-"""The HATP constructs parse into the model we expect (LANGUAGE.md sections 1-7, 10, 11)."""
+"""The HATP constructs parse into the model we expect (docs/language.md)."""
 
 from __future__ import annotations
 

@@ -143,7 +143,7 @@ def domain(*, types=(), attributes=(), objects=(), myself=None, initial=(), meth
                   costs_module=costs_module)
 
 
-# The communication actions of LANGUAGE.md section 7, with costs 1 / 2 / 3 so that tests can
+# The communication actions of docs/language.md section 7, with costs 1 / 2 / 3 so that tests can
 # tell them apart.
 INFORM = action("Inform", "Agent A, Agent B, Entity E, Attribute T", cost=1, duration=2,
                 comm=True)

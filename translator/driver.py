@@ -1,4 +1,4 @@
-"""Question, answer, re-plan (LANGUAGE.md section 8, docs/semantics.md S12).
+"""Question, answer, re-plan (docs/language.md section 9, the world block; docs/semantics.md S12).
 
 A plan that ends in a question means the robot must ask before it can plan. The driver plays
 that loop: plan; if the result is a question, take the answer from the problem's `world` block

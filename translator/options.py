@@ -1,4 +1,4 @@
-"""Planning options shared by the CLI, the driver and both planners (OUTPUT.md flags).
+"""Planning options shared by the CLI, the driver and both planners (the flags of docs/output.md).
 
 The bounds below are what both planners can represent; cli.py declares its options with them
 and PlanOptions refuses values outside them, so no bound reaches a planner wrapped or ignored.

@@ -1,4 +1,4 @@
-"""What the planner prints (OUTPUT.md): the human-readable table and the IPC 2020 HDDL plan.
+"""What the planner prints (docs/output.md): the human-readable table and the IPC 2020 HDDL plan.
 
 `text(domain, result)`: the streams side by side (one column per agent, one row per begin
 time), communication actions marked with their type, the causal links between agents, then

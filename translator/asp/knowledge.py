@@ -59,7 +59,7 @@ def _writes_of_unknown(action: Action, args: tuple, env: dict, me: str, unknown)
     """The (entity, attribute) targets, ANY where not a name, that an effect of the action
     may set to a value myself does not know, in myself's own state."""
     if action.is_comm and len(args) >= 4:
-        # the implicit effect E(B).T = E(A).T (LANGUAGE.md section 7)
+        # the implicit effect E(B).T = E(A).T (docs/language.md section 7)
         speaker, hearer, entity, attr = args[:4]
         if hearer == me and speaker != me:
             yield entity, _attr_name(attr)
