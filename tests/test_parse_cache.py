@@ -21,7 +21,7 @@ SCENARIO = ROOT / "scenarios" / "clean_table_6_2.hatp"
 
 @pytest.fixture
 def cache_dir(tmp_path, monkeypatch):
-    monkeypatch.setattr(parse_cache.tempfile, "gettempdir", lambda: str(tmp_path))
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
     monkeypatch.delenv("HATP_ASP_PARSE_CACHE", raising=False)
     return tmp_path / f"hatp-asp-{os.getuid()}"
 

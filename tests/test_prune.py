@@ -54,14 +54,15 @@ def test_the_fixpoint_keeps_what_can_fire_in_any_order_of_statements():
 
 
 def test_the_statement_table_is_kept_and_read_back_the_same(tmp_path, monkeypatch):
-    monkeypatch.setattr(disk_cache.tempfile, "gettempdir", lambda: str(tmp_path))
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    tmp_path = tmp_path / f"hatp-asp-{os.getuid()}"     # the private cache directory
     P._CACHE.clear()
     first = P.statements(PROGRAM)
-    assert len(list(tmp_path.glob("hatp-asp-rules-*.json"))) == 1
+    assert len(list(tmp_path.glob("rules-*.json"))) == 1
     P._CACHE.clear()
     assert P.statements(PROGRAM) == first
     # a file that does not decode (another version's, half written) is computed anew
-    (path,) = tmp_path.glob("hatp-asp-rules-*.json")
+    (path,) = tmp_path.glob("rules-*.json")
     path.write_text('[["step"]]')
     P._CACHE.clear()
     assert P.statements(PROGRAM) == first
@@ -69,7 +70,8 @@ def test_the_statement_table_is_kept_and_read_back_the_same(tmp_path, monkeypatc
 
 def test_the_kept_files_of_a_kind_are_bounded(tmp_path, monkeypatch):
     from translator import cache_files
-    monkeypatch.setattr(disk_cache.tempfile, "gettempdir", lambda: str(tmp_path))
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    tmp_path = tmp_path / f"hatp-asp-{os.getuid()}"     # the private cache directory
     monkeypatch.setattr(cache_files, "KEEP", 2)
     computed = []
 
@@ -78,17 +80,17 @@ def test_the_kept_files_of_a_kind_are_bounded(tmp_path, monkeypatch):
                                  lambda r: r, lambda r: r)
     for t, text in enumerate(["one", "two"], 1):
         run(text)
-        (path,) = [p for p in tmp_path.glob("hatp-asp-test-*.json") if os.stat(p).st_mtime > 1000]
+        (path,) = [p for p in tmp_path.glob("test-*.json") if os.stat(p).st_mtime > 1000]
         os.utime(path, (t * 100, t * 100))
     run("one")                          # a hit: "one" is now the most recently used
     run("three")                        # written; "two", the least recently used, removed
-    assert len(list(tmp_path.glob("hatp-asp-test-*.json"))) == 2
+    assert len(list(tmp_path.glob("test-*.json"))) == 2
     computed.clear()
     run("one")
     run("three")
     run("two")
     assert computed == ["two"]
-    assert len(list(tmp_path.glob("hatp-asp-*.json"))) == 2
+    assert len(list(tmp_path.glob("*.json"))) == 2
 
 
 def _session(name, **kw):

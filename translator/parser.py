@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Iterable, Optional, Union
 
 from .errors import HatpError
+from .parse_cache import lark_parser
 from .lark_import import (Lark, PatternStr, Token, Tree, UnexpectedCharacters,
                           UnexpectedInput, UnexpectedToken)
 from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
@@ -30,10 +31,9 @@ from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, A
                     Subtask, Term, UndesirableSequence, UndesirableState, Var, WastedTime)
 
 _GRAMMAR = Path(__file__).with_name("grammar.lark")
-# cache=True: lark keeps the compiled parser in the temp directory, keyed by the grammar's hash
-# (saves about 0.6 s per command-line run).
-_LARK = Lark(_GRAMMAR.read_text(), parser="lalr", lexer="contextual", propagate_positions=True,
-             start=["start", "task_call"], maybe_placeholders=False, cache=True)
+# the compiled parser is kept in the user's private cache directory (parse_cache.lark_parser)
+_LARK = lark_parser(_GRAMMAR.read_text(), parser="lalr", lexer="contextual", propagate_positions=True,
+                    start=["start", "task_call"], maybe_placeholders=False)
 
 # Human words for the grammar's named terminals (anonymous string terminals print as 'text').
 _TERMINAL_WORDS = {
