@@ -42,6 +42,8 @@ def anonymous_in_positive_bodies(text: str) -> list[str]:
 
 def test_no_anonymous_variable_in_a_positive_body_literal():
     for path in sorted(ENCODINGS.glob("*.lp")):
+        if path.name == "hatp.lp":      # the manifest: comments and #include lines only
+            continue
         assert anonymous_in_positive_bodies(path.read_text()) == [], path.name
 
 

@@ -14,13 +14,18 @@ schedule (S19-S21) from the reads and writes the model reports for each action.
 
 from __future__ import annotations
 
+import importlib.resources
 import os
+import re
 import time
 from fractions import Fraction
-from typing import Any, Optional
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Optional, Union
 
 import clingo
 
+from ..errors import HatpError
+from ..model import Pos
 from ..model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalancing, WastedTime, IntricateLinks, UndesirableState, UndesirableSequence
 from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
@@ -30,19 +35,72 @@ from .facts import Facts, reify, q
 from . import disk_cache, prune
 from .ticks import SplitProgram, split_program
 
-ENC_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "encodings")
-ENCODINGS = ("conditions.lp", "state.lp", "decomposition.lp", "symmetry.lp", "beliefs.lp", "questions.lp",
-             "schedule.lp", "social.lp", "objective.lp", "heuristic.lp", "nesting.lp", "show.lp")
+if TYPE_CHECKING:
+    from importlib.resources.abc import Traversable
+
+MANIFEST = "hatp.lp"      # names the encodings, in order, with #include lines
+_INCLUDE = re.compile(r'#include\s+"([A-Za-z0-9_]+\.lp)"\s*\.\s*(%.*)?')
+# a directory to read the encodings from instead of the package's (bench/tightness.py points
+# it at another version of them); None: encodings_dir()
+ENC_DIR: Optional[str] = None
+_ENCODINGS_TEXT: dict = {}
+
+
+def encodings_dir() -> Union[Path, Traversable]:
+    """Where the encodings are: inside the installed package (the wheel holds encodings/*.lp
+    as translator/encodings/, pyproject.toml), else in the source checkout the package lies
+    in (`python3 cli.py`, `pip install -e .`), whose encodings/ is beside translator/."""
+    if ENC_DIR is not None:
+        return Path(ENC_DIR)
+    installed = importlib.resources.files("translator") / "encodings"
+    if installed.is_dir():
+        return installed
+    return Path(__file__).resolve().parent.parent.parent / "encodings"
+
+
+def encoding_names() -> list[tuple[str, Pos]]:
+    """The encodings the manifest includes, in its order, each with the position of its
+    #include line (where a missing file is reported). An unreadable manifest, a line
+    that is neither a comment nor an #include of a file of the directory, or no include at
+    all is an error: the planner never grounds a partial program."""
+    where = encodings_dir()
+    manifest = f"{where}/{MANIFEST}"
+    text = _read(where / MANIFEST, Pos(manifest, 1, 1))
+    names = []
+    for n, line in enumerate(text.splitlines(), 1):
+        stripped = line.strip()
+        if not stripped or stripped.startswith("%"):
+            continue
+        m = _INCLUDE.fullmatch(stripped)
+        if m is None:
+            raise HatpError(Pos(manifest, n, line.find(stripped) + 1),
+                            'the encodings manifest holds only comments and lines #include "NAME.lp".')
+        names.append((m.group(1), Pos(manifest, n, line.find(stripped) + 1)))
+    if not names:
+        raise HatpError(Pos(manifest, 1, 1), "the encodings manifest includes no encoding")
+    return names
+
+
+def _read(resource, pos: Pos) -> str:
+    try:
+        return resource.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        reason = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+        raise HatpError(pos, f"cannot read the encoding {resource}: {reason} "
+                             "(the installation is incomplete)") from None
 
 
 def encodings_text() -> str:
-    parts = []
-    for name in ENCODINGS:
-        path = os.path.join(ENC_DIR, name)
-        if os.path.exists(path):
-            with open(path) as fh:
-                parts.append(f"% ---- encodings/{name}\n" + fh.read())
-    return "\n".join(parts)
+    """The encodings the manifest names, concatenated in its order, each after a comment line
+    naming it (prune.py reads the statements from this text; `hatp translate` prints it).
+    Read once per process and directory."""
+    where = encodings_dir()
+    text = _ENCODINGS_TEXT.get(str(where))
+    if text is None:
+        text = "\n".join(f"% ---- encodings/{name}\n" + _read(where / name, pos)
+                         for name, pos in encoding_names())
+        _ENCODINGS_TEXT[str(where)] = text
+    return text
 
 
 _SPLIT_CACHE: dict = {}
