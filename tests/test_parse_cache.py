@@ -138,3 +138,25 @@ def test_the_least_recently_used_models_are_removed_beyond_the_bound(cache_dir, 
     assert calls == []                            # still kept
     parse_cache.parsed(text, "b.hatp", parse)
     assert calls == ["b.hatp"]                    # b, the least recently used, was removed
+
+
+def test_a_dead_writers_temporary_file_is_removed_when_old(cache_dir):
+    from translator import cache_files
+    text = SCENARIO.read_text()
+    parse, _ = counting_parse()
+    parse_cache.parsed(text, "a.hatp", parse)
+    old, fresh = cache_dir / ".model-x.pickle.1.ab.tmp", cache_dir / ".model-y.pickle.2.cd.tmp"
+    old.write_bytes(b"half")
+    fresh.write_bytes(b"half")
+    os.utime(old, (1000, 1000))
+    parse_cache.parsed(text, "b.hatp", parse)     # a write: the directory is trimmed
+    assert not old.exists() and fresh.exists()
+    assert len(list(cache_dir.glob("model-*.pickle"))) == 2 and cache_files.STALE > 60
+
+
+def test_kept_files_are_the_users_alone(cache_dir):
+    parse, _ = counting_parse()
+    parse_cache.parsed(SCENARIO.read_text(), "a.hatp", parse)
+    assert oct(os.lstat(cache_dir).st_mode & 0o777) == oct(0o700)
+    (kept,) = cache_dir.glob("model-*.pickle")
+    assert oct(os.lstat(kept).st_mode & 0o777) == oct(0o600)

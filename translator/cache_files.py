@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import fnmatch
 import os
+import time
 
 from .private_dir import PrivateDir
 
 KEEP = 256      # files of one kind; a miss that writes the 257th removes the oldest
+STALE = 3600    # seconds after which a temporary file (private_dir.py) is a dead writer's
 
 
 def used(directory: PrivateDir, name: str) -> None:
@@ -24,19 +26,28 @@ def used(directory: PrivateDir, name: str) -> None:
 
 
 def trim(directory: PrivateDir, pattern: str) -> None:
-    """Remove the least recently used files matching pattern in directory beyond KEEP."""
+    """Remove the least recently used files matching pattern in directory beyond KEEP, and
+    the temporary files of writers that ended before renaming theirs."""
     try:
-        names = [n for n in os.listdir(directory.fd) if fnmatch.fnmatchcase(n, pattern)]
+        listed = os.listdir(directory.fd)
     except OSError:
         return
-    files = []
-    for name in names:
+    files, doomed = [], []
+    for name in listed:
+        kept = fnmatch.fnmatchcase(name, pattern)
+        temporary = name.startswith(".") and name.endswith(".tmp")
+        if not (kept or temporary):
+            continue
         try:
-            files.append((os.stat(name, dir_fd=directory.fd, follow_symlinks=False).st_mtime, name))
+            mtime = os.stat(name, dir_fd=directory.fd, follow_symlinks=False).st_mtime
         except OSError:
-            pass                # removed by another process meanwhile
+            continue            # removed by another process meanwhile
+        if kept:
+            files.append((mtime, name))
+        elif mtime < time.time() - STALE:
+            doomed.append(name)
     files.sort()
-    for _, name in files[:max(0, len(files) - KEEP)]:
+    for name in [n for _, n in files[:max(0, len(files) - KEEP)]] + doomed:
         try:
             os.unlink(name, dir_fd=directory.fd)
         except OSError:
