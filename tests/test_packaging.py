@@ -153,25 +153,30 @@ def test_the_installed_console_script_runs_6_2_as_the_checkout_does(installed, o
     assert same(proc.stdout) == same(here.stdout)
 
 
-def test_a_missing_installed_encoding_is_one_positioned_error(installed, outside, tmp_path):
+@pytest.mark.parametrize("missing", ["state.lp", "every encoding"])
+def test_a_missing_installed_encoding_is_one_positioned_error(missing, installed, outside, tmp_path):
     python, purelib, _ = installed
     work, env = outside
-    # a copy of the installed package without one encoding, found first on the path
+    # a copy of the installed package without one encoding (or all), found first on the path
     broken = tmp_path / "broken"
     shutil.copytree(purelib / "translator", broken / "translator")
     shutil.copy2(purelib / "cli.py", broken / "cli.py")
-    (broken / "translator" / "encodings" / "state.lp").unlink()
+    manifest = broken / "translator" / "encodings" / "hatp.lp"
+    if missing == "state.lp":
+        number = next(n for n, text in enumerate(manifest.read_text().splitlines(), 1)
+                      if '"state.lp"' in text)
+        (broken / "translator" / "encodings" / "state.lp").unlink()
+    else:
+        number = 1
+        shutil.rmtree(broken / "translator" / "encodings")
     env = dict(env, PYTHONPATH=str(broken))
     proc = _run([str(python), "-c", "import sys, cli; sys.exit(cli.main())", "solve",
                  "clean_table_6_1.hatp"], cwd=work, env=env)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and proc.stdout == ""
     (line,) = proc.stderr.splitlines()
-    manifest = broken / "translator" / "encodings" / "hatp.lp"
-    number = next(n for n, text in enumerate(manifest.read_text().splitlines(), 1)
-                  if '"state.lp"' in text)
     assert line.startswith(f"{manifest}:{number}:1: error: cannot read the encoding ")
-    assert "state.lp" in line
+    assert ("state.lp" if missing == "state.lp" else "hatp.lp") in line
 
 
 def test_the_manifest_includes_every_encoding_once():

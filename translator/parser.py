@@ -21,7 +21,7 @@ from typing import Iterable, Optional, Union
 
 from .errors import HatpError
 from .parse_cache import lark_parser
-from .lark_import import (Lark, PatternStr, Token, Tree, UnexpectedCharacters,
+from .lark_import import (PatternStr, Token, Tree, UnexpectedCharacters,
                           UnexpectedInput, UnexpectedToken)
 from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
                     Assign, BmEntry, AttrRef, Attribute, BeliefLit, BinOp, Binding, Call, Compare,

@@ -49,13 +49,17 @@ _ENCODINGS_TEXT: dict = {}
 def encodings_dir() -> Union[Path, Traversable]:
     """Where the encodings are: inside the installed package (the wheel holds encodings/*.lp
     as translator/encodings/, pyproject.toml), else in the source checkout the package lies
-    in (`python3 cli.py`, `pip install -e .`), whose encodings/ is beside translator/."""
+    in (`python3 cli.py`, `pip install -e .`), whose encodings/ is beside translator/. An
+    installation without them gets the package's place, where reading them fails."""
     if ENC_DIR is not None:
         return Path(ENC_DIR)
     installed = importlib.resources.files("translator") / "encodings"
     if installed.is_dir():
         return installed
-    return Path(__file__).resolve().parent.parent.parent / "encodings"
+    checkout = Path(__file__).resolve().parent.parent.parent
+    if (checkout / "pyproject.toml").is_file() and (checkout / "encodings").is_dir():
+        return checkout / "encodings"
+    return installed
 
 
 def encoding_names() -> list[tuple[str, Pos]]:
