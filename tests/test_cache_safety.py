@@ -142,6 +142,8 @@ def _snapshot(folder: Path) -> dict:
 @pytest.mark.parametrize("case", ["foreign directory", "directory link", "group-writable directory",
                                   "directory is a file", "links in our own directory"])
 def test_nothing_planted_is_loaded_or_written_through(case, names, tmp_path):
+    if case in ("foreign directory", "directory is a file") and os.geteuid() != 0:
+        pytest.skip("planting another user's files needs root")
     private, beside, clean = names
     shared = tmp_path / "shared"
     shared.mkdir()
