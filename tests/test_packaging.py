@@ -24,9 +24,10 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ("pyproject.toml", "README.md", "cli.py", "translator", "encodings")
 
 # Runs the installed console script in this process and, at exit, writes where the project's
-# modules and the encodings were loaded from.
+# modules and the encodings were loaded from. The script ends through os._exit (cli.py's
+# run_and_exit), which runs no atexit handler, so the report is also made there.
 PROBE = """\
-import atexit, json, runpy, sys
+import atexit, json, os, runpy, sys
 script, out = sys.argv[1], sys.argv[2]
 def report():
     files = {name: getattr(m, "__file__", None) for name, m in list(sys.modules.items())
@@ -36,6 +37,11 @@ def report():
         json.dump({"files": files, "executable": sys.executable,
                    "encodings": str(solve.encodings_dir()) if solve else None}, fh)
 atexit.register(report)
+_exit = os._exit
+def exit_after_report(code):
+    report()
+    _exit(code)
+os._exit = exit_after_report
 sys.argv = [script] + sys.argv[3:]
 runpy.run_path(script, run_name="__main__")
 """
