@@ -132,6 +132,14 @@ def _lark() -> Lark:
     return p
 
 
+# The deepest parentheses may nest (docs/hddl.md, "Limits"). The reader below is iterative, but
+# what reads its lists (this module, the checks, both planners, the validator) recurses;
+# refusing deeper text here, once, keeps every later walk within Python's recursion limit.
+# The IPC 2020 files nest at most 5 levels; the whole pipeline is tested at this depth
+# (tests/test_no_traceback.py).
+MAX_NESTING = 64
+
+
 def read_sexps(text: str, filename: str) -> list[SExp]:
     """The top-level s-expressions of a file; a syntax error is a positioned HatpError.
 
@@ -147,6 +155,10 @@ def read_sexps(text: str, filename: str) -> list[SExp]:
         if ty == "ATOM":
             cur.append(Atom(str(tok), Pos(filename, tok.line, tok.column)))
         elif ty == "LPAR":
+            if len(stack) >= MAX_NESTING:
+                raise HatpError(Pos(filename, tok.line, tok.column),
+                                f"parentheses nested more than {MAX_NESTING} levels deep: "
+                                f"expected a flatter expression")
             stack.append((tok, cur))
             cur = []
         else:  # RPAR

@@ -52,6 +52,7 @@ _TERMINAL_WORDS = {
 def parse_hatp(text: str, filename: str) -> Domain:
     """Parse a HATP scenario (factdatabase, HTN, optional socialrules, problem, beliefManagement)."""
     tree = _parse(text, filename, "start")
+    check_nesting(tree, filename)
     try:
         return _Builder(filename, text).domain(tree)
     except RecursionError:
@@ -62,10 +63,48 @@ def parse_hatp(text: str, filename: str) -> Domain:
 def parse_task_call(text: str, filename: str, domain: Domain) -> Subtask:
     """Parse `Name(args)` (the `--task` option) against the objects of `domain`."""
     tree = _parse(text, filename, "task_call")
+    check_nesting(tree, filename)
     builder = _Builder(filename, text)
     builder.load_names(domain)
     name, args = builder.task_call(tree)
     return Subtask(1, name.value, args, (), builder.pos(tree))
+
+
+# --------------------------------------------------------------------------- nesting
+
+# The deepest a condition, effect or expression may nest (docs/language.md, "Limits"). The
+# builder, the checks, both planners and the validator walk these structures recursively;
+# refusing deeper text here, once, keeps every later walk within Python's recursion limit.
+# Real domains nest a few levels; the whole pipeline is tested at this depth
+# (tests/test_no_traceback.py).
+MAX_NESTING = 64
+
+# tree nodes that are one level of nesting each: condition and effect blocks, parentheses,
+# operators; a `postfix` counts one level per suffix (`.attribute` or a call's arguments)
+_NESTING_NODES = frozenset({"cond_block", "eff_block", "paren", "size", "add", "sub", "mul",
+                            "div", "neg"})
+
+
+def check_nesting(tree: Tree, filename: str) -> None:
+    """HatpError at the first construct nested more than MAX_NESTING levels deep. Iterative,
+    so that any depth lark's (iterative) parser accepts is measured without recursion."""
+    stack: list[tuple[Tree, int]] = [(tree, 0)]
+    while stack:
+        node, level = stack.pop()
+        if node.data in _NESTING_NODES:
+            level += 1
+        elif node.data == "postfix":   # `E.a.b(x)`: each suffix wraps what comes before it
+            level += sum(1 for c in node.children if isinstance(c, Tree) and c.data in ("dot", "parens"))
+        if level > MAX_NESTING:
+            raise _nesting_error(node, filename)
+        stack.extend((child, level) for child in reversed(node.children) if isinstance(child, Tree))
+
+
+def _nesting_error(node: Tree, filename: str) -> HatpError:
+    pos = Pos(filename, 1, 1) if node.meta.empty else Pos(filename, node.meta.line, node.meta.column)
+    return HatpError(pos, f"nested more than {MAX_NESTING} levels deep (blocks, parentheses, "
+                          f"operators and attribute steps): expected a flatter condition, "
+                          f"effect or expression")
 
 
 # --------------------------------------------------------------------------- syntax errors
