@@ -180,15 +180,11 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
 @_fail_on_input_errors
 def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, plan_file):
     """Replay a JSON plan against the scenario; exit 0 if it is valid, 1 if not."""
-    import json
+    from translator.plan import read_plan_file
     from translator.validate import result_from_json, validate as replay
     domain = _load(paths, costs, task)
-    try:
-        with open(plan_file, encoding="utf-8") as fh:
-            data = json.load(fh)
-    except json.JSONDecodeError as err:
-        raise HatpError(Pos(plan_file, err.lineno, err.colno), f"not a JSON plan: {err.msg}")
-    problems = replay(domain, result_from_json(domain, data),
+    plan = read_plan_file(plan_file)
+    problems = replay(domain, result_from_json(domain, plan.data, plan.pos),
                       _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
     for problem in problems:
         click.echo(problem)

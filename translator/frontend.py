@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import re
+import stat
 from typing import Optional
 
 from .checks import check_domain
@@ -51,17 +52,59 @@ def _parse_hatp(text: str, path: str) -> Domain:
     return parse_hatp(text, path)
 
 
+# The largest input file read (docs/language.md, "Limits"): the largest IPC 2020 file is
+# 0.4 MB; a bound keeps `check /dev/zero` or a mistaken multi-gigabyte argument from filling
+# the memory.
+MAX_INPUT_BYTES = 16 * 1024 * 1024
+
+
 def read_source(path: str) -> str:
-    """The text of a file; a missing or unreadable file is an error at FILE:1:1."""
+    """The text of a scenario file; a missing, unreadable, non-regular, too large or non-UTF-8
+    file is an error at FILE:1:1."""
+    data = read_input_bytes(path)
     try:
-        with open(path, encoding="utf-8-sig") as f:   # a byte-order mark is not text
-            return f.read()
-    except FileNotFoundError:
-        raise HatpError(Pos(path, 1, 1), "file not found") from None
+        return data.decode("utf-8-sig")                # a byte-order mark is not text
     except UnicodeDecodeError as err:
         raise HatpError(Pos(path, 1, 1), f"not a UTF-8 text file ({err.reason})") from None
+
+
+def read_input_bytes(path: str, limit: int = MAX_INPUT_BYTES) -> bytes:
+    """The bytes of an input file, refused before being read whole when it is not a regular
+    file (a directory, a FIFO, a device such as /dev/zero) or holds more than `limit` bytes.
+    Opened without blocking, so that a FIFO with no writer is refused, not waited on."""
+    where = Pos(path, 1, 1)
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:
+        raise HatpError(where, "file not found") from None
+    except IsADirectoryError:
+        raise HatpError(where, "is a directory, expected a file") from None
     except OSError as err:
-        raise HatpError(Pos(path, 1, 1), f"cannot read the file: {err.strerror}") from None
+        raise HatpError(where, f"cannot read the file: {err.strerror}") from None
+    try:
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise HatpError(where, "is a directory, expected a file")
+        if not stat.S_ISREG(st.st_mode):
+            raise HatpError(where, "not a regular file (a device, FIFO or socket): expected a file")
+        if st.st_size > limit:
+            raise HatpError(where, f"the file is too large ({st.st_size} bytes): at most "
+                                   f"{limit} bytes are read")
+        os.set_blocking(fd, True)
+        chunks, total = [], 0
+        while True:                                     # the file may grow while it is read
+            chunk = os.read(fd, min(1 << 20, limit + 1 - total))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+            if total > limit:
+                raise HatpError(where, f"the file is too large: at most {limit} bytes are read")
+        return b"".join(chunks)
+    except OSError as err:
+        raise HatpError(where, f"cannot read the file: {err.strerror}") from None
+    finally:
+        os.close(fd)
 
 
 def is_hddl(text: str) -> bool:

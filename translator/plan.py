@@ -12,12 +12,16 @@ the question action, which is also its only root.
 
 from __future__ import annotations
 
+import itertools
 import json
+import re
 from dataclasses import dataclass, field
 from fractions import Fraction
+from json.decoder import scanstring
+from json.scanner import NUMBER_RE as _NUMBER
 from typing import Any, Optional, Union
 
-from .model import KNOWN, UNKNOWN, AttrName, StrVal, Value
+from .model import KNOWN, UNKNOWN, AttrName, Pos, StrVal, Value
 
 Number = Union[int, Fraction]
 
@@ -152,3 +156,162 @@ def to_json(result: PlanResult) -> dict[str, Any]:
 
 def dumps(result: PlanResult) -> str:
     return json.dumps(to_json(result), indent=2)
+
+
+# --------------------------------------------------------------------------- reading a plan file
+
+# How deep a plan file's JSON may nest (docs/language.md, "Limits"): a plan nests five levels
+# (plan, tasks, task, parameters, a set's members); json's decoder recurses and would fail
+# far deeper with a RecursionError.
+MAX_JSON_DEPTH = 64
+
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)
+_NOT_BRACKET = re.compile(r'[^\[\]{}]+')
+_DEPTH_STEP = {"[": 1, "{": 1, "]": -1, "}": -1}
+_WS = re.compile(r"[ \t\n\r]*")
+_LITERAL = re.compile(r"true|false|null|NaN|-?Infinity")
+
+
+class HugeNumber(str):
+    """An integer of a plan file with too many digits to be a plan's number (json would read it
+    into an int of any size, or refuse it with a ValueError past 4300 digits)."""
+
+
+class NonFinite(str):
+    """`NaN`, `Infinity` or `-Infinity` in a plan file: JavaScript's words, not JSON numbers."""
+
+
+def _json_int(text: str) -> Union[int, HugeNumber]:
+    return HugeNumber(text) if len(text) > 40 else int(text)
+
+
+class PlanFile:
+    """A plan file read as JSON: `data`, and `pos(where)`, the position of the value at a path
+    of keys and indexes (e.g. ("tasks", 3, "begin")), found by reading the text again only when
+    an error needs it."""
+
+    def __init__(self, path: str, text: str, data: Any):
+        self.path, self.text, self.data = path, text, data
+        self._offsets: Optional[dict[tuple, int]] = None
+
+    def pos(self, where: tuple) -> Pos:
+        if self._offsets is None:
+            try:
+                self._offsets = _json_offsets(self.text, MAX_JSON_DEPTH)
+            except (ValueError, _TooDeep):      # cannot happen for a text json has read
+                self._offsets = {}
+        for k in range(len(where), -1, -1):
+            if where[:k] in self._offsets:
+                return _offset_pos(self.path, self.text, self._offsets[where[:k]])
+        return Pos(self.path, 1, 1)
+
+
+def read_plan_file(path: str) -> PlanFile:
+    """Read a plan file (bounded like the scenario files, frontend.read_input_bytes) as JSON;
+    HatpError at the position of a syntax error or of the first bracket nested too deeply."""
+    from .errors import HatpError
+    from .frontend import read_input_bytes
+    raw = read_input_bytes(path)
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise HatpError(Pos(path, 1, 1), f"not a UTF-8 text file ({err.reason})") from None
+    # the depth first, from the brackets outside strings (fast), and where only if too deep
+    brackets = _NOT_BRACKET.sub("", _STRING.sub("", text))
+    if brackets and max(itertools.accumulate(map(_DEPTH_STEP.__getitem__, brackets))) > MAX_JSON_DEPTH:
+        try:
+            _json_offsets(text, MAX_JSON_DEPTH)
+        except _TooDeep as deep:
+            raise HatpError(_offset_pos(path, text, deep.offset),
+                            f"not a JSON plan: arrays and objects nested more than "
+                            f"{MAX_JSON_DEPTH} levels deep") from None
+        except ValueError:      # a syntax error first: json.loads below says which
+            pass
+    try:
+        data = json.loads(text, parse_int=_json_int, parse_constant=NonFinite)
+    except json.JSONDecodeError as err:
+        raise HatpError(Pos(path, err.lineno, err.colno), f"not a JSON plan: {err.msg}") from None
+    except RecursionError:      # only past MAX_JSON_DEPTH, which is refused above
+        raise HatpError(Pos(path, 1, 1), f"not a JSON plan: arrays and objects nested more "
+                                         f"than {MAX_JSON_DEPTH} levels deep") from None
+    return PlanFile(path, text, data)
+
+
+class _TooDeep(Exception):
+    def __init__(self, offset: int):
+        super().__init__(offset)
+        self.offset = offset
+
+
+def _offset_pos(path: str, text: str, offset: int) -> Pos:
+    line = text.count("\n", 0, offset) + 1
+    return Pos(path, line, offset - (text.rfind("\n", 0, offset) + 1) + 1)
+
+
+def _json_offsets(text: str, limit: int) -> dict[tuple, int]:
+    """The offset of every value of a JSON text, by its path of keys and indexes (the first
+    character of the text after a byte-order mark is offset 0). Iterative: _TooDeep at the
+    first '[' or '{' nested more than `limit` levels, ValueError at a syntax error."""
+    offsets: dict[tuple, int] = {}
+    stack: list[list] = []          # [kind '[' or '{', path of the container, next index]
+    where: tuple = ()
+    i = 0
+
+    def key_at(i: int) -> tuple[str, int]:
+        i = _WS.match(text, i).end()
+        if not text.startswith('"', i):
+            raise ValueError("expected a key")
+        key, i = scanstring(text, i + 1)
+        i = _WS.match(text, i).end()
+        if not text.startswith(":", i):
+            raise ValueError("expected ':'")
+        return key, i + 1
+
+    while True:
+        # one value at `where`
+        i = _WS.match(text, i).end()
+        offsets[where] = i
+        c = text[i:i + 1]
+        opened = False
+        if c in ("[", "{"):
+            if len(stack) >= limit:
+                raise _TooDeep(i)
+            j = _WS.match(text, i + 1).end()
+            if text.startswith("]" if c == "[" else "}", j):
+                i = j + 1
+            elif c == "[":
+                stack.append(["[", where, 0])
+                where, i, opened = where + (0,), j, True
+            else:
+                key, i = key_at(j)
+                stack.append(["{", where, 0])
+                where, opened = where + (key,), True
+        elif c == '"':
+            i = scanstring(text, i + 1)[1]
+        else:
+            m = _NUMBER.match(text, i) or _LITERAL.match(text, i)
+            if m is None:
+                raise ValueError("expected a value")
+            i = m.end()
+        if opened:
+            continue
+        # after a value: a comma, or the end of the containers it closes
+        while True:
+            if not stack:
+                return offsets
+            i = _WS.match(text, i).end()
+            top = stack[-1]
+            c = text[i:i + 1]
+            if c == ",":
+                if top[0] == "[":
+                    top[2] += 1
+                    where, i = top[1] + (top[2],), i + 1
+                else:
+                    key, i = key_at(i + 1)
+                    where = top[1] + (key,)
+                break
+            if c == ("]" if top[0] == "[" else "}"):
+                stack.pop()
+                i += 1
+                continue
+            raise ValueError("expected ',' or a closing bracket")

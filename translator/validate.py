@@ -46,19 +46,20 @@ with a question (that would be a QUESTION result). Not checked: that an OK plan 
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any, Iterable, Optional
+from typing import Any, Callable, Iterable, Optional, Union
 
 from .costs import CostEvaluator
 from .errors import HatpError
-from .model import (AGENT, ATTRIBUTE, PRIMITIVE_TYPES, KNOWN, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
+from .model import (AGENT, Pos, ATTRIBUTE, PRIMITIVE_TYPES, KNOWN, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
                     BeliefLit, BinOp, Call, Compare, Domain, EffortBalancing, ForallEff, IfEff,
                     IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef, Or, Quant, SetAdd,
                     SetRemove, Size, StrVal, Subtask, UndesirableSequence, UndesirableState,
                     Value, Var, WastedTime)
 from .options import PlanOptions
-from .plan import Compound, Link, PlanResult, Primitive, Question
+from .plan import Compound, HugeNumber, Link, NonFinite, PlanResult, Primitive, Question
 
 COMM_KINDS = ("information", "contradiction", "question")
 SEARCH_BUDGET = 50000   # nodes of the branch search that checks QUESTION and NO_PLAN results
@@ -1431,6 +1432,13 @@ def validate(domain: Domain, result: PlanResult, options: PlanOptions = PlanOpti
 
 # =========================================================================== JSON back to a result
 
+# The largest number a plan file may hold, in magnitude (docs/language.md, "Limits"): far above
+# any cost, duration or time a planner writes, and small enough that a float's rounding error
+# stays below one unit where a number is compared.
+_MAX_PLAN_DIGITS = 15
+MAX_PLAN_NUMBER = 10 ** _MAX_PLAN_DIGITS
+
+
 def _number(x: Any) -> Any:
     if isinstance(x, bool):
         return x
@@ -1438,6 +1446,195 @@ def _number(x: Any) -> Any:
         f = Fraction(str(x))
         return int(f) if f.denominator == 1 else f
     return x
+
+
+def _kind(v: Any) -> str:
+    """What a JSON value is, in the words of an error message."""
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (HugeNumber, NonFinite)):
+        return str(v)[:20] + ("..." if len(v) > 20 else "")
+    if isinstance(v, (int, float)):
+        return "a number"
+    if isinstance(v, str):
+        return "a string"
+    if isinstance(v, list):
+        return "an array"
+    return "an object"
+
+
+def _show_where(where: tuple) -> str:
+    text = ""
+    for k in where:
+        text += f"[{k}]" if isinstance(k, int) else (f".{k}" if text else k)
+    return text or "the plan"
+
+
+class _PlanReader:
+    """The JSON of a plan checked field by field against OUTPUT.md's format: every value of the
+    wrong type, a number out of range or text that is not Unicode is a HatpError at the value
+    (`locate(path)` gives its position in the file)."""
+
+    def __init__(self, domain: Domain, locate: Optional[Callable[[tuple], Pos]]):
+        self.domain = domain
+        self.locate = locate or (lambda where: Pos("<plan>", 1, 1))
+
+    def fail(self, where: tuple, message: str) -> HatpError:
+        return HatpError(self.locate(where), f"{_show_where(where)}: {message}")
+
+    def expect(self, v: Any, where: tuple, wanted: str) -> HatpError:
+        return self.fail(where, f"expected {wanted}, got {_kind(v)}")
+
+    def obj(self, v: Any, where: tuple) -> dict:
+        if not isinstance(v, dict):
+            raise self.expect(v, where, "an object")
+        return v
+
+    def array(self, v: Any, where: tuple) -> list:
+        if not isinstance(v, list):
+            raise self.expect(v, where, "an array")
+        return v
+
+    def field(self, o: dict, key: str, where: tuple, read: Callable, default: Any = None,
+              required: bool = False) -> Any:
+        if key not in o:
+            if required:
+                raise self.fail(where, f"missing field '{key}'")
+            return default
+        return read(o[key], where + (key,))
+
+    def string(self, v: Any, where: tuple) -> str:
+        if not isinstance(v, str) or isinstance(v, (HugeNumber, NonFinite)):
+            raise self.expect(v, where, "a string")
+        try:
+            v.encode("utf-8")
+        except UnicodeEncodeError:
+            raise self.fail(where, "not valid Unicode text (a lone surrogate escape)") from None
+        return v
+
+    def opt_string(self, v: Any, where: tuple) -> Optional[str]:
+        return None if v is None else self.string(v, where)
+
+    def boolean(self, v: Any, where: tuple) -> bool:
+        if not isinstance(v, bool):
+            raise self.expect(v, where, "true or false")
+        return v
+
+    def number(self, v: Any, where: tuple) -> Any:
+        if isinstance(v, NonFinite):
+            raise self.fail(where, f"{v} is not a number of JSON: expected a finite number")
+        if isinstance(v, HugeNumber) or (isinstance(v, float) and not math.isfinite(v)) or \
+                (isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) > MAX_PLAN_NUMBER):
+            shown = f"the number {_kind(v)}" if isinstance(v, HugeNumber) else \
+                "the number (too large for a float)" if isinstance(v, float) and math.isinf(v) else f"the number {v:.6g}"
+            raise self.fail(where, f"{shown} is out of range: a plan's numbers are at most "
+                                   f"10^{_MAX_PLAN_DIGITS} in magnitude")
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.expect(v, where, "a number")
+        return _number(v)
+
+    def integer(self, v: Any, where: tuple) -> int:
+        n = self.number(v, where)
+        if not isinstance(n, int) or isinstance(v, float):
+            raise self.expect(v, where, "an integer")
+        return n
+
+    def opt_integer(self, v: Any, where: tuple) -> Optional[int]:
+        return None if v is None else self.integer(v, where)
+
+    def list_of(self, read: Callable) -> Callable:
+        return lambda v, where: [read(x, where + (k,)) for k, x in enumerate(self.array(v, where))]
+
+    def map_of(self, read: Callable) -> Callable:
+        return lambda v, where: {self.string(k, where): read(x, where + (k,))
+                                 for k, x in self.obj(v, where).items()}
+
+    def parameter(self, v: Any, where: tuple, type_name: Optional[str], inner: bool = False) -> Value:
+        if isinstance(v, list) and not inner:   # a set: its members, themselves no sets
+            return frozenset(self.parameter(x, where + (k,), None, True) for k, x in enumerate(v))
+        if isinstance(v, bool):
+            return v
+        if isinstance(v, (int, float, HugeNumber, NonFinite)):
+            return self.number(v, where)
+        if not isinstance(v, str):
+            raise self.expect(v, where, "a string, a number, true or false" +
+                              ("" if inner else ", or an array of them (a set)"))
+        return _param(self.domain, self.string(v, where), type_name)
+
+    def parameters(self, t: dict, where: tuple, types: list) -> tuple:
+        values = self.field(t, "parameters", where, self.array, [])
+        return tuple(self.parameter(v, where + ("parameters", k), types[k] if k < len(types) else None)
+                     for k, v in enumerate(values))
+
+    def task(self, t: Any, where: tuple) -> Union[Primitive, Compound]:
+        t = self.obj(t, where)
+        tid = self.field(t, "id", where, self.integer, required=True)
+        name = self.field(t, "name", where, self.string, required=True)
+        if self.field(t, "primitive", where, self.boolean, False):
+            a = self.domain.action(name)
+            params = self.parameters(t, where, [p.type for p in a.params] if a else [])
+            dur = self.field(t, "duration", where, self.list_of(self.number), [1, 1])
+            if len(dur) != 2:
+                raise self.fail(where + ("duration",), f"expected two numbers [low, high], got {len(dur)}")
+            return Primitive(id=tid, name=name, parameters=params,
+                             agents=tuple(self.field(t, "agents", where, self.list_of(self.string), [])),
+                             communication=self.field(t, "communication", where, self.opt_string),
+                             cost=self.field(t, "cost", where, self.number, 0),
+                             duration=(dur[0], dur[1]), step=self.field(t, "step", where, self.integer, 0),
+                             begin=self.field(t, "begin", where, self.number, 0),
+                             end=self.field(t, "end", where, self.number, 0))
+        meth = self.domain.method(name)
+        params = self.parameters(t, where, [p.type for p in meth.params] if meth else [])
+        return Compound(id=tid, name=name, parameters=params,
+                        method=self.field(t, "method", where, self.opt_integer),
+                        children=self.field(t, "children", where, self.list_of(self.integer), []),
+                        method_name=self.field(t, "method_name", where, self.opt_string))
+
+    def objective_level(self, v: Any, where: tuple) -> tuple:
+        pair = self.array(v, where)
+        if len(pair) != 2:
+            raise self.fail(where, f"expected [priority, value], got {len(pair)} element(s)")
+        return self.integer(pair[0], where + (0,)), self.number(pair[1], where + (1,))
+
+    def link(self, v: Any, where: tuple) -> Link:
+        o = self.obj(v, where)
+        return Link(self.field(o, "from", where, self.integer, required=True),
+                    self.field(o, "to", where, self.integer, required=True),
+                    self.field(o, "kind", where, self.string, "causal"),
+                    self.field(o, "variables", where, self.list_of(self.string), []))
+
+    def question(self, v: Any, where: tuple) -> Optional[Question]:
+        if v is None:
+            return None
+        o = self.obj(v, where)
+        return Question(self.field(o, "agent", where, self.string, required=True),
+                        self.field(o, "entity", where, self.string, required=True),
+                        self.field(o, "attribute", where, self.opt_string))
+
+    def result(self, obj: Any) -> PlanResult:
+        top = ()
+        obj = self.obj(obj, top)
+        prims, comps = [], []
+        for task in self.field(obj, "tasks", top, self.list_of(self.task), []):
+            (prims if isinstance(task, Primitive) else comps).append(task)
+        prims.sort(key=lambda p: p.step)
+        return PlanResult(
+            report=self.field(obj, "report", top, self.string, "NO_PLAN"),
+            planner=self.field(obj, "planner", top, self.string, ""),
+            optimal=self.field(obj, "optimal", top, self.boolean, True),
+            objective=self.field(obj, "objective", top, self.list_of(self.objective_level), []),
+            cost=self.field(obj, "cost", top, self.number, 0),
+            penalties=self.field(obj, "penalties", top, self.map_of(self.number), {}),
+            primitives=prims, compounds=comps,
+            streams=self.field(obj, "streams", top, self.map_of(self.list_of(self.integer)), {}),
+            links=self.field(obj, "links", top, self.list_of(self.link), []),
+            root=self.field(obj, "root", top, self.list_of(self.integer), []),
+            makespan=self.field(obj, "makespan", top, self.number, 0),
+            question=self.field(obj, "question", top, self.question),
+            rounds=self.field(obj, "rounds", top, self.array, []),
+            stats=self.field(obj, "stats", top, self.obj, {}))
 
 
 def _param(domain: Domain, v: Any, type_name: Optional[str]) -> Value:
@@ -1464,41 +1661,10 @@ def _param(domain: Domain, v: Any, type_name: Optional[str]) -> Value:
     return v
 
 
-def result_from_json(domain: Domain, obj: dict) -> PlanResult:
+def result_from_json(domain: Domain, obj: Any,
+                     locate: Optional[Callable[[tuple], Pos]] = None) -> PlanResult:
     """Read OUTPUT.md's JSON back into a PlanResult, parameters resolved to model values
-    (entity names, AttrName for Attribute parameters, None for "NULL", StrVal for strings)."""
-    prims, comps = [], []
-    for t in obj.get("tasks", []):
-        if t.get("primitive"):
-            a = domain.action(t["name"])
-            types = [p.type for p in a.params] if a else []
-            params = tuple(_param(domain, v, types[i] if i < len(types) else None)
-                           for i, v in enumerate(t.get("parameters", [])))
-            dur = t.get("duration", [1, 1])
-            prims.append(Primitive(id=t["id"], name=t["name"], parameters=params,
-                                   agents=tuple(t.get("agents", [])), communication=t.get("communication"),
-                                   cost=_number(t.get("cost", 0)),
-                                   duration=(_number(dur[0]), _number(dur[1])), step=t.get("step", 0),
-                                   begin=_number(t.get("begin", 0)), end=_number(t.get("end", 0))))
-        else:
-            meth = domain.method(t["name"])
-            types = [p.type for p in meth.params] if meth else []
-            params = tuple(_param(domain, v, types[i] if i < len(types) else None)
-                           for i, v in enumerate(t.get("parameters", [])))
-            comps.append(Compound(id=t["id"], name=t["name"], parameters=params, method=t.get("method"),
-                                  children=list(t.get("children", [])), method_name=t.get("method_name")))
-    prims.sort(key=lambda p: p.step)
-    q = obj.get("question")
-    return PlanResult(
-        report=obj.get("report", "NO_PLAN"), planner=obj.get("planner", ""),
-        optimal=obj.get("optimal", True),
-        objective=[(int(p), _number(v)) for p, v in obj.get("objective", [])],
-        cost=_number(obj.get("cost", 0)),
-        penalties={k: _number(v) for k, v in obj.get("penalties", {}).items()},
-        primitives=prims, compounds=comps,
-        streams={k: list(v) for k, v in obj.get("streams", {}).items()},
-        links=[Link(l["from"], l["to"], l.get("kind", "causal"), list(l.get("variables", [])))
-               for l in obj.get("links", [])],
-        root=list(obj.get("root", [])), makespan=_number(obj.get("makespan", 0)),
-        question=None if q is None else Question(q.get("agent"), q.get("entity"), q.get("attribute")),
-        rounds=list(obj.get("rounds", [])), stats=dict(obj.get("stats", {})))
+    (entity names, AttrName for Attribute parameters, None for "NULL", StrVal for strings).
+    Every value of the wrong shape is a HatpError at `locate(path)` (plan.PlanFile.pos; without
+    it, at <plan>:1:1), never another exception."""
+    return _PlanReader(domain, locate).result(obj)
