@@ -213,8 +213,9 @@ def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first
 def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
            output, planner):
     """Draw the agents' streams on a time axis (SVG, or HTML with the decomposition tree)."""
-    from translator.render import render_file
+    from translator.render import check_output, render_file
     domain = _load(paths, costs, task)
+    check_output(output)
     result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
                                                 no_symmetry, progress))
     render_file(domain, result, output)

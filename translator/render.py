@@ -16,11 +16,15 @@ beliefs replayed by translator.validate, e.g. "HERAKLES does not know BLACK_TAPE
 
 from __future__ import annotations
 
+import os
+import stat
+import tempfile
 from fractions import Fraction
 from typing import Any, Optional
 from xml.sax.saxutils import escape, quoteattr
 
-from .model import Domain
+from .errors import HatpError
+from .model import Domain, Pos
 from .output import action_label, call, lane_agents, num, objective_lines, param, report_line
 from .plan import PlanResult, Primitive
 
@@ -264,14 +268,59 @@ def html(domain: Domain, result: PlanResult) -> str:
 
 def render_file(domain: Domain, result: PlanResult, path: str) -> None:
     """Write `path`: .svg a standalone SVG, .html a page with the SVG and the tree."""
+    check_output(path)
+    content = svg(domain, result) if path.lower().endswith(".svg") else html(domain, result)
+    write_atomically(path, content)
+
+
+def check_output(path: str) -> None:
+    """HatpError at `path` unless a picture can be written there: the name ends with .svg or
+    .html, its folder exists, and the name is no directory, device or other non-regular file.
+    Called before planning too, so that a long solve is not wasted on a bad name."""
     lower = path.lower()
-    if lower.endswith(".svg"):
-        content = svg(domain, result)
-    elif lower.endswith(".html") or lower.endswith(".htm"):
-        content = html(domain, result)
-    else:
-        from .errors import HatpError
-        from .model import Pos
+    if not (lower.endswith(".svg") or lower.endswith(".html") or lower.endswith(".htm")):
         raise HatpError(Pos(path, 1, 1), "the output must end with .svg or .html")
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(content)
+    folder = os.path.dirname(path) or "."
+    if not os.path.isdir(folder):
+        raise HatpError(Pos(path, 1, 1), f"cannot write the file: no folder {folder}")
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return
+    except OSError as err:
+        raise HatpError(Pos(path, 1, 1), f"cannot write the file: {err.strerror}") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise HatpError(Pos(path, 1, 1), "cannot write the file: it exists and is not a regular file")
+
+
+def write_atomically(path: str, content: str) -> None:
+    """Write `content` to `path` whole or not at all: into a new temporary file in the same
+    folder (created exclusively, so no planted file or link is followed), flushed to the disk,
+    then renamed over `path`. On any failure (a read-only place, a full disk) the temporary
+    file is removed, `path` is left as it was, and the error is a HatpError at `path`."""
+    folder = os.path.dirname(path) or "."
+    data = content.encode("utf-8")
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".",
+                                   suffix=".tmp")
+        try:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.fchmod(fd, 0o666 & ~umask)   # the mode `open` gives a new file
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view):]
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(tmp, path)
+        tmp = None
+    except OSError as err:
+        raise HatpError(Pos(path, 1, 1), f"cannot write the file: {err.strerror or err}") from None
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
