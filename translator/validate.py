@@ -1536,6 +1536,8 @@ class _PlanReader:
         return _number(v)
 
     def integer(self, v: Any, where: tuple) -> int:
+        if isinstance(v, bool) or not isinstance(v, (int, float, HugeNumber, NonFinite)):
+            raise self.expect(v, where, "an integer")
         n = self.number(v, where)
         if not isinstance(n, int) or isinstance(v, float):
             raise self.expect(v, where, "an integer")
