@@ -244,6 +244,13 @@ def _err(node, message: str) -> HatpError:
     return HatpError(node.pos, message)
 
 
+def _head_text(s: SList) -> str:
+    """The name a list starts with, as written; '(' when it starts with a list, not a name."""
+    if s.items and isinstance(s.items[0], Atom):
+        return s.items[0].text
+    return "(" if s.items else "()"
+
+
 UNSUPPORTED_SECTIONS = {
     ":durative-action": "durative actions",
     ":derived": "derived predicates (axioms)",
@@ -692,7 +699,7 @@ class HddlReader:
             raise _err(f, "unsupported HDDL feature: numeric fluents in conditions")
         if h in ("when",):
             raise _err(f, "`when` is an effect, not a condition")
-        raise _err(f.items[0], f"unknown predicate {f.items[0].text!r}")
+        raise _err(f.items[0], f"unknown predicate {_head_text(f)!r}")
 
     def quant_vars(self, lst: SExp, scope: _Scope) -> list[tuple[str, str, Pos]]:
         out = []
@@ -780,7 +787,7 @@ class HddlReader:
             raise _err(e, f"unsupported HDDL feature: numeric effects ({e.items[0].text})")
         if h == "=":
             raise _err(e, "expected an effect, got an equality")
-        raise _err(e.items[0], f"unknown predicate {e.items[0].text!r}")
+        raise _err(e.items[0], f"unknown predicate {_head_text(e)!r}")
 
     def cost_term(self, x: SExp, scope: _Scope) -> Term:
         if isinstance(x, Atom):
@@ -1234,7 +1241,7 @@ class HddlReader:
                 if h not in self.preds:
                     if h in self.funcs:
                         raise _err(f, "expected (= (FUNCTION args) NUMBER) for a function value")
-                    raise _err(f.items[0], f"unknown predicate {f.items[0].text!r}")
+                    raise _err(f.items[0], f"unknown predicate {_head_text(f)!r}")
                 p, args = self.atom_args(f, _Scope())
                 names = tuple(a.name for a, _ in args)
                 if p.arity == 0:
@@ -1286,7 +1293,7 @@ class HddlReader:
         fx = f.items[1]
         h = fx.head()
         if h not in self.funcs:
-            raise _err(fx, f"unknown function {fx.items[0].text if fx.items else '()'!r}")
+            raise _err(fx, f"unknown function {_head_text(fx)!r}")
         fn = self.funcs[h]
         n = _number(f.items[2].text)
         if n is None:

@@ -216,6 +216,12 @@ def read_plan_file(path: str) -> PlanFile:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as err:
         raise HatpError(Pos(path, 1, 1), f"not a UTF-8 text file ({err.reason})") from None
+    return parse_plan_text(path, text)
+
+
+def parse_plan_text(path: str, text: str) -> PlanFile:
+    """The JSON of a plan file's text; HatpError (at `path`) as read_plan_file says."""
+    from .errors import HatpError
     # the depth first, from the brackets outside strings (fast), and where only if too deep
     brackets = _NOT_BRACKET.sub("", _STRING.sub("", text))
     if brackets and max(itertools.accumulate(map(_DEPTH_STEP.__getitem__, brackets))) > MAX_JSON_DEPTH:
