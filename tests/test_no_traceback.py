@@ -278,11 +278,12 @@ def test_200_nested_not(tmp_path):
 
 def deepest_scenario() -> str:
     """clean_table_7 nested MAX_NESTING levels deep in a condition, an effect and expressions."""
-    text = ct7_with_nots(MAX_NESTING - 2)        # preconditions block + 62 NOT blocks = 63 levels
+    # the preconditions block, 62 NOT blocks, and `A.hasInRightHand`'s attribute step: 64 levels
+    text = ct7_with_nots(MAX_NESTING - 2)
     cost = "    cost { 2 };\n    duration { 2 };"
     assert cost in text
-    parens = "(" * (MAX_NESTING - 1) + "2" + ")" * (MAX_NESTING - 1)   # inside cost's braces
-    chain = " + ".join(["1"] * (MAX_NESTING - 1)) + f" - {MAX_NESTING - 3}"
+    parens = "(" * MAX_NESTING + "2" + ")" * MAX_NESTING
+    chain = " + ".join(["1"] * MAX_NESTING) + f" - {MAX_NESTING - 2}"   # 64 operators, value 2
     text = text.replace(cost, f"    cost {{ {parens} }};\n    duration {{ {chain} }};", 1)
     effect = "      O.isBehind = NULL;\n"
     ifs = "IF { A != NULL; } { " * (MAX_NESTING // 2 - 1) + "O.isBehind = NULL;" + " }" * (MAX_NESTING // 2 - 1)
@@ -303,8 +304,12 @@ def test_the_nesting_limit_goes_through_every_command(tmp_path):
     (tmp_path / "plan.json").write_text(p.stdout)
     p = cli("validate", str(path), "--plan", str(tmp_path / "plan.json"))
     assert (p.returncode, p.stdout.strip()) == (0, "valid"), p.stdout + p.stderr[-2000:]
-    path.write_text(ct7_with_nots(MAX_NESTING))
+    path.write_text(ct7_with_nots(MAX_NESTING - 1))             # 65 levels
     one_error(cli("check", str(path)), str(path), None, f"nested more than {MAX_NESTING} levels")
+    for one_more in (deepest_scenario().replace("cost { (", "cost { ((", 1).replace(")) }", "))) }", 1),
+                     deepest_scenario().replace("duration { 1 +", "duration { 1 + 1 +", 1)):
+        path.write_text(one_more)
+        one_error(cli("check", str(path)), str(path), None, f"nested more than {MAX_NESTING} levels")
 
 
 def hddl_with(condition: str) -> str:
@@ -328,12 +333,20 @@ def test_600_nested_and_in_hddl(tmp_path):
 
 def test_the_hddl_nesting_limit_goes_through_both_planners(tmp_path):
     path = tmp_path / "domain.hddl"
-    inner = HDDL_MAX_NESTING - 4                  # the levels left inside `:precondition (and`
-    path.write_text(hddl_with("(not " * (inner - 2) + "(exists (?x - place) (road ?x ?l))"
-                              + ")" * (inner - 2)))
+    # `(define` 1, `(:action` 2, `:precondition (and` 3, then 59 `(and`, `(exists` 63, and its
+    # `(?x - place)` and `(road ?x ?l)` at 64
+    wraps = HDDL_MAX_NESTING - 5
+    path.write_text(hddl_with("(and " * wraps + "(exists (?x - place) (road ?x ?l))" + ")" * wraps))
     for planner in ("asp", "procedural"):
         p = cli("solve", str(path), HDDL[1], "--planner", planner)
         assert p.returncode == 0 and "objective: [[1, 7]]" in p.stdout, (planner, p.stderr[-2000:])
+    path.write_text(hddl_with("(and " * (wraps + 1) + "(exists (?x - place) (road ?x ?l))" + ")" * (wraps + 1)))
+    one_error(cli("check", str(path), HDDL[1]), str(path), None, "parentheses nested more than")
+
+
+def test_a_deep_task_option():
+    task = "PutInto(" + "(" * 200 + "BLACK_TAPE" + ")" * 200 + ", PINK_TRASHBIN)"
+    one_error(cli("check", SCENARIO, "--task", task), "<--task>", None, f"nested more than {MAX_NESTING} levels")
 
 
 # --------------------------------------------------------------------------- input files
