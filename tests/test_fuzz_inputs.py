@@ -229,3 +229,21 @@ def test_mutated_plans_replay_or_fail_with_a_position(case):
         assert isinstance(problems, list) and all(isinstance(p, str) for p in problems), name
         for p in problems:
             p.encode("utf-8")                     # printable: no lone surrogate reaches stdout
+
+
+@pytest.mark.parametrize("file, old, new, message", [
+    ("problem.hddl", "(= (toll depot) 1)", "( (toll depot) 1)", "unknown predicate '('"),  # the fuzz's
+    ("domain.hddl", "(at ?t ?from) (or", "((at ?t ?from)) (or", "expected a condition"),
+    ("domain.hddl", "(not (in ?p ?t)) (at ?p ?l)", "(not (in ?p ?t)) ((at ?p ?l))", "unknown predicate '('"),
+])
+def test_a_list_where_a_name_belongs_is_a_positioned_error(file, old, new, message):
+    texts = dict(HDDL_TEXTS)
+    assert old in texts[file]
+    texts[file] = texts[file].replace(old, new, 1)
+    with pytest.raises(HatpError) as info:
+        load_hddl(texts)
+    assert_positioned(info.value, texts)
+    assert message in info.value.message
+    offset = texts[file].index(new)
+    line = texts[file].count("\n", 0, offset) + 1
+    assert info.value.pos.file == file and info.value.pos.line == line
