@@ -302,7 +302,8 @@ def write_atomically(path: str, content: str) -> None:
     data = content.encode("utf-8")
     tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".",
+        # the name's first 200 characters: a temporary name stays within the 255 allowed
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path)[:200] + ".",
                                    suffix=".tmp")
         try:
             umask = os.umask(0)
