@@ -183,9 +183,15 @@ def test_render_into_a_read_only_place():
     one_error(cli("render", SCENARIO, "-o", "/proc/plan.svg"), "/proc/plan.svg", "1:1", "cannot write the file")
 
 
-def test_render_onto_a_device_is_refused_before_writing():
-    # /dev/null.svg does not exist; /dev/full does but is no .svg: both fail without writing
+def test_render_onto_a_device_or_fifo_is_refused_before_writing(tmp_path):
+    """The output is checked before planning: no .svg/.html name, or a name that exists and is
+    no regular file (which the rename would replace), is refused and nothing is written."""
     one_error(cli("render", SCENARIO, "-o", "/dev/full"), "/dev/full", "1:1", "the output must end with")
+    fifo = tmp_path / "plan.svg"
+    os.mkfifo(fifo)
+    one_error(cli("render", SCENARIO, "-o", str(fifo)), str(fifo), "1:1",
+              "cannot write the file: it exists and is not a regular file")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plan.svg"]
 
 
 def _ignore_xfsz_and_limit_files():
