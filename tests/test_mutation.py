@@ -4,6 +4,7 @@ The valid sources are every `scenarios/*.hatp` plus the samples of conftest.py (
 works without scenarios). A mutation deletes, duplicates, swaps or inserts tokens (the tokens
 of lark's own lexer, so mutations work on real token boundaries) or truncates the text.
 Examples: 50 under the default hypothesis profile, 2000 under HYPOTHESIS_PROFILE=long.
+tests/test_fuzz_inputs.py applies the same mutations to HDDL files, and mutates plan files.
 """
 
 from __future__ import annotations
