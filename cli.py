@@ -106,9 +106,9 @@ def _planner(name: str):
 
 
 scenario_args = [
-    click.argument("paths", nargs=-1, required=True, type=click.Path(dir_okay=False)),
+    click.argument("paths", nargs=-1, required=True, type=click.Path()),
     click.option("--task", help='Root task instead of the problem block, e.g. "Bring(TAPE, HUMAN)".'),
-    click.option("--costs", type=click.Path(dir_okay=False), help="Python file with the cost and duration functions."),
+    click.option("--costs", type=click.Path(), help="Python file with the cost and duration functions."),
 ]
 
 
@@ -244,7 +244,7 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
 
 @main.command()
 @_with(scenario_args + plan_args)
-@click.option("--plan", "plan_file", required=True, type=click.Path(exists=True, dir_okay=False),
+@click.option("--plan", "plan_file", required=True, type=click.Path(),
               help="A plan as written by `solve --format json`.")
 @_fail_on_input_errors
 def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, plan_file):
@@ -276,7 +276,7 @@ def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first
 
 @main.command()
 @_with(scenario_args + plan_args + progress_args)
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="plan.svg or plan.html")
+@click.option("-o", "--output", required=True, type=click.Path(), help="plan.svg or plan.html")
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @_fail_on_input_errors
 def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,

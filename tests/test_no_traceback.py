@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import resource
 import signal
 import subprocess
@@ -392,8 +393,35 @@ def test_check_a_file_that_is_not_utf8(tmp_path):
 
 
 def test_check_a_directory():
-    """click refuses a directory before the program reads it: a usage error, exit 2, no
-    traceback (click's three lines, not ours)."""
-    p = cli("check", "scenarios")
-    assert p.returncode == 2 and "Traceback" not in p.stderr
-    assert p.stderr.splitlines()[-1] == "Error: Invalid value for 'PATHS...': File 'scenarios' is a directory."
+    one_error(cli("check", "scenarios"), "scenarios", "1:1", "is a directory")
+
+
+# ------------------------------------------------------------- file names and directories
+
+@pytest.mark.parametrize("command", [
+    ["check", "{d}"],
+    ["check", "scenarios/clean_table_6_1.hatp", "--costs", "{d}"],
+    ["validate", "scenarios/clean_table_6_1.hatp", "--plan", "{d}"],
+])
+def test_a_directory_where_a_file_belongs(tmp_path, command):
+    """Directories are read by the project's own reader (one positioned line), not refused by
+    click's three-line usage error."""
+    args = [a.format(d=tmp_path) for a in command]
+    one_error(cli(*args), str(tmp_path), "1:1")
+
+
+def test_a_file_name_that_is_not_utf8(tmp_path):
+    """A name of bytes that are not UTF-8 is used as the operating system gives it (the parse
+    cache's key is made of its bytes); errors name it with Python's escapes."""
+    bad = os.fsdecode(bytes(tmp_path) + b"/\xfe.hatp")
+    with open(os.fsencode(bad), "w") as fh:
+        fh.write("factdatabase { x }")
+    p = subprocess.run([sys.executable, "cli.py", "check", bad], cwd=ROOT, capture_output=True,
+                       timeout=300, env={**os.environ, "HATP_ASP_PARSE_CACHE": "1"})
+    assert b"Traceback" not in p.stderr, p.stderr
+    assert p.returncode == 2
+    assert p.stderr.count(b"\n") == 1 and b": error: unexpected '}'" in p.stderr
+    shutil.copy(ROOT / "scenarios" / "first_domain.hatp", os.fsencode(bad))
+    p = subprocess.run([sys.executable, "cli.py", "check", bad], cwd=ROOT, capture_output=True,
+                       timeout=300, env={**os.environ, "HATP_ASP_PARSE_CACHE": "1"})
+    assert p.returncode == 0, p.stderr

@@ -48,7 +48,7 @@ def parsed(text: str, path: str, parse: Callable[[str, str], Domain]) -> Domain:
         digest = hashlib.sha256()
         for name in _SOURCES:
             digest.update((_HERE / name).read_bytes())
-        digest.update(path.encode() + b"\0" + text.encode())
+        digest.update(os.fsencode(path) + b"\0" + text.encode())
         name = f"model-{digest.hexdigest()[:32]}.pickle"
         data = directory.read(name)
         if data is not None:
