@@ -68,6 +68,53 @@ def parse_task_call(text: str, filename: str, domain: Domain) -> Subtask:
     return Subtask(1, name.value, args, (), builder.pos(tree))
 
 
+def parse_initial_statements(text: str, filename: str, domain: Domain) -> tuple[InitialValue, ...]:
+    """Parse initial statements (`E.a = v;`, `E(A).a = v;`, `E.a <<= v;`, `E(A) = unknown;`,
+    the factdatabase's step 4) against the objects and myself of `domain`; used by the
+    planning service for a request's state. Positions are in `text`. The grammar has no start
+    symbol for statements alone, so the text is parsed as the body of a factdatabase block
+    that begins on the line before it; anything in it but an initial statement (a declaration,
+    a block closed early) is an error at that place."""
+    wrapped = "factdatabase {\n" + text + "\n}"
+    lines = text.split("\n")
+
+    def moved(pos: Pos) -> Pos:
+        line = pos.line - 1
+        if line < 1:
+            return Pos(filename, 1, 1)
+        if line > len(lines):           # the closing brace added here: the end of the text
+            return _end_pos(text, filename)
+        return Pos(filename, line, pos.col)
+
+    def error_at(err: HatpError) -> HatpError:
+        message = err.message.replace("end of the file", "end of the statements")
+        if message.startswith("unexpected '}'") and err.pos.line - 1 > len(lines):
+            message = "unexpected end of the statements" + message[len("unexpected '}'"):]
+        return HatpError(moved(err.pos), message)
+
+    try:
+        tree = _parse(wrapped, filename, "start")
+    except HatpError as err:
+        raise error_at(err) from None
+    blocks = list(tree.children)
+    builder = _Builder(filename, wrapped)
+    builder.load_names(domain)
+    if len(blocks) != 1 or blocks[0].data != "factdatabase":
+        extra = blocks[1] if len(blocks) > 1 else blocks[0]
+        raise HatpError(moved(builder.pos(extra)), "expected initial statements only")
+    out = []
+    for stmt in blocks[0].children:
+        if stmt.data not in ("init_assign", "init_add"):
+            raise HatpError(moved(builder.pos(stmt)), "expected an initial statement "
+                                                      "(E.a = v;), not a declaration")
+        try:
+            iv = builder.init_stmt(stmt)
+        except HatpError as err:
+            raise error_at(err) from None
+        out.append(InitialValue(iv.entity, iv.attr, iv.agent, iv.op, iv.value, moved(iv.pos)))
+    return tuple(out)
+
+
 # --------------------------------------------------------------------------- syntax errors
 
 def _parse(text: str, filename: str, start: str) -> Tree:

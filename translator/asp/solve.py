@@ -492,7 +492,8 @@ class AspSession:
             run = self._solve_once(deadline, h, give_up=give_up)
             undecided = run["gave_up"] and "symbols" not in run
             complete_s = time.perf_counter() - t0
-            self.progress.say(f"horizon {h}: {self._complete_text(run, h)}")
+            if self.progress.on:        # the text reads the solver's statistics: only if due
+                self.progress.say(f"horizon {h}: {self._complete_text(run, h)}")
             solve_s += complete_s
             models += run["models"]
             if "symbols" in run:
@@ -537,7 +538,8 @@ class AspSession:
                 conf.models, conf.opt_mode = ("1" if opts.first else "0"), "opt"
             solve_s += time.perf_counter() - t0
             models += tr["models"]
-            self.progress.say(f"horizon {h}: {self._proof_text(tr, h, best, cost_matters)}")
+            if self.progress.on:
+                self.progress.say(f"horizon {h}: {self._proof_text(tr, h, best, cost_matters)}")
             if tr["gave_up"]:
                 h = _next_horizon(h, H)
                 continue
