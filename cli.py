@@ -1,4 +1,5 @@
-"""HATP-ASP command line: check, translate, solve, run, compare, render (docs/output.md).
+"""HATP-ASP command line: check, translate, solve, run, compare, render, serve (docs/output.md,
+docs/service.md).
 
 Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage, 3 no
 answer at the `run --interactive` prompt (its input ended), 130 interrupted (Ctrl-C).
@@ -292,6 +293,70 @@ def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first,
                                                 no_symmetry, progress))
     render_file(domain, result, output)
     click.echo(f"wrote {output}")
+
+
+@main.command()
+@click.argument("paths", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--costs", multiple=True, metavar="DOMAIN=FILE",
+              help="The cost functions of a domain, by its name (repeatable).")
+@click.option("--name", "names", multiple=True, metavar="NAME",
+              help="The domains' names, in the order given (default: each file's stem; an "
+                   "HDDL pair: the problem's).")
+@click.option("--host", default="127.0.0.1", show_default=True,
+              help="The address to listen on (the default: this machine only).")
+@click.option("--port", type=click.IntRange(0, 65535), default=8034, show_default=True,
+              help="The port (0: any free port, printed at start).")
+@click.option("--workers", type=click.IntRange(1, 64), default=2, show_default=True,
+              help="Planning worker processes, each with its own warm programs.")
+@click.option("--max-time-limit", type=_Seconds(), default=60.0, show_default=True,
+              help="The longest search a request may ask for, and the limit of one that asks none.")
+@click.option("--cache", "cache_size", type=click.IntRange(1, 4096), default=32, show_default=True,
+              help="Warm programs kept per worker, the least recently used dropped first.")
+@click.option("--max-request-bytes", type=click.IntRange(256, 1 << 30), default=1 << 20,
+              show_default=True, help="The largest request body accepted (413 above).")
+@_fail_on_input_errors
+def serve(paths, costs, names, host, port, workers, max_time_limit, cache_size, max_request_bytes):
+    """Serve planning over HTTP (docs/service.md): POST /plan, POST /answer, GET /health,
+    GET /domains, the OpenAPI description at /openapi.json. Each DOMAIN is a HATP file, or an
+    HDDL domain file followed by its problem file; each is loaded, checked and ground at
+    start. SIGTERM stops it after the responses in flight."""
+    from translator.frontend import is_hddl, load_scenario, read_source
+    from translator.service.app import domain_info, serve as run_server
+    groups: list[tuple[str, ...]] = []
+    rest = list(paths)
+    while rest:
+        n = 2 if is_hddl(read_source(rest[0])) else 1
+        if len(rest) < n:
+            raise HatpError(Pos(rest[0], 1, 1), "an HDDL domain needs its problem file after it")
+        groups.append(tuple(rest[:n]))
+        rest = rest[n:]
+    if names and len(names) != len(groups):
+        raise click.BadParameter(f"{len(names)} name(s) for {len(groups)} domain(s)",
+                                 param_hint="'--name'")
+    default = [os.path.splitext(os.path.basename(g[-1]))[0] for g in groups]
+    names = list(names) or default
+    cost_files: dict[str, str] = {}
+    for item in costs:
+        name, sep, file = item.partition("=")
+        if not sep or name not in names:
+            raise click.BadParameter(f"{item!r}: expected DOMAIN=FILE with DOMAIN one of "
+                                     f"{', '.join(names)}", param_hint="'--costs'")
+        cost_files[name] = file
+    domains, info = {}, []
+    for name, group in zip(names, groups):
+        if name in domains:
+            raise click.BadParameter(f"two domains are named {name!r}: name them with --name",
+                                     param_hint="'--name'")
+        domain, warnings = load_scenario(group, costs=cost_files.get(name))
+        for w in warnings:
+            click.echo(str(w), err=True)
+        domains[name] = (group, cost_files.get(name))
+        info.append(domain_info(name, domain))
+    try:
+        run_server(domains, host, port, workers, max_time_limit, cache_size, max_request_bytes,
+                   info, echo=lambda s: click.echo(s, err=True))
+    except OSError as err:
+        raise click.UsageError(f"cannot listen on {host}:{port}: {err.strerror or err}")
 
 
 def _print(domain, result, fmt: str) -> None:

@@ -323,4 +323,7 @@ def main(conn, domains, max_time_limit: float, cache_size: int) -> None:
         except Exception as err:       # a bug, not the request's fault: a 500, and serving on
             reply = (500, json.dumps({"error": f"{REQUEST}:1:1: error: internal error "
                                                f"({type(err).__name__}: {err})"}), None)
-        conn.send(reply)
+        try:
+            conn.send(reply)
+        except (OSError, ValueError):       # the server has gone: nothing to answer
+            return

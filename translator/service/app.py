@@ -1,0 +1,317 @@
+"""The HTTP side of `hatp serve`: a FastAPI application in the server process, and the pool
+of worker processes it hands the planning to (docs/service.md).
+
+The server process reads no plan itself: it bounds the request's size, picks a worker and
+waits for it without blocking its event loop, so `/health`, `/domains` and other requests are
+answered while a worker searches. A request goes to the worker its program is likely warm in
+(a hash of its domain, task and statements; an answer to the worker that asked the question)
+when that worker is free, else to any free worker, else it waits for the first to be free.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import hashlib
+import json
+import multiprocessing
+import os
+import sys
+import threading
+import time
+import uuid
+from collections import OrderedDict
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any, Optional
+
+from fastapi import FastAPI, Request
+from fastapi.openapi.utils import get_openapi
+from fastapi.responses import JSONResponse, Response
+
+from .request import REQUEST, AnswerRequest, PlanRequest, RequestError, read
+
+# the largest request body read (bytes); a larger one is refused with 413
+DEFAULT_MAX_BODY = 1 << 20
+# questions kept for /answer, the oldest forgotten first
+MAX_QUESTIONS = 10_000
+
+
+class Worker:
+    """One worker process and the pipe to it; used by one request at a time."""
+
+    def __init__(self, index: int, config: dict):
+        self.index = index
+        self.config = config
+        self.start()
+
+    def start(self) -> None:
+        from . import worker
+        ctx = multiprocessing.get_context("spawn")
+        self.conn, child = ctx.Pipe()
+        self.process = ctx.Process(target=worker.main, name=f"hatp-serve-worker-{self.index}",
+                                   args=(child, self.config["domains"],
+                                         self.config["max_time_limit"], self.config["cache_size"]),
+                                   daemon=True)
+        self.process.start()
+        child.close()
+        self.ready = False
+
+    def wait_ready(self) -> None:
+        """Block until the worker has loaded and warmed up its domains."""
+        kind, message = self.conn.recv()
+        if kind != "ready":
+            raise RuntimeError(f"worker {self.index} failed to start: {message}")
+        self.ready = True
+
+    def call(self, job: tuple) -> tuple:
+        """Send a job and wait for its reply (in an executor thread)."""
+        try:
+            self.conn.send(job)
+            return self.conn.recv()
+        except (EOFError, OSError):
+            code = self.process.exitcode
+            self.process.join(1)
+            self.start()
+            self.wait_ready()
+            return (500, json.dumps({"error": f"{REQUEST}:1:1: error: the worker planning this "
+                                              f"request stopped (exit code {code}); it was not "
+                                              f"planned"}), None)
+
+    def stop(self, timeout: float) -> None:
+        try:
+            self.conn.send(("stop",))
+        except (OSError, ValueError):
+            pass
+        self.process.join(timeout)
+        if self.process.is_alive():
+            self.process.kill()
+            self.process.join(1)
+        self.conn.close()
+
+
+class Pool:
+    """The workers, and which of them are free."""
+
+    def __init__(self, workers: list[Worker]):
+        self.workers = workers
+        self.free: set[int] = set(range(len(workers)))
+        self.changed: Optional[asyncio.Condition] = None
+        self.executor = ThreadPoolExecutor(max_workers=len(workers), thread_name_prefix="hatp-serve")
+        self.served = 0
+
+    async def run(self, job: tuple, preferred: int) -> tuple[int, tuple]:
+        """The job's reply, from the preferred worker if it is free, else from any free one."""
+        if self.changed is None:
+            self.changed = asyncio.Condition()
+        async with self.changed:
+            await self.changed.wait_for(lambda: bool(self.free))
+            index = preferred if preferred in self.free else min(self.free)
+            self.free.discard(index)
+        try:
+            loop = asyncio.get_running_loop()
+            reply = await loop.run_in_executor(self.executor, self.workers[index].call, job)
+        finally:
+            async with self.changed:
+                self.free.add(index)
+                self.served += 1
+                self.changed.notify_all()
+        return index, reply
+
+    def stop(self, timeout: float) -> None:
+        for w in self.workers:
+            w.stop(timeout)
+        self.executor.shutdown(wait=False)
+
+
+def _error(status: int, text: str) -> JSONResponse:
+    return JSONResponse(status_code=status, content={"error": text})
+
+
+def create_app(pool: Pool, domains_info: list[dict], max_body: int = DEFAULT_MAX_BODY,
+               max_time_limit: float = 60.0) -> FastAPI:
+    """The application: POST /plan, POST /answer, GET /health, GET /domains, and the OpenAPI
+    description at /openapi.json (pages at /docs)."""
+    app = FastAPI(title="HATP-ASP planning service", version="1",
+                  description="Human-aware HTN planning with belief management over HTTP "
+                              "(docs/service.md). A plan is the JSON of `hatp solve --format "
+                              "json` (docs/plan.schema.json); every error is "
+                              "`{\"error\": \"<request>:LINE:COL: error: MESSAGE\"}`.")
+    questions: "OrderedDict[str, tuple[int, dict]]" = OrderedDict()
+    started = time.time()
+    names = [d["name"] for d in domains_info]
+
+    async def body_of(request: Request) -> bytes:
+        length = request.headers.get("content-length")
+        if length is not None and length.isdigit() and int(length) > max_body:
+            raise RequestError(413, 1, 1, f"the request is {length} bytes: at most {max_body}")
+        chunks, size = [], 0
+        async for chunk in request.stream():
+            size += len(chunk)
+            if size > max_body:
+                raise RequestError(413, 1, 1, f"the request is more than {max_body} bytes")
+            chunks.append(chunk)
+        return b"".join(chunks)
+
+    def reply(index: int, status: int, text: str, context: Optional[dict]) -> Response:
+        headers = {}
+        if status == 200:
+            plan_id = uuid.uuid4().hex
+            headers["Plan-Id"] = plan_id
+            if context is not None:
+                questions[plan_id] = (index, context)
+                while len(questions) > MAX_QUESTIONS:
+                    questions.popitem(last=False)
+        return Response(content=text, status_code=status, media_type="application/json",
+                        headers=headers)
+
+    def preferred(body: bytes) -> int:
+        """The worker this request's program is likely warm in."""
+        try:
+            data = json.loads(body)
+            key = json.dumps([data.get("domain"), data.get("task"), data.get("initial"),
+                              data.get("planner")], sort_keys=True)
+        except (ValueError, AttributeError, TypeError):
+            return 0
+        return int(hashlib.blake2b(key.encode(), digest_size=4).hexdigest(), 16) % len(pool.workers)
+
+    plan_schema = _schema(PlanRequest)
+    answer_schema = _schema(AnswerRequest)
+    plan_responses = {
+        200: {"description": "the plan, as `hatp solve --format json` (docs/plan.schema.json); "
+                             "its id in the Plan-Id header",
+              "content": {"application/json": {"schema": {"type": "object"}}}},
+        400: {"description": "not a JSON request"}, 404: {"description": "unknown domain or question id"},
+        413: {"description": "the request is too large"},
+        422: {"description": "a request the domain refuses (unknown object, wrong type, ...)"},
+    }
+
+    @app.post("/plan", responses=plan_responses, openapi_extra={"requestBody": {
+        "required": True, "content": {"application/json": {"schema": plan_schema}}}})
+    async def plan(request: Request) -> Response:
+        """Plan for a loaded domain in the state the request gives."""
+        try:
+            body = await body_of(request)
+        except RequestError as err:
+            return _error(err.status, err.text)
+        index, (status, text, context) = await pool.run(("plan", body), preferred(body))
+        return reply(index, status, text, context)
+
+    @app.post("/answer", responses=plan_responses, openapi_extra={"requestBody": {
+        "required": True, "content": {"application/json": {"schema": answer_schema}}}})
+    async def answer(request: Request) -> Response:
+        """The answer to the question of an earlier response, planned again in the program
+        that asked, as `hatp run` does."""
+        try:
+            body = await body_of(request)
+            answer, located = read(body, AnswerRequest)
+            if answer.id not in questions:
+                raise RequestError(404, *located.places[("id",)],
+                                   f"no question has the id {answer.id!r} (a response "
+                                   f"whose report is QUESTION gives it in its Plan-Id header)")
+        except RequestError as err:
+            return _error(err.status, err.text)
+        index, context = questions[answer.id]
+        worker, (status, text, new_context) = await pool.run(("answer", body, context), index)
+        return reply(worker, status, text, new_context)
+
+    @app.get("/health")
+    async def health() -> dict:
+        """Whether the service is up, and how busy."""
+        return {"status": "ok", "workers": len(pool.workers), "busy": len(pool.workers) - len(pool.free),
+                "served": pool.served, "domains": names, "uptime_s": round(time.time() - started, 3),
+                "max_time_limit": max_time_limit}
+
+    @app.get("/domains")
+    async def domains() -> list:
+        """The loaded domains: agents, tasks, and the statements a request may set."""
+        return domains_info
+
+    def openapi() -> dict:
+        if app.openapi_schema is None:
+            schema = get_openapi(title=app.title, version=app.version,
+                                 description=app.description, routes=app.routes)
+            components = schema.setdefault("components", {}).setdefault("schemas", {})
+            for model in (PlanRequest, AnswerRequest):
+                for name, sub in model.model_json_schema(
+                        ref_template="#/components/schemas/{model}").get("$defs", {}).items():
+                    components[name] = sub
+            app.openapi_schema = schema
+        return app.openapi_schema
+
+    app.openapi = openapi
+    return app
+
+
+def _schema(model) -> dict:
+    schema = model.model_json_schema(ref_template="#/components/schemas/{model}")
+    schema.pop("$defs", None)
+    return schema
+
+
+def domain_info(name: str, domain) -> dict:
+    """What /domains tells of a domain."""
+    from ..model import AGENT
+    dynamic, static = [], []
+    for o in domain.objects:
+        for a in domain.attributes_of(o.type):
+            entry = f"{o.name}.{a.name}"
+            (static if a.static else dynamic).append(entry)
+    tasks = [{"name": m.name, "parameters": [f"{p.type} {p.name}" for p in m.params],
+              "kind": "method"} for m in domain.methods]
+    tasks += [{"name": a.name, "parameters": [f"{p.type} {p.name}" for p in a.params],
+               "kind": "action"} for a in domain.actions]
+    problem = [f"{t.task}({', '.join(str(_arg(x)) for x in t.args)})"
+               for t in (domain.problem.tasks if domain.problem else ())]
+    return {"name": name, "source": domain.source, "myself": domain.myself,
+            "agents": [o.name for o in domain.objects if o.type == AGENT],
+            "objects": {o.name: o.type for o in domain.objects},
+            "tasks": tasks, "problem_tasks": problem,
+            "social_rules": [r.name for r in domain.social_rules],
+            "dynamic": dynamic, "static": static,
+            "settable": "initial statements about the dynamic attributes listed, for any "
+                        "agent (E(A).a = v;) or all (E.a = v;); the static ones are the "
+                        "domain's own"}
+
+
+def _arg(term) -> str:
+    return getattr(term, "name", term)
+
+
+def serve(domains: dict, host: str, port: int, workers: int, max_time_limit: float,
+          cache_size: int, max_body: int, domains_info: list[dict], echo) -> None:
+    """Start the workers, wait until they are warm, then serve until SIGTERM or SIGINT; the
+    responses in flight are finished first, then the workers stopped."""
+    import socket
+    import uvicorn
+    config = {"domains": domains, "max_time_limit": max_time_limit, "cache_size": cache_size}
+    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    sock.bind((host, port))
+    sock.listen(128)
+    bound = sock.getsockname()[1]
+    pool_workers = [Worker(i, config) for i in range(workers)]
+    try:
+        for w in pool_workers:
+            w.wait_ready()
+    except BaseException:
+        for w in pool_workers:
+            w.stop(1)
+        sock.close()
+        raise
+    pool = Pool(pool_workers)
+    app = create_app(pool, domains_info, max_body=max_body, max_time_limit=max_time_limit)
+    server = uvicorn.Server(uvicorn.Config(
+        app, log_level="warning", access_log=False, lifespan="off",
+        timeout_graceful_shutdown=max_time_limit + 10))
+    echo(f"hatp serve: {len(domains)} domain(s), {workers} worker(s), listening on "
+         f"http://{host}:{bound}")
+    # uvicorn takes SIGTERM and SIGINT while it serves, finishes the responses in flight,
+    # then raises the signal again under the handler it found: this one, so that the
+    # workers are stopped below and the command ends with exit code 0
+    import signal
+    signal.signal(signal.SIGTERM, lambda _signum, _frame: None)
+    try:
+        server.run(sockets=[sock])
+    finally:
+        pool.stop(5.0)
+        sock.close()
+        echo("hatp serve: stopped")
