@@ -3,9 +3,11 @@ of worker processes it hands the planning to (docs/service.md).
 
 The server process reads no plan itself: it bounds the request's size, picks a worker and
 waits for it without blocking its event loop, so `/health`, `/domains` and other requests are
-answered while a worker searches. A request goes to the worker its program is likely warm in
-(a hash of its domain, task and statements; an answer to the worker that asked the question)
-when that worker is free, else to any free worker, else it waits for the first to be free.
+answered while a worker searches. A request goes to a free worker that has its program warm
+(an answer: the worker that asked the question, if it is free), else to the free worker its
+key hashes to, else to any free worker, and waits for one only if none is free: a busy
+worker's warm program is not worth a wait, and the free worker grounds the program and
+keeps it too.
 """
 
 from __future__ import annotations
@@ -89,22 +91,39 @@ class Worker:
 
 
 class Pool:
-    """The workers, and which of them are free."""
+    """The workers, which of them are free, and which programs each has warm (as the
+    server saw them pass: the requests' keys, as many as a worker keeps)."""
 
-    def __init__(self, workers: list[Worker]):
+    def __init__(self, workers: list[Worker], cache_size: int):
         self.workers = workers
         self.free: set[int] = set(range(len(workers)))
         self.changed: Optional[asyncio.Condition] = None
         self.executor = ThreadPoolExecutor(max_workers=len(workers), thread_name_prefix="hatp-serve")
         self.served = 0
+        self.cache_size = cache_size
+        self.held: list[OrderedDict] = [OrderedDict() for _ in workers]
 
-    async def run(self, job: tuple, preferred: int) -> tuple[int, tuple]:
-        """The job's reply, from the preferred worker if it is free, else from any free one."""
+    def _pick(self, key: Optional[str], preferred: Optional[int]) -> int:
+        """A free worker: the preferred one, else one that has the program warm, else the
+        one the key hashes to, else any."""
+        if preferred in self.free:
+            return preferred
+        if key is not None:
+            warm = [i for i in sorted(self.free) if key in self.held[i]]
+            if warm:
+                return warm[0]
+            hashed = int(hashlib.blake2b(key.encode(), digest_size=4).hexdigest(), 16) % len(self.workers)
+            if hashed in self.free:
+                return hashed
+        return min(self.free)
+
+    async def run(self, job: tuple, key: Optional[str], preferred: Optional[int] = None) -> tuple[int, tuple]:
+        """The job's reply from a free worker (`_pick`), waiting for one if none is free."""
         if self.changed is None:
             self.changed = asyncio.Condition()
         async with self.changed:
             await self.changed.wait_for(lambda: bool(self.free))
-            index = preferred if preferred in self.free else min(self.free)
+            index = self._pick(key, preferred)
             self.free.discard(index)
         try:
             loop = asyncio.get_running_loop()
@@ -113,6 +132,12 @@ class Pool:
             async with self.changed:
                 self.free.add(index)
                 self.served += 1
+                if key is not None:
+                    held = self.held[index]
+                    held[key] = True
+                    held.move_to_end(key)
+                    while len(held) > self.cache_size:
+                        held.popitem(last=False)
                 self.changed.notify_all()
         return index, reply
 
@@ -163,15 +188,14 @@ def create_app(pool: Pool, domains_info: list[dict], max_body: int = DEFAULT_MAX
         return Response(content=text, status_code=status, media_type="application/json",
                         headers=headers)
 
-    def preferred(body: bytes) -> int:
-        """The worker this request's program is likely warm in."""
+    def key_of(body: bytes) -> Optional[str]:
+        """What names the request's warm program, as the workers key it (roughly: the same
+        request written otherwise only costs a program more)."""
         try:
             data = json.loads(body)
-            key = json.dumps([data.get("domain"), data.get("task"), data.get("initial"),
-                              data.get("planner")], sort_keys=True)
+            return json.dumps({k: v for k, v in data.items() if k != "time_limit"}, sort_keys=True)
         except (ValueError, AttributeError, TypeError):
-            return 0
-        return int(hashlib.blake2b(key.encode(), digest_size=4).hexdigest(), 16) % len(pool.workers)
+            return None
 
     plan_schema = _schema(PlanRequest)
     answer_schema = _schema(AnswerRequest)
@@ -192,7 +216,7 @@ def create_app(pool: Pool, domains_info: list[dict], max_body: int = DEFAULT_MAX
             body = await body_of(request)
         except RequestError as err:
             return _error(err.status, err.text)
-        index, (status, text, context) = await pool.run(("plan", body), preferred(body))
+        index, (status, text, context) = await pool.run(("plan", body), key_of(body))
         return reply(index, status, text, context)
 
     @app.post("/answer", responses=plan_responses, openapi_extra={"requestBody": {
@@ -210,7 +234,8 @@ def create_app(pool: Pool, domains_info: list[dict], max_body: int = DEFAULT_MAX
         except RequestError as err:
             return _error(err.status, err.text)
         index, context = questions[answer.id]
-        worker, (status, text, new_context) = await pool.run(("answer", body, context), index)
+        worker, (status, text, new_context) = await pool.run(("answer", body, context),
+                                                             key_of(context["request"]), index)
         return reply(worker, status, text, new_context)
 
     @app.get("/health")
@@ -297,7 +322,7 @@ def serve(domains: dict, host: str, port: int, workers: int, max_time_limit: flo
             w.stop(1)
         sock.close()
         raise
-    pool = Pool(pool_workers)
+    pool = Pool(pool_workers, cache_size)
     app = create_app(pool, domains_info, max_body=max_body, max_time_limit=max_time_limit)
     server = uvicorn.Server(uvicorn.Config(
         app, log_level="warning", access_log=False, lifespan="off",
