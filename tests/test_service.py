@@ -98,17 +98,21 @@ def server():
         assert s.stop() == 0
 
 
+HDDL = [str(ROOT / "tests" / "data" / "ipc2020-feature-tests" / f) for f in ("forall-domain.hddl", "forall.hddl")]
+
+
 @pytest.fixture(scope="module")
 def one_worker():
-    s = Server(_paths(PAPER), "--workers", "1")
+    s = Server(_paths(PAPER) + HDDL, "--workers", "1")
     try:
         yield s
     finally:
         assert s.stop() == 0
 
 
-def _cli(command: str, path: Path, *options: str) -> dict:
-    out = subprocess.run([sys.executable, "cli.py", command, str(path), "--format", "json",
+def _cli(command: str, path, *options: str) -> dict:
+    paths = [str(p) for p in path] if isinstance(path, list) else [str(path)]
+    out = subprocess.run([sys.executable, "cli.py", command, *paths, "--format", "json",
                           *options], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert out.returncode in (0, 1), out.stderr
     return json.loads(out.stdout)
@@ -206,6 +210,15 @@ def test_options_reach_the_planner(server):
     off = server.plan(domain="wasted_time", no_rule=["wastedTime"]).json()
     on = server.plan(domain="wasted_time").json()
     assert off["objective"] == [[1, 8]] and on["objective"] == [[1, 9]]
+
+
+def test_an_hddl_pair_is_served_under_its_problem_s_name(one_worker):
+    expected = _cli("solve", HDDL)
+    names = [d["name"] for d in one_worker.client.get("/domains").json()]
+    assert names == PAPER + ["forall"]
+    r = one_worker.plan(domain="forall")
+    assert r.status_code == 200, r.text
+    assert _plain(r.json()) == _plain(expected)
 
 
 # --------------------------------------------------------------------------- questions
@@ -314,6 +327,37 @@ def test_the_request_size_is_bounded(server):
     r = server.client.post("/plan", content=body.encode(), headers={"content-type": "application/json"})
     assert r.status_code == 413 and "at most 65536" in r.json()["error"]
     assert server.plan(domain="clean_table_6_1").status_code == 200
+
+
+def test_statements_in_process():
+    """parse_initial_statements: the statements' places in their text; what is not an
+    initial statement is refused at its place."""
+    from translator.errors import HatpError
+    from translator.frontend import load_scenario
+    from translator.parser import parse_initial_statements
+    domain, _ = load_scenario((str(SCENARIOS / "clean_table_6_1.hatp"),))
+    ivs = parse_initial_statements("GREY_TAPE.isOn = NULL;\n  BLACK_TAPE(myself).isIn = unknown;",
+                                   "<s>", domain)
+    assert [(iv.entity, iv.attr, iv.agent, iv.pos.line, iv.pos.col) for iv in ivs] == [
+        ("GREY_TAPE", "isOn", None, 1, 1), ("BLACK_TAPE", "isIn", "JIDO_ROBOT", 2, 3)]
+    for text, place, words in [
+            ("GREY_TAPE.isOn = NULL;\ndefine entityType Moon;", (2, 1), "not a declaration"),
+            ("GREY_TAPE.isOn = NULL; } HTN { }", (1, 24), "unexpected '}'"),
+            ('JIDO_ROBOT.type = "{"; // }\n/* { */ GREY_TAPE.isOn = NULL; {', (2, 32), "unexpected '{'"),
+            ("GREY_TAPE.isOn = ", (1, 18), "unexpected end of the statements"),
+            ('JIDO_ROBOT.type = "robot', (1, 19), "unterminated string")]:
+        with pytest.raises(HatpError) as err:
+            parse_initial_statements(text, "<s>", domain)
+        assert (err.value.pos.line, err.value.pos.col) == place and words in err.value.message, text
+
+
+def test_a_place_after_escapes_in_the_body_is_the_body_s(server):
+    """A statement's error is placed at its character in the body as sent, past JSON escapes
+    (a \\u escape is one character of the statement and six of the body)."""
+    body = '{"domain": "clean_table_6_1", "initial": ["JIDO_ROBOT.type = \\"r\\u00f6bot\\";\\n  GREY_TAPE.isOn = MOON;"]}'
+    r = server.client.post("/plan", content=body.encode(), headers={"content-type": "application/json"})
+    assert r.status_code == 422
+    assert r.json()["error"] == f"<request>:1:{body.index('GREY_TAPE') + 1}: error: undeclared object MOON"
 
 
 # --------------------------------------------------------------------------- the other pages

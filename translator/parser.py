@@ -92,6 +92,14 @@ def parse_initial_statements(text: str, filename: str, domain: Domain) -> tuple[
             message = "unexpected end of the statements" + message[len("unexpected '}'"):]
         return HatpError(moved(err.pos), message)
 
+    # a brace outside strings and comments would close the block: no statement has one
+    import re
+    for m in re.finditer(r'"[^"\n]*"|//[^\n]*|/\*.*?\*/|[{}]', text, re.S):
+        if m.group() in "{}":
+            line = text.count("\n", 0, m.start()) + 1
+            col = m.start() - (text.rfind("\n", 0, m.start()) + 1) + 1
+            raise HatpError(Pos(filename, line, col), f"unexpected '{m.group()}': expected "
+                                                      "initial statements only")
     try:
         tree = _parse(wrapped, filename, "start")
     except HatpError as err:
