@@ -226,11 +226,11 @@ def main(argv=None) -> int:
             r.json()
             return time.perf_counter() - t0
 
-        first = [plan(0, k) for k in range(len(cycle))]
-        first += [plan(0, k, "procedural") for k in range(len(cycle))]
-        rows.append({"run": "first request of a state (ASP, grounds; procedural)", "requests": len(first),
-                     "p50_ms": statistics.median(first) * 1000, "p99_ms": max(first) * 1000,
-                     "per_s": float("nan")})
+        for planner, what in (("asp", "grounds its program"), ("procedural", "parses and checks it")):
+            first = [plan(0, k, planner) for k in range(len(cycle))]
+            rows.append({"run": f"{planner}: the first request of each state, one client ({what}; p99: the slowest)",
+                         "requests": len(first), "p50_ms": statistics.median(first) * 1000,
+                         "p99_ms": max(first) * 1000, "per_s": float("nan")})
         # untimed: every state through every worker (a free worker without the program
         # grounds it), as the timed run's clients will send them
         warm = [threading.Thread(target=lambda i=i: [plan(i, k) for k in range(i, 2 * args.workers * len(cycle), args.clients)])
@@ -281,7 +281,7 @@ def main(argv=None) -> int:
     for r in rows:
         per_s = "" if r["per_s"] != r["per_s"] else f"{r['per_s']:.1f}"
         table.append(f"| {r['run']} | {r['requests']} | {r['p50_ms']:.1f} ms | {r['p99_ms']:.1f} ms | {per_s} |")
-    asp, cli_row = rows[1], rows[-1]
+    asp, cli_row = rows[2], rows[-1]
     ratio = asp["per_s"] / cli_row["per_s"] if cli_row["per_s"] else float("inf")
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
                             text=True).stdout.strip() or "unknown"

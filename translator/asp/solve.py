@@ -227,6 +227,7 @@ class AspSession:
         self.split_from: Optional[int] = None
         self.grounded = 0          # steps ground
         self.horizons: set[int] = set()
+        self._modes: dict[tuple[str, int], bool] = {}   # the mode externals as set (_assign)
         self.dead_after: Optional[int] = None   # no task list is possible after this tick
         self.ground_s = time.perf_counter() - t0
         self.answers: list[clingo.Symbol] = []
@@ -312,11 +313,21 @@ class AspSession:
 
     def _set_mode(self, h: int, mode: str) -> None:
         for k in range(2, self.grounded + 2):
-            self.ctl.assign_external(clingo.Function("stop", [clingo.Number(k)]), mode == "complete" and k == h + 1)
-            self.ctl.assign_external(clingo.Function("trunc", [clingo.Number(k)]), mode == "trunc" and k == h + 1)
+            self._assign("stop", k, mode == "complete" and k == h + 1)
+            self._assign("trunc", k, mode == "trunc" and k == h + 1)
         for g in self.horizons:
-            self.ctl.assign_external(clingo.Function("cur", [clingo.Number(g)]), mode == "complete" and g == h)
-            self.ctl.assign_external(clingo.Function("hz", [clingo.Number(g)]), g == h)
+            self._assign("cur", g, mode == "complete" and g == h)
+            self._assign("hz", g, g == h)
+
+    def _assign(self, name: str, n: int, value: bool) -> None:
+        """Set the mode external name(n), unless it already has that value: each
+        assign_external costs about 0.1 ms, and a solve again on a warm program (the
+        planning service, a round after an answer) would otherwise set every one of them at
+        each mode switch, several milliseconds of a solve of a few."""
+        key = (name, n)
+        if self._modes.get(key) is not value:
+            self.ctl.assign_external(clingo.Function(name, [clingo.Number(n)]), value)
+            self._modes[key] = value
 
     # -- answering (S12)
     def answer(self, entity: str, attr: Optional[str], value: Any, agent: str) -> None:
