@@ -295,6 +295,11 @@ BAD = [
     (b'{"domain": "clean_table_6_1", "initial": [{"entity": "GREY_TAPE", "attribute": "isOn", "value": 1.5}]}', 422, "<request>:1:43: error: type mismatch: isOn holds an entity (Table), got a number"),
     (b'{"domain": "clean_table_6_1", "initial": [{"entity": "GREY_TAPE", "attribute": "isIn", "op": "<<=", "value": "PINK_TRASHBIN"}]}', 422, "<request>:1:43: error: GREY_TAPE.isIn is not a set: expected '=' instead of '<<='"),
     (b'{"domain": "clean_table_6_1", "initial": ["BLACK_TAPE(JIDO_ROBOT).isIn = known;"]}', 422, "<request>:1:44: error: 'known' is only for agents other than myself"),
+    (b'{"domain": "clean_table_6_1", "initial": [{"entity": "GREY_TAPE", "colour": "red"}]}', 422, "<request>:1:67: error: unknown field 'colour'"),
+    (b'{"domain": "clean_table_6_1", "initial": [{"entity": 7}]}', 422, "<request>:1:54: error: initial.0.entity: input should be a valid string"),
+    (b'{"domain": "clean_table_6_1", "max_depth": 1e400}', 422, "<request>:1:44: error: number 1e400 is too large"),
+    (b'{"domain": "clean_table_6_1", "max_depth": NaN}', 400, "<request>:1:1: error: not a JSON request: NaN is not a JSON number"),
+    (b'{"domain": "clean_table_6_1", "initial": [{"entity": "GREY_TAPE", "attribute": "isOn", "value": 10000000000000000000000}]}', 422, "<request>:1:43: error: type mismatch: isOn holds an entity (Table), got a number"),
 ]
 
 

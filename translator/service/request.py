@@ -161,8 +161,13 @@ class _Located:
         value, end = self._decoder.raw_decode(self.text, i)
         if isinstance(value, str) and c != '"':             # a number, kept as written
             self.numbers[path] = value
-            value = Fraction(value)
-            value = int(value) if value.denominator == 1 and re.fullmatch(r"-?\d+", self.numbers[path]) else float(value)
+            if re.fullmatch(r"-?\d+", value):
+                value = int(value)
+            else:
+                try:
+                    value = float(Fraction(value))
+                except OverflowError:
+                    raise RequestError(422, *self.places[path], f"number {value} is too large") from None
         return value, end
 
 
@@ -180,12 +185,14 @@ def read(body: bytes, model: type[BaseModel]) -> tuple[BaseModel, _Located]:
     try:
         return model.model_validate(data), located
     except ValidationError as err:
-        first = err.errors()[0]
+        # of a union's errors (one per member it tried), the one that went deepest
+        first = max(err.errors(), key=lambda e: len(e["loc"]))
         loc = tuple(first["loc"])
-        # a union's error names the member it tried after the path: cut back to a real place
-        path = loc
-        while path and path not in located.places and path not in located.keys:
-            path = path[:-1]
+        # the place: the path without the union members' names pydantic puts into it
+        path: tuple = ()
+        for part in loc:
+            if path + (part,) in located.places or path + (part,) in located.keys:
+                path += (part,)
         kind = first["type"]
         if kind == "extra_forbidden":
             line, col = located.keys.get(path, located.places.get(path, (1, 1)))
