@@ -296,7 +296,7 @@ def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first,
 
 
 @main.command()
-@click.argument("paths", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.argument("paths", nargs=-1, required=True, metavar="DOMAIN...", type=click.Path(dir_okay=False))
 @click.option("--costs", multiple=True, metavar="DOMAIN=FILE",
               help="The cost functions of a domain, by its name (repeatable).")
 @click.option("--name", "names", multiple=True, metavar="NAME",
@@ -321,7 +321,13 @@ def serve(paths, costs, names, host, port, workers, max_time_limit, cache_size, 
     HDDL domain file followed by its problem file; each is loaded, checked and ground at
     start. SIGTERM stops it after the responses in flight."""
     from translator.frontend import is_hddl, load_scenario, read_source
-    from translator.service.app import domain_info, serve as run_server
+    try:
+        from translator.service.app import domain_info, serve as run_server
+    except ModuleNotFoundError as err:
+        if err.name not in ("fastapi", "uvicorn", "pydantic", "starlette"):
+            raise
+        raise click.UsageError(f"serve needs the 'serve' extra ({err.name} is not installed): "
+                               f"python3 -m pip install 'hatp-asp[serve]'") from None
     groups: list[tuple[str, ...]] = []
     rest = list(paths)
     while rest:

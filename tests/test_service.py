@@ -452,3 +452,14 @@ def test_a_long_request_blocks_neither_health_nor_others_and_sigterm_finishes_it
             httpx.get(s.url + "/health", timeout=2)
     finally:
         s.stop()
+
+
+def test_without_the_serve_extra_it_says_what_to_install():
+    code = ("import sys; sys.modules['fastapi'] = None; "
+            "sys.argv = ['cli.py', 'serve', 'scenarios/clean_table_6_1.hatp']; "
+            "import cli; cli.main()")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 2
+    assert "Traceback" not in out.stderr
+    assert "python3 -m pip install 'hatp-asp[serve]'" in out.stderr

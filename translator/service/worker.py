@@ -205,6 +205,10 @@ class Planner:
         from ..driver import world_value
         from ..parser import parse_initial_statements
         entity, attr = question["entity"], question["attribute"]
+        if attr is None:
+            raise RequestError(422, *located.places[()],
+                               f"the question is about every attribute of {entity}: send "
+                               f"what {question['agent']} told as statements to /plan")
         if ("value",) not in located.places:
             try:
                 return world_value(domain, entity, attr)
