@@ -463,3 +463,27 @@ def test_without_the_serve_extra_it_says_what_to_install():
     assert out.returncode == 2
     assert "Traceback" not in out.stderr
     assert "python3 -m pip install 'hatp-asp[serve]'" in out.stderr
+
+
+def _workers_of(pid: int) -> list[int]:
+    """The worker processes among the server's children: the ones multiprocessing spawned
+    (its resource tracker is started otherwise)."""
+    children = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        children += [int(c) for c in (task / "children").read_text().split()]
+    return [c for c in children if b"spawn_main" in Path(f"/proc/{c}/cmdline").read_bytes()]
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs Linux's /proc to find the worker")
+def test_a_worker_that_dies_is_replaced(one_worker):
+    """A worker killed between requests: the request that finds it gone is a 500 with the
+    error line, the server starts another worker, and the next request is planned."""
+    (worker,) = _workers_of(one_worker.process.pid)
+    os.kill(worker, signal.SIGKILL)
+    r = one_worker.plan(domain="clean_table_6_1")
+    assert r.status_code == 500
+    assert r.json()["error"].startswith("<request>:1:1: error: the worker planning this request stopped")
+    r = one_worker.plan(domain="clean_table_6_1")
+    assert r.status_code == 200 and r.json()["report"] == "OK"
+    (new,) = _workers_of(one_worker.process.pid)
+    assert new != worker
