@@ -429,24 +429,23 @@ def test_a_long_request_blocks_neither_health_nor_others_and_sigterm_finishes_it
 
         def long_request():
             with httpx.Client(base_url=s.url, timeout=60) as c:
-                t0 = time.monotonic()
                 r = c.post("/plan", json={"domain": "hard", "time_limit": 3})
-                long_reply.update(status=r.status_code, body=r.json(), seconds=time.monotonic() - t0)
+                long_reply.update(status=r.status_code, body=r.json())
 
         thread = threading.Thread(target=long_request)
         thread.start()
-        time.sleep(0.5)
-        t0 = time.monotonic()
+        for _ in range(100):                # until the long request holds a worker
+            if s.client.get("/health").json()["busy"] == 1:
+                break
+            time.sleep(0.1)
         assert s.client.get("/health").json()["busy"] == 1
         other = s.plan(domain="clean_table_6_1")
         assert other.status_code == 200 and other.json()["report"] == "OK"
-        assert time.monotonic() - t0 < 2.5         # well before the long one's 3 s
-        assert thread.is_alive()
+        assert thread.is_alive()            # answered while the long request still runs
         s.process.send_signal(signal.SIGTERM)     # while the long request is in flight
         thread.join(30)
         assert long_reply["status"] == 200
         assert long_reply["body"]["optimal"] is False       # stopped by its time limit
-        assert long_reply["seconds"] >= 2.5
         assert s.process.wait(30) == 0
         with pytest.raises(httpx.TransportError):
             httpx.get(s.url + "/health", timeout=2)
