@@ -16,14 +16,11 @@ import asyncio
 import hashlib
 import json
 import multiprocessing
-import os
-import sys
-import threading
 import time
 import uuid
 from collections import OrderedDict
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any, Optional
+from typing import Optional
 
 from fastapi import FastAPI, Request
 from fastapi.openapi.utils import get_openapi

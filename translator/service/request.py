@@ -20,9 +20,6 @@ REQUEST = "<request>"
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 HATP_STRING = re.compile(r'"[^"\n]*"\Z')
 
-# the most seconds a request may ask for when the server is not told otherwise (cli.py serve)
-DEFAULT_MAX_TIME_LIMIT = 60.0
-
 
 class RequestError(Exception):
     """A request the service refuses: the HTTP status and the positioned message."""

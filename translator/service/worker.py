@@ -24,7 +24,7 @@ from collections import OrderedDict
 from typing import Any, Optional
 
 from ..errors import HatpError
-from ..model import Domain, Pos
+from ..model import Domain
 from ..options import PlanOptions
 from .request import (REQUEST, AnswerRequest, PlanRequest, RequestError, Statements,
                       _string_offsets, answer_value, read)
@@ -146,7 +146,6 @@ class Planner:
     def _domain(self, base: Domain, request: PlanRequest, located, statements: Statements) -> Domain:
         """The checked model of the request: the domain, its task, its statements."""
         from ..checks import check_domain
-        from ..frontend import with_task
         from ..parser import parse_initial_statements, parse_task_call
         from ..model import Problem
         domain = base
