@@ -289,9 +289,9 @@ def domain_info(name: str, domain) -> dict:
             "tasks": tasks, "problem_tasks": problem,
             "social_rules": [r.name for r in domain.social_rules],
             "dynamic": dynamic, "static": static,
-            "settable": "initial statements about the dynamic attributes listed, for any "
-                        "agent (E(A).a = v;) or all (E.a = v;); the static ones are the "
-                        "domain's own"}
+            "settable": "initial statements about any of these variables, for one agent "
+                        "(E(A).a = v;) or every agent (E.a = v;); with replace, the domain's "
+                        "statements about the dynamic ones are dropped and the static ones kept"}
 
 
 def _arg(term) -> str:
