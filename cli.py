@@ -363,6 +363,10 @@ def serve(paths, costs, names, host, port, workers, max_time_limit, cache_size, 
                    info, echo=lambda s: click.echo(s, err=True))
     except OSError as err:
         raise click.UsageError(f"cannot listen on {host}:{port}: {err.strerror or err}")
+    except RuntimeError as err:         # a worker could not load or ground the domains
+        failed = click.ClickException(str(err))
+        failed.exit_code = 2
+        raise failed from None
 
 
 def _print(domain, result, fmt: str) -> None:
