@@ -322,7 +322,7 @@ def serve(paths, costs, names, host, port, workers, max_time_limit, cache_size, 
     start. SIGTERM stops it after the responses in flight."""
     from translator.frontend import is_hddl, load_scenario, read_source
     try:
-        from translator.service.app import domain_info, serve as run_server
+        from translator.service.app import ServeError, domain_info, serve as run_server
     except ModuleNotFoundError as err:
         if err.name not in ("fastapi", "uvicorn", "pydantic", "starlette"):
             raise
@@ -361,9 +361,7 @@ def serve(paths, costs, names, host, port, workers, max_time_limit, cache_size, 
     try:
         run_server(domains, host, port, workers, max_time_limit, cache_size, max_request_bytes,
                    info, echo=lambda s: click.echo(s, err=True))
-    except OSError as err:
-        raise click.UsageError(f"cannot listen on {host}:{port}: {err.strerror or err}")
-    except RuntimeError as err:         # a worker could not load or ground the domains
+    except ServeError as err:           # the address is taken, or a worker could not start
         failed = click.ClickException(str(err))
         failed.exit_code = 2
         raise failed from None

@@ -486,3 +486,15 @@ def test_a_worker_that_dies_is_replaced(one_worker):
     assert r.status_code == 200 and r.json()["report"] == "OK"
     (new,) = _workers_of(one_worker.process.pid)
     assert new != worker
+
+
+def test_an_address_in_use_is_one_error_line():
+    import socket
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        out = subprocess.run([sys.executable, "cli.py", "serve", str(SCENARIOS / "clean_table_6_1.hatp"),
+                              "--port", str(port)], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2
+    assert out.stderr.strip() == f"Error: cannot listen on 127.0.0.1:{port}: Address already in use"

@@ -34,6 +34,10 @@ DEFAULT_MAX_BODY = 1 << 20
 MAX_QUESTIONS = 10_000
 
 
+class ServeError(Exception):
+    """The server cannot start: its address is taken, or a worker could not load the domains."""
+
+
 class Worker:
     """One worker process and the pipe to it; used by one request at a time."""
 
@@ -58,7 +62,7 @@ class Worker:
         """Block until the worker has loaded and warmed up its domains."""
         kind, message = self.conn.recv()
         if kind != "ready":
-            raise RuntimeError(f"worker {self.index} failed to start: {message}")
+            raise ServeError(f"worker {self.index} failed to start: {message}")
         self.ready = True
 
     def call(self, job: tuple) -> tuple:
@@ -306,9 +310,13 @@ def serve(domains: dict, host: str, port: int, workers: int, max_time_limit: flo
     import uvicorn
     config = {"domains": domains, "max_time_limit": max_time_limit, "cache_size": cache_size}
     sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    sock.bind((host, port))
-    sock.listen(128)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((host, port))
+        sock.listen(128)
+    except OSError as err:
+        sock.close()
+        raise ServeError(f"cannot listen on {host}:{port}: {err.strerror or err}") from None
     bound = sock.getsockname()[1]
     pool_workers = [Worker(i, config) for i in range(workers)]
     try:
