@@ -226,9 +226,9 @@ def main(argv=None) -> int:
             r.json()
             return time.perf_counter() - t0
 
-        for planner, what in (("asp", "grounds its program"), ("procedural", "parses and checks it")):
+        for planner, what in (("asp", ", which grounds its program"), ("procedural", "")):
             first = [plan(0, k, planner) for k in range(len(cycle))]
-            rows.append({"run": f"{planner}: the first request of each state, one client ({what}; p99: the slowest)",
+            rows.append({"run": f"{planner}: the first request of each state{what}, one client (p99: the slowest)",
                          "requests": len(first), "p50_ms": statistics.median(first) * 1000,
                          "p99_ms": max(first) * 1000, "per_s": float("nan")})
         # untimed: every state through every worker (a free worker without the program
@@ -239,8 +239,17 @@ def main(argv=None) -> int:
             t.start()
         for t in warm:
             t.join()
-        lat = run_clients(args.clients, args.seconds, plan)
+        by_name: dict[str, list[float]] = {}
+
+        def plan_noted(i, k):
+            t = plan(i, k)
+            by_name.setdefault(cycle[k % len(cycle)][0], []).append(t)
+            return t
+
+        lat = run_clients(args.clients, args.seconds, plan_noted)
         rows.append(summary(f"asp, {args.clients} clients, state changed at each request", lat, args.seconds))
+        for name, xs in by_name.items():
+            rows.append(summary(f"  of which {name}", xs, args.seconds))
         lat = run_clients(args.clients, args.seconds, lambda i, k: plan(i, k, "procedural"))
         rows.append(summary(f"procedural, {args.clients} clients", lat, args.seconds))
 
@@ -281,7 +290,8 @@ def main(argv=None) -> int:
     for r in rows:
         per_s = "" if r["per_s"] != r["per_s"] else f"{r['per_s']:.1f}"
         table.append(f"| {r['run']} | {r['requests']} | {r['p50_ms']:.1f} ms | {r['p99_ms']:.1f} ms | {per_s} |")
-    asp, cli_row = rows[2], rows[-1]
+    asp = next(r for r in rows if r["run"].startswith("asp, "))
+    cli_row = rows[-1]
     ratio = asp["per_s"] / cli_row["per_s"] if cli_row["per_s"] else float("inf")
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
                             text=True).stdout.strip() or "unknown"
