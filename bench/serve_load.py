@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import http.client
 import json
 import os
 import platform
@@ -93,6 +94,28 @@ def start_server(workers: int):
             return proc, m.group(1)
     proc.wait()
     raise SystemExit("the server did not start")
+
+
+class Client:
+    """One kept-alive connection with the standard library's http.client: its cost per
+    request is a fraction of a millisecond (httpx's was about 10 ms more on this machine),
+    so that the latencies are the service's."""
+
+    def __init__(self, url: str):
+        host, port = url.removeprefix("http://").split(":")
+        self.conn = http.client.HTTPConnection(host, int(port), timeout=120)
+
+    def post(self, path: str, body: dict) -> tuple[int, dict, dict]:
+        self.conn.request("POST", path, body=json.dumps(body).encode(),
+                          headers={"content-type": "application/json"})
+        r = self.conn.getresponse()
+        data = json.loads(r.read())
+        if r.status != 200:
+            raise SystemExit(f"{path} {body}: {r.status} {data}")
+        return r.status, dict(r.getheaders()), data
+
+    def close(self) -> None:
+        self.conn.close()
 
 
 def run_clients(n: int, seconds: float, one) -> list[float]:
@@ -208,7 +231,6 @@ def main(argv=None) -> int:
     ap.add_argument("--write", action="store_true", help="write the table into bench/RESULTS.md")
     ap.add_argument("--warm-compare", action="store_true")
     args = ap.parse_args(argv)
-    import httpx
 
     load_before = os.getloadavg()
     started = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
@@ -216,14 +238,12 @@ def main(argv=None) -> int:
     rows = []
     try:
         cycle = requests_cycle()
-        clients = [httpx.Client(base_url=url, timeout=120) for _ in range(args.clients)]
+        clients = [Client(url) for _ in range(args.clients)]
 
         def plan(i, k, planner="asp"):
             name, statements = cycle[k % len(cycle)]
             t0 = time.perf_counter()
-            r = clients[i].post("/plan", json={"domain": name, "initial": statements, "planner": planner})
-            r.raise_for_status()
-            r.json()
+            clients[i].post("/plan", {"domain": name, "initial": statements, "planner": planner})
             return time.perf_counter() - t0
 
         for planner, what in (("asp", ", which grounds its program"), ("procedural", "")):
@@ -255,12 +275,11 @@ def main(argv=None) -> int:
 
         def answer(i, k):
             statements = QUESTION_STATES[k % len(QUESTION_STATES)]
-            r = clients[i].post("/plan", json={"domain": "clean_table_6_2", "initial": statements})
-            assert r.json()["report"] == "QUESTION", r.text
+            _, headers, asked = clients[i].post("/plan", {"domain": "clean_table_6_2", "initial": statements})
+            assert asked["report"] == "QUESTION", asked
             t0 = time.perf_counter()
-            a = clients[i].post("/answer", json={"id": r.headers["Plan-Id"]})
-            a.raise_for_status()
-            assert a.json()["report"] == "OK", a.text
+            _, _, done = clients[i].post("/answer", {"id": headers["plan-id"]})
+            assert done["report"] == "OK", done
             return time.perf_counter() - t0
 
         lat = run_clients(args.clients, args.seconds, answer)

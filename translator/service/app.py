@@ -309,7 +309,12 @@ def serve(domains: dict, host: str, port: int, workers: int, max_time_limit: flo
     import socket
     import uvicorn
     config = {"domains": domains, "max_time_limit": max_time_limit, "cache_size": cache_size}
-    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
+    # IPPROTO_TCP named, not 0: asyncio sets TCP_NODELAY on the connections only of a socket
+    # whose protocol says TCP, and without it a response's header and body, written apart,
+    # wait for the client's delayed acknowledgement: 40 ms more on every request of a
+    # kept-alive connection
+    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM,
+                         socket.IPPROTO_TCP)
     try:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         sock.bind((host, port))
