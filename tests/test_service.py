@@ -498,3 +498,17 @@ def test_an_address_in_use_is_one_error_line():
                               "--port", str(port)], cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert out.returncode == 2
     assert out.stderr.strip() == f"Error: cannot listen on 127.0.0.1:{port}: Address already in use"
+
+
+def test_the_connections_are_without_nagle_s_delay():
+    """asyncio sets TCP_NODELAY on the connections of a listening socket whose protocol is
+    IPPROTO_TCP only (a socket made with protocol 0 gets none, and each response of a
+    kept-alive connection then waits for the client's delayed acknowledgement)."""
+    import socket
+    from translator.service.app import listening_socket
+    with listening_socket("127.0.0.1", 0) as sock:
+        assert sock.proto == socket.IPPROTO_TCP
+        with socket.create_connection(sock.getsockname()):
+            conn, _ = sock.accept()
+            with conn:
+                assert conn.proto == socket.IPPROTO_TCP

@@ -302,13 +302,9 @@ def _arg(term) -> str:
     return getattr(term, "name", term)
 
 
-def serve(domains: dict, host: str, port: int, workers: int, max_time_limit: float,
-          cache_size: int, max_body: int, domains_info: list[dict], echo) -> None:
-    """Start the workers, wait until they are warm, then serve until SIGTERM or SIGINT; the
-    responses in flight are finished first, then the workers stopped."""
+def listening_socket(host: str, port: int):
+    """The server's socket, bound and listening; ServeError if the address is taken."""
     import socket
-    import uvicorn
-    config = {"domains": domains, "max_time_limit": max_time_limit, "cache_size": cache_size}
     # IPPROTO_TCP named, not 0: asyncio sets TCP_NODELAY on the connections only of a socket
     # whose protocol says TCP, and without it a response's header and body, written apart,
     # wait for the client's delayed acknowledgement: 40 ms more on every request of a
@@ -322,6 +318,16 @@ def serve(domains: dict, host: str, port: int, workers: int, max_time_limit: flo
     except OSError as err:
         sock.close()
         raise ServeError(f"cannot listen on {host}:{port}: {err.strerror or err}") from None
+    return sock
+
+
+def serve(domains: dict, host: str, port: int, workers: int, max_time_limit: float,
+          cache_size: int, max_body: int, domains_info: list[dict], echo) -> None:
+    """Start the workers, wait until they are warm, then serve until SIGTERM or SIGINT; the
+    responses in flight are finished first, then the workers stopped."""
+    import uvicorn
+    config = {"domains": domains, "max_time_limit": max_time_limit, "cache_size": cache_size}
+    sock = listening_socket(host, port)
     bound = sock.getsockname()[1]
     pool_workers = [Worker(i, config) for i in range(workers)]
     try:
