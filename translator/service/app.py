@@ -65,19 +65,32 @@ class Worker:
             raise ServeError(f"worker {self.index} failed to start: {message}")
         self.ready = True
 
-    def call(self, job: tuple) -> tuple:
-        """Send a job and wait for its reply (in an executor thread)."""
+    async def call(self, job: tuple, executor) -> tuple:
+        """Send a job and wait for its reply on the event loop (the pipe's descriptor
+        watched, no thread in between); a worker found gone is started again (in `executor`:
+        it takes seconds) and the reply is a 500."""
+        loop = asyncio.get_running_loop()
         try:
             self.conn.send(job)
+            readable = loop.create_future()
+            fd = self.conn.fileno()
+            loop.add_reader(fd, lambda: readable.done() or readable.set_result(None))
+            try:
+                await readable
+            finally:
+                loop.remove_reader(fd)
             return self.conn.recv()
         except (EOFError, OSError):
-            code = self.process.exitcode
-            self.process.join(1)
-            self.start()
-            self.wait_ready()
-            return (500, json.dumps({"error": f"{REQUEST}:1:1: error: the worker planning this "
-                                              f"request stopped (exit code {code}); it was not "
-                                              f"planned"}), None)
+            return await loop.run_in_executor(executor, self._restarted)
+
+    def _restarted(self) -> tuple:
+        code = self.process.exitcode
+        self.process.join(1)
+        self.start()
+        self.wait_ready()
+        return (500, json.dumps({"error": f"{REQUEST}:1:1: error: the worker planning this "
+                                          f"request stopped (exit code {code}); it was not "
+                                          f"planned"}), None)
 
     def stop(self, timeout: float) -> None:
         try:
@@ -99,6 +112,7 @@ class Pool:
         self.workers = workers
         self.free: set[int] = set(range(len(workers)))
         self.changed: Optional[asyncio.Condition] = None
+        # for restarting a worker that died (it blocks until the new one is warm)
         self.executor = ThreadPoolExecutor(max_workers=len(workers), thread_name_prefix="hatp-serve")
         self.served = 0
         self.cache_size = cache_size
@@ -119,16 +133,22 @@ class Pool:
         return min(self.free)
 
     async def run(self, job: tuple, key: Optional[str], preferred: Optional[int] = None) -> tuple[int, tuple]:
-        """The job's reply from a free worker (`_pick`), waiting for one if none is free."""
+        """The job's reply from a free worker (`_pick`), waiting for one if none is free.
+        The exchange with the worker runs as a task of its own, shielded: should the request
+        be cancelled, the worker's reply is still read and the worker freed, so that no
+        later job reads this one's reply."""
         if self.changed is None:
             self.changed = asyncio.Condition()
         async with self.changed:
             await self.changed.wait_for(lambda: bool(self.free))
             index = self._pick(key, preferred)
             self.free.discard(index)
+        exchange = asyncio.ensure_future(self._exchange(index, job, key))
+        return index, await asyncio.shield(exchange)
+
+    async def _exchange(self, index: int, job: tuple, key: Optional[str]) -> tuple:
         try:
-            loop = asyncio.get_running_loop()
-            reply = await loop.run_in_executor(self.executor, self.workers[index].call, job)
+            return await self.workers[index].call(job, self.executor)
         finally:
             async with self.changed:
                 self.free.add(index)
@@ -140,7 +160,6 @@ class Pool:
                     while len(held) > self.cache_size:
                         held.popitem(last=False)
                 self.changed.notify_all()
-        return index, reply
 
     def stop(self, timeout: float) -> None:
         for w in self.workers:
