@@ -8,7 +8,8 @@ runs, one after the other, N concurrent clients for a fixed time each:
 
 - `asp`: POST /plan with the ASP planner, the scenario and the state changed at each request
   (each client goes round the scenarios and, per scenario, round STATES: the robot's and the
-  human's beliefs about the tapes);
+  human's beliefs about the tapes); then the same with one client for half the time, the
+  service's own latency without a wait for a free worker;
 - `procedural`: the same with the procedural planner;
 - `answer`: the supervisor's loop of 6.2 under other states: plan (a question), then
   POST /answer; the answers' latency is what is counted;
@@ -268,8 +269,11 @@ def main(argv=None) -> int:
 
         lat = run_clients(args.clients, args.seconds, plan_noted)
         rows.append(summary(f"asp, {args.clients} clients, state changed at each request", lat, args.seconds))
-        for name, xs in by_name.items():
+        for name, xs in sorted(by_name.items()):
             rows.append(summary(f"  of which {name}", xs, args.seconds))
+        # one client: the service's own time, without waiting for a free worker
+        lat = run_clients(1, args.seconds / 2, plan)
+        rows.append(summary("asp, 1 client (no wait for a worker)", lat, args.seconds / 2))
         lat = run_clients(args.clients, args.seconds, lambda i, k: plan(i, k, "procedural"))
         rows.append(summary(f"procedural, {args.clients} clients", lat, args.seconds))
 
