@@ -30,6 +30,8 @@ from .request import (REQUEST, AnswerRequest, PlanRequest, RequestError, Stateme
                       _string_offsets, answer_value, read)
 
 DEFAULT_CACHE_SIZE = 32
+# the longest a worker's first solve of a domain takes at start (warm_up)
+WARM_UP_SECONDS = 2.0
 
 
 class _Discard(io.TextIOBase):
@@ -64,9 +66,12 @@ class Planner:
 
     def warm_up(self) -> None:
         """Ground every domain's program for its own state and solve it once, so that the
-        first request of that state finds it warm."""
+        first request of that state finds it warm. The solve gets a few seconds at most: a
+        hard domain would otherwise hold the start for the server's whole time limit, and
+        the program keeps what it ground (the time limit is no part of a program's key)."""
+        limit = min(self.max_time_limit, WARM_UP_SECONDS)
         for name in self.bases:
-            self.plan(json.dumps({"domain": name}).encode())
+            self.plan(json.dumps({"domain": name, "time_limit": limit}).encode())
 
     # ------------------------------------------------------------------ requests
 
