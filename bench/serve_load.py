@@ -107,9 +107,18 @@ class Client:
         self.conn = http.client.HTTPConnection(host, int(port), timeout=120)
 
     def post(self, path: str, body: dict) -> tuple[int, dict, dict]:
-        self.conn.request("POST", path, body=json.dumps(body).encode(),
-                          headers={"content-type": "application/json"})
-        r = self.conn.getresponse()
+        for attempt in (1, 2):
+            try:
+                self.conn.request("POST", path, body=json.dumps(body).encode(),
+                                  headers={"content-type": "application/json"})
+                r = self.conn.getresponse()
+                break
+            except (http.client.RemoteDisconnected, ConnectionError):
+                # the server closes a connection kept idle past its keep-alive time (5 s:
+                # between the runs): once more on a new one
+                self.conn.close()
+                if attempt == 2:
+                    raise
         data = json.loads(r.read())
         if r.status != 200:
             raise SystemExit(f"{path} {body}: {r.status} {data}")
@@ -125,19 +134,26 @@ def run_clients(n: int, seconds: float, one) -> list[float]:
     lock = threading.Lock()
     stop = time.perf_counter() + seconds
 
+    failed: list[BaseException] = []
+
     def client(i: int) -> None:
         k = i
-        while time.perf_counter() < stop:
-            t = one(i, k)
-            k += n
-            with lock:
-                latencies.append(t)
+        try:
+            while time.perf_counter() < stop:
+                t = one(i, k)
+                k += n
+                with lock:
+                    latencies.append(t)
+        except BaseException as err:        # a client lost would make the run lighter
+            failed.append(err)
 
     threads = [threading.Thread(target=client, args=(i,)) for i in range(n)]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
+    if failed:
+        raise SystemExit(f"a client failed: {failed[0]!r}")
     return latencies
 
 
