@@ -1,4 +1,4 @@
-"""HATP-ASP command line: check, translate, solve, run, compare, render (docs/output.md).
+"""HATP-ASP command line: check, translate, solve, run, compare, render, sweep (docs/output.md).
 
 Exit codes: 0 a plan (or a question, for `solve`), 1 no plan, 2 bad input or usage, 3 no
 answer at the `run --interactive` prompt (its input ended), 130 interrupted (Ctrl-C).
@@ -292,6 +292,47 @@ def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first,
                                                 no_symmetry, progress))
     render_file(domain, result, output)
     click.echo(f"wrote {output}")
+
+
+@main.command()
+@_with(scenario_args + plan_args)
+@click.option("--vary", "vary", required=True, type=click.Path(dir_okay=False),
+              help="The varied beliefs and their alternatives (docs/sweep.md), e.g. "
+                   "'BLACK_TAPE(HERAKLES).isIn = unknown | BLUE_TRASHBIN | known;'.")
+@click.option("--planner", type=click.Choice(["asp", "procedural", "both"]), default="asp",
+              show_default=True, help="both: each configuration with each planner, and the "
+                                      "configurations on which they disagree (exit 1 if any).")
+@click.option("--run", "run_rounds_", is_flag=True,
+              help="Plan, ask, re-plan (answers from the world block) instead of one round.")
+@click.option("--max-rounds", type=click.IntRange(min=1), default=10, show_default=True,
+              help="With --run: stop after this many planning rounds.")
+@click.option("--sample", type=click.IntRange(min=1), default=None,
+              help="Plan N configurations drawn at random (with --seed) instead of every one.")
+@click.option("--seed", type=int, default=0, show_default=True, help="The seed of --sample.")
+@click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True,
+              help="Local worker processes; with '--dask local', its number of workers.")
+@click.option("--dask", "dask_address", default=None,
+              help="A Dask scheduler's address (tcp://HOST:PORT), or 'local' for a LocalCluster "
+                   "of --jobs worker processes (default: one per core).")
+@click.option("--chunk", type=click.IntRange(min=1), default=None,
+              help="Configurations per task (default: about eight tasks per worker, at most 32).")
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Directory for results.csv, results.parquet (with pyarrow), summary.txt and "
+                   "the plots (PNG and SVG).")
+@_fail_on_input_errors
+def sweep(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry,
+          vary, planner, run_rounds_, max_rounds, sample, seed, jobs, dask_address, chunk, out):
+    """Plan every configuration of varied beliefs (or a sample): a table, a summary, plots."""
+    from translator.sweep.command import sweep as run_sweep
+    from translator.sweep.engine import EngineError
+    domain = _load(paths, costs, task)
+    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry)
+    try:
+        code = run_sweep(domain, paths, costs, task, vary, opts, planner, run_rounds_, max_rounds,
+                         sample, seed, jobs, dask_address, chunk, out, click.echo)
+    except EngineError as err:
+        raise click.BadParameter(str(err), param_hint="'--dask'") from None
+    sys.exit(code)
 
 
 def _print(domain, result, fmt: str) -> None:
