@@ -54,7 +54,7 @@ def _job(tmp_path, text, planner="asp", run=False, path=CT7):
 
 
 def _no_time(rows):
-    return [{k: v for k, v in r.items() if k != "time_s"} for r in rows]
+    return [{k: v for k, v in r.items() if k not in ("time_s", "cpu_s")} for r in rows]
 
 
 # ------------------------------------------------------------------ bad --vary files
@@ -293,7 +293,8 @@ def test_csv_parquet_and_plots_are_written(tmp_path):
         assert reader.fieldnames == ["configuration", "planner", "divergences",
                                      "GREY_TAPE(HERAKLES_HUMAN).isBehind", "statements", "report",
                                      "first_report", "objective", "optimal", "actions", "information",
-                                     "contradiction", "question", "communication", "rounds", "time_s"]
+                                     "contradiction", "question", "communication", "rounds", "time_s",
+                                     "cpu_s"]
         table = list(reader)
     assert [(r["configuration"], r["planner"]) for r in table] == \
         [(str(i), p) for i in range(3) for p in ("asp", "procedural")]

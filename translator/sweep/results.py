@@ -4,7 +4,8 @@ A row is one configuration planned by one planner: its index, the planner, the n
 divergences on, each entry's alternative (empty: off), the statements, the report (the last
 round's; `first_report` the first's), the objective as JSON, whether it is proven optimal,
 the number of actions, the count of each communication type over every round, the number of
-rounds and the seconds it took.
+rounds, the seconds it took and the CPU seconds of its process meanwhile (which a machine
+shared with other work does not inflate as it does the seconds).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from .worker import COMM_TYPES
 
 FIXED_BEFORE = ["configuration", "planner", "divergences"]
 FIXED_AFTER = ["statements", "report", "first_report", "objective", "optimal", "actions",
-               *COMM_TYPES, "communication", "rounds", "time_s"]
+               *COMM_TYPES, "communication", "rounds", "time_s", "cpu_s"]
 
 
 def columns(entry_targets: list[str]) -> list[str]:
@@ -71,7 +72,7 @@ def stats(rows: list[dict], run: bool) -> dict:
             "communication_median": statistics.median(r["communication"] for r in rows) if n else 0,
             "rounds_median": statistics.median(r["rounds"] for r in rows) if n else 0,
             "time_total": sum(times), "time_median": statistics.median(times) if n else 0.0,
-            "time_max": max(times) if n else 0.0}
+            "time_max": max(times) if n else 0.0, "cpu_total": sum(r["cpu_s"] for r in rows)}
 
 
 def summary(rows: list[dict], planners: tuple[str, ...], run: bool,
@@ -99,6 +100,7 @@ def summary(rows: list[dict], planners: tuple[str, ...], run: bool,
     row("planning time, total", lambda s: f"{s['time_total']:.1f} s")
     row("planning time, median", lambda s: f"{s['time_median']:.3f} s")
     row("planning time, max", lambda s: f"{s['time_max']:.3f} s")
+    row("planning CPU time, total", lambda s: f"{s['cpu_total']:.1f} s")
     if len(planners) == 2:
         d = disagreements(rows)
         lines.append(f"planners disagree on {len(d)} configuration(s)"

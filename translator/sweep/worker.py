@@ -128,7 +128,7 @@ class Planner:
         domain = self.spec.configuration(self.base, choices)
         rows = []
         for name in self.job.planners():
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             if name == "asp":
                 session = self._asp_session()
                 self._select(session, domain, choices)
@@ -138,8 +138,8 @@ class Planner:
             else:
                 from ..driver import _ProceduralSession
                 results = self._rounds(_ProceduralSession(domain, self.job.options), domain)
-            seconds = time.perf_counter() - t0
-            rows.append(self._row(index, choices, name, results, seconds))
+            seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
+            rows.append(self._row(index, choices, name, results, seconds, cpu))
         return rows
 
     def _rounds(self, session, domain: Domain) -> list[PlanResult]:
@@ -157,7 +157,8 @@ class Planner:
             results.append(session.solve())
         return results
 
-    def _row(self, index, choices, planner, results: list[PlanResult], seconds: float) -> dict:
+    def _row(self, index, choices, planner, results: list[PlanResult], seconds: float,
+             cpu: float) -> dict:
         import json
         spec = self.spec
         last = results[-1]
@@ -180,6 +181,7 @@ class Planner:
         row["communication"] = sum(counts.values())
         row["rounds"] = len(results)
         row["time_s"] = round(seconds, 6)
+        row["cpu_s"] = round(cpu, 6)
         return row
 
 
