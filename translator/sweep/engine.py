@@ -13,7 +13,7 @@ configuration whatever the order the chunks finished in.
   most `RETRIES` times each.
 * `Dask(address)`: a Dask distributed scheduler (`Client(address)`), or `Dask("local", n)`,
   a LocalCluster of n worker processes of one thread each, with its scratch directory in a
-  new private temporary directory. Dask reschedules the tasks of a worker that dies
+  new private temporary directory and the workers' profiler and GIL monitor off. Dask reschedules the tasks of a worker that dies
   (distributed.scheduler.allowed-failures); the workers of a remote cluster need hatp-asp
   installed and the scenario files at the same paths.
 """
@@ -128,6 +128,12 @@ class Dask:
         self.cluster = None
         self.scratch = None
         if address == "local":
+            import dask
+            # the workers' statistical profiler (every 10 ms) and GIL monitor (every 1 ms)
+            # take CPU from the planner in each worker process; the nannies pass this
+            # configuration on to the workers they start
+            dask.config.set({"distributed.worker.profile.enabled": False,
+                             "distributed.admin.system-monitor.gil.enabled": False})
             self.scratch = tempfile.mkdtemp(prefix="hatp-sweep-dask-")     # mode 0700, ours
             self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                         dashboard_address=None, local_directory=self.scratch,
