@@ -78,11 +78,11 @@ def sweep(base: Domain, paths, costs, task, vary_path: str, options: PlanOptions
     indices = selected(spec, sample, seed)
     if out is not None:
         os.makedirs(out, exist_ok=True)
+    started = time.perf_counter()          # the wall clock includes starting the workers
+    execution = execution_for(jobs, dask)
     echo(f"{len(spec.entries)} varied beliefs, {spec.total} configurations"
          + (f", {len(indices)} sampled (seed {seed})" if len(indices) < spec.total else ""))
     bar = Bar(len(indices))
-    started = time.perf_counter()
-    execution = execution_for(jobs, dask)
     try:
         rows = engine.run_sweep(job, indices, execution, chunk,
                                 on_chunk=lambda n, _rows: bar.advance(n))
