@@ -9,6 +9,7 @@
 #include "state.lp".
 #include "decomposition.lp".
 #include "symmetry.lp".
+#include "reduction.lp".
 #include "beliefs.lp".
 #include "questions.lp".
 #include "schedule.lp".

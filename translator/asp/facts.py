@@ -67,6 +67,7 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
 from ..options import PlanOptions
 from .knowledge import may_become_unknown
 from . import projection
+from .commute import commute_facts
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
 _UNDECIDED = object()    # static_term: the value depends on the state
@@ -2374,6 +2375,7 @@ class Reifier:
         self.social()
         self.prepaid_costs()
         self.nests()
+        self.out.extend(commute_facts(self))     # S25, encodings/reduction.lp
         for p, (e, a), x in projection.preferences(self):
             kind = "hprefm" if a in self.set_attrs else "hpref"
             self.emit(f"{kind}({p},{self.var(e, a)},{self.val(x)}).")

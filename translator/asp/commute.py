@@ -1,0 +1,325 @@
+"""Which sibling subtasks commute (docs/semantics.md, S25): facts for encodings/reduction.lp.
+
+Why: N unordered subtasks that touch disjoint variables have N! linearizations that lead to
+plans of the same objective; the solver proves optimality by visiting each of them. Two
+siblings a and b commute when swapping their (contiguous, S14.3) blocks changes neither the
+states the rest of the plan sees nor any term of the objective; of the linearizations equal
+up to swaps of adjacent commuting siblings, encodings/reduction.lp keeps the least in written
+order. This module decides commutation on the ground task network the translator built
+(Reifier.task_children: every alternative and SELECT candidate of every ground task), with
+over-approximations only, so that a "no" is always the safe answer:
+
+- a variable is an (entity, attribute) pair whoever's belief it is (myself's state and every
+  agent's belief of it count as one), a read or target the translator cannot name counts for
+  every entity of its type and, without an attribute name, for every attribute;
+- R(t): what the conditions beneath t read (method goals, alternatives' preconditions, SELECT
+  filters, actions' preconditions, IF conditions, FORALL filters, right-hand sides, targets'
+  chains) and what the communication actions that may be inserted for those actions read;
+- W(t): the targets of the actions' effects (every IF branch, FORALL over its type) and of
+  the communication actions that may be inserted (their implicit E(B).T = E(A).T included);
+- a communication action may be inserted before an action for a participant P and a
+  variable its preconditions read when Reifier.divergence() says P's belief of it may
+  differ from myself's (always when divergence() cannot tell).
+
+Emitted: commute(P,J,J2) for the subtasks J < J2 of full decomposition P that no ordering
+relates (P not dtotal), rcommute(J,J2) for root tasks J < J2.
+"""
+
+from __future__ import annotations
+
+from typing import Optional
+
+from ..model import (Assign, ForallEff, IfEff, SetAdd, SetRemove, UndesirableSequence,
+                     UndesirableState, WastedTime, AttrName)
+
+# an (entity, attribute) key as Reifier._read_key gives it, expanded to names
+Var2 = tuple[str, str]
+
+
+class Summary:
+    """What one ground task's subtree may do (all of its decompositions together)."""
+    __slots__ = ("reads", "writes", "agents", "names", "asks", "gated", "named")
+
+    def __init__(self):
+        self.reads: set[Var2] = set()
+        self.writes: set[Var2] = set()
+        self.agents: set[str] = set()     # participants of the actions, both parties of a communication
+        self.names: set[str] = set()      # action names (undesirableSequence)
+        self.asks = False                 # a condition beneath may end the branch with a question
+        self.gated = False                # a SELECT candidate beneath waits for an object (symmetry.lp)
+        self.named: set[str] = set()      # objects named by tasks beneath (tobj, symmetry.lp)
+
+    def absorb(self, o: "Summary") -> None:
+        self.reads |= o.reads
+        self.writes |= o.writes
+        self.agents |= o.agents
+        self.names |= o.names
+        self.asks = self.asks or o.asks
+        self.gated = self.gated or o.gated
+        self.named |= o.named
+
+
+class Commute:
+    def __init__(self, r):
+        self.r = r
+        d = r.d
+        self.all_objects = tuple(o.name for o in d.objects)
+        self._expand_memo: dict = {}
+        self._local: dict[str, Summary] = {}
+        self._tree: dict[str, Summary] = {}
+        # the variables a question may be about (the question actions' arguments)
+        self.askable: set[Var2] = set()
+        self.comm_of: dict[tuple[str, str], list[str]] = {}     # (P, E) -> inserted comm tasks
+        for sym, gt in r.tasks.items():
+            if not gt.primitive or gt.comm is None or len(gt.args) != 4:
+                continue
+            _, p, e, t = gt.args
+            if gt.comm == "question":
+                if isinstance(t, AttrName):
+                    self.askable.add((e, t.name))
+                else:
+                    self.askable.update(self.expand((e, None)))
+            elif r.bm:
+                self.comm_of.setdefault((p, e), []).append(sym)
+        self.div = r.divergence() if r.bm else {}
+        self.div_by_entity: dict = {}
+        if self.div:
+            for (e, a, p) in self.div:
+                self.div_by_entity.setdefault(e, []).append((a, p))
+        rules = r.kept_rules
+        self.ustate_reads: set[Var2] = set()
+        for rule in rules:
+            if isinstance(rule, UndesirableState):
+                self.ustate_reads |= self.reads_of(rule.cond, {})
+        self.seq_names = {st.action for rule in rules if isinstance(rule, UndesirableSequence)
+                          for st in rule.pattern}
+        self.wasted = any(isinstance(rule, WastedTime) for rule in rules)
+        # encodings/nesting.lp cuts repeats of a task inside itself where Reifier.nests()
+        # emits nestable facts; how that cut and this reduction combine is not worked out,
+        # so there a subtree holding a recursive task commutes with nothing
+        self.nesting = not (r.bm or r.kept_rules or r.questions or r.o.first
+                            or any(c < 0 for c in r.costs.values()))
+        self._recursive: Optional[set[str]] = None
+
+    # ------------------------------------------------------------------ variables
+    def expand(self, key) -> frozenset:
+        """The (entity, attribute) names of a _read_key key: a wildcard entity is every
+        object of its type (every object), a missing attribute every attribute of the
+        entity's type."""
+        hit = self._expand_memo.get(key)
+        if hit is not None:
+            return hit
+        ent, an = key
+        r = self.r
+        if isinstance(ent, str):
+            ents = (ent,)
+        elif ent is None or ent[1] is None:
+            ents = self.all_objects
+        else:
+            ents = tuple(o.name for o in r.objects_of(ent[1]))
+        out = set()
+        for e in ents:
+            if an is not None:
+                out.add((e, an))
+            else:
+                o = r.object(e)
+                if o is None:
+                    out.add((e, "*"))
+                else:
+                    out.update((e, a.name) for a in r.attributes_of(o.type))
+        res = self._expand_memo[key] = frozenset(out)
+        return res
+
+    def reads_of(self, x, env, typed: Optional[dict] = None) -> set[Var2]:
+        keys: set = set()
+        self.r._reads_of(x, env, dict(typed or {}), keys)
+        out: set[Var2] = set()
+        for k in keys:
+            out |= self.expand(k)
+        return out
+
+    def writes_of(self, effs, env, typed: Optional[dict] = None) -> set[Var2]:
+        out: set[Var2] = set()
+        typed = dict(typed or {})
+
+        def walk(items, env, typed):
+            for e in items:
+                if isinstance(e, (Assign, SetAdd, SetRemove)):
+                    out.update(self.expand(self.r._read_key(e.target, env, typed)))
+                elif isinstance(e, IfEff):
+                    walk(e.then, env, typed)
+                    walk(e.otherwise, env, typed)
+                elif isinstance(e, ForallEff):
+                    inner = {k: v for k, v in env.items() if k != e.var}
+                    walk(e.body, inner, dict(typed, **{e.var: e.type}))
+        walk(effs, env, typed)
+        return out
+
+    def may_diverge(self, e: str, a: str, p: str) -> bool:
+        if self.div is None:
+            return True
+        for ent in (e, None):
+            for (an, ag) in self.div_by_entity.get(ent, ()):
+                if an in (a, None) and ag in (p, None):
+                    return True
+        return False
+
+    # ------------------------------------------------------------------ one task
+    def local(self, sym: str) -> Summary:
+        s = self._local.get(sym)
+        if s is not None:
+            return s
+        r = self.r
+        gt = r.tasks[sym]
+        s = Summary()
+        s.named = {a for a in gt.args if type(a) is str and a in r.named_first}
+        if gt.primitive:
+            self.action(gt, s)
+        else:
+            m = r.d.method(gt.name)
+            env = {p.name: a for p, a in zip(m.params, gt.args)}
+            conds = set()
+            if m.goal is not None:
+                conds |= self.reads_of(m.goal, env)
+            for dec in m.alternatives:
+                conds |= self.reads_of(dec.preconditions, env)
+                typed = {}
+                for b in dec.bindings:
+                    typed[b.var] = b.type
+                    conds |= self.reads_of(b.filter, {k: v for k, v in env.items() if k not in typed}, typed)
+                    if b.mode == "select" and r.pred and any(o.name in r.pred for o in r.objects_of(b.type)):
+                        s.gated = True
+            s.reads |= conds
+            s.asks = bool(conds & self.askable)
+        self._local[sym] = s
+        return s
+
+    def action(self, gt, s: Summary) -> None:
+        r = self.r
+        a = r.action_of(gt.name)
+        env = {p.name: v for p, v in zip(a.params, gt.args)}
+        s.names.add(gt.name)
+        parts = [gt.args[i] for i in a.participant_indexes if isinstance(gt.args[i], str)]
+        s.agents.update(parts)
+        reads = self.reads_of((a.preconditions, a.effects), env)
+        s.reads |= reads
+        s.writes |= self.writes_of(a.effects, env)
+        if a.is_comm:
+            e, t = gt.args[2], gt.args[3]
+            v = self.expand((e, t.name if isinstance(t, AttrName) else None))
+            s.reads |= v
+            s.writes |= v
+            if gt.comm == "question":
+                s.asks = True
+            return
+        s.asks = bool(reads & self.askable)
+        if not r.bm:
+            return
+        # the communication actions the consistency check (S15) may insert for a participant
+        pre = self.reads_of(a.preconditions, env)
+        s.reads |= pre
+        for p in parts:
+            if p == r.me:
+                continue
+            for (e, an) in pre:
+                if not self.may_diverge(e, an, p):
+                    continue
+                for c in self.comm_of.get((p, e), ()):
+                    t = r.tasks[c].args[3]
+                    if isinstance(t, AttrName) and t.name != an:
+                        continue
+                    cs = self.local(c)
+                    s.reads |= cs.reads
+                    s.writes |= cs.writes
+                    s.agents |= cs.agents
+                    s.names |= cs.names
+
+    # ------------------------------------------------------------------ a subtree
+    def tree(self, sym: str) -> Summary:
+        """The union of local() over every task reachable from sym (sym included)."""
+        s = self._tree.get(sym)
+        if s is not None:
+            return s
+        s = Summary()
+        seen = {sym}
+        stack = [sym]
+        while stack:
+            t = stack.pop()
+            s.absorb(self.local(t))
+            for kids in self.r.task_children.get(t, ()):
+                for c in kids:
+                    if c not in seen:
+                        seen.add(c)
+                        stack.append(c)
+        if self.nesting and seen & self.recursive():
+            s.asks = True       # commutes with nothing (see __init__)
+        self._tree[sym] = s
+        return s
+
+    def recursive(self) -> set[str]:
+        if self._recursive is None:
+            from .facts import strongly_connected
+            graph = {t: {c for kids in self.r.task_children.get(t, ()) for c in kids}
+                     for t in self.r.tasks}
+            comp = strongly_connected(graph)
+            size: dict[int, int] = {}
+            for t, c in comp.items():
+                size[c] = size.get(c, 0) + 1
+            self._recursive = {t for t, c in comp.items()
+                               if size[c] > 1 or t in graph.get(t, ())}
+        return self._recursive
+
+    # ------------------------------------------------------------------ two siblings
+    def commute(self, x: str, y: str) -> bool:
+        """Whether sibling tasks x and y (no ordering between them) commute (S25)."""
+        a, b = self.tree(x), self.tree(y)
+        if a.asks or b.asks:
+            return False
+        if a.writes & (b.reads | b.writes) or b.writes & a.reads:
+            return False
+        if self.ustate_reads & (a.writes | b.writes):
+            return False
+        if self.seq_names & (a.names | b.names):
+            return False
+        if self.wasted and a.agents & b.agents:
+            return False
+        # symmetry.lp: a gated candidate beneath one waits for an object a task beneath
+        # the other may name; the order of the two then decides whether it is evaluated
+        if (a.gated and b.named) or (b.gated and a.named):
+            return False
+        return True
+
+    def unordered_pairs(self, n: int, after: dict[int, list[int]]):
+        """Pairs i < j (0-based) of n siblings that no ordering relates, even transitively."""
+        from .facts import predecessors
+        before = {i: predecessors(after, i) for i in range(n)}
+        for i in range(n):
+            for j in range(i + 1, n):
+                if i not in before[j] and j not in before[i]:
+                    yield i, j
+
+    def facts(self) -> list[str]:
+        out: list[str] = []
+        r = self.r
+        roots = r.root_syms
+        if len(roots) > 1:
+            for i, j in self.unordered_pairs(len(roots), r.root_after):
+                if self.commute(roots[i], roots[j]):
+                    out.append(f"rcommute({i + 1},{j + 1}).")
+        for p, (g, subs, total, _conds) in r.full_decs.items():
+            if total or len(subs) < 2:
+                continue
+            # the orderings of the alternative P decomposes (Reifier.orderings)
+            m = r.d.method(r.tasks[g].name)
+            after = r.orderings(m.alternatives[r.dls[p][0]])[0]
+            for i, j in self.unordered_pairs(len(subs), after):
+                if self.commute(subs[i], subs[j]):
+                    out.append(f"commute({p},{i + 1},{j + 1}).")
+        return out
+
+
+def commute_facts(reifier) -> list[str]:
+    """commute/3 and rcommute/2 facts (module docstring); none when the reduction is off."""
+    if not reifier.o.reduction:
+        return []
+    return Commute(reifier).facts()
