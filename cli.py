@@ -14,6 +14,10 @@ import functools
 import math
 import os
 import sys
+import time
+
+# --time-limit counts from here (translator/asp/solve.py, AspSession: started)
+_STARTED = time.perf_counter()
 from typing import Callable, Optional
 
 import click
@@ -97,7 +101,7 @@ def _planner(name: str):
         from translator.asp.solve import AspSession
 
         def solve(domain, options):
-            session = AspSession(domain, options)
+            session = AspSession(domain, options, started=_STARTED)
             _RETAINED.append(session)
             return session.solve()
     else:

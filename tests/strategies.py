@@ -1050,3 +1050,32 @@ def to_hatp(domain: Domain) -> str:
             out.append(f"  // goal (HDDL only, no HATP syntax): {_block(p.goal)}")
         out.append("}")
     return "\n".join(out) + "\n"
+
+
+# --------------------------------------------------------------------------- commuting siblings
+
+class _CommutingGen(_Gen):
+    """_Gen with mostly unordered siblings (the partial-order reduction's ground, S25)."""
+
+    def orderings(self, n: int) -> list[tuple[int, ...]]:
+        return [()] + [() if self.bool(0.75) else (k - 1,) for k in range(2, n + 1)]
+
+
+@st.composite
+def commuting_domains(draw) -> Domain:
+    """A random scenario of domains() with more unordered siblings, plus independent items:
+    root tasks of one method over one object parameter, once per object of its type, with
+    no ordering (the items may or may not touch disjoint variables: the analysis decides);
+    divergences as domains() draws them; social rules of the five kinds half of the time."""
+    g = _CommutingGen(draw)
+    d = g.domain()
+    roots = list(d.problem.tasks)
+    single = [m for m in d.methods if len(m.params) == 1 and m.params[0].type != AGENT]
+    if single and len(roots) < 4 and g.bool(0.7):
+        m = g.pick(single)
+        for o in g.objs_of(m.params[0].type)[:4 - len(roots)]:
+            roots.append(Subtask(len(roots) + 1, m.name, (ObjRef(o),), ()))
+        d = replace(d, problem=replace(d.problem, tasks=tuple(roots)))
+    if g.bool(0.5):
+        d = replace(d, social_rules=g.rules(d))
+    return d

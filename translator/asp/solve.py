@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib.resources
 import os
 import re
+import threading
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -184,11 +185,39 @@ def _num(x: Fraction):
 class AspSession:
     """One ground program; solve, answer a question, solve again without re-grounding."""
 
-    def __init__(self, domain: Domain, options: PlanOptions, variants: tuple = ()):
+    # seconds a time-limited solve waits past its deadline for the planning thread to stop
+    # by itself (it checks the clock between grounding calls and solves) before it returns
+    # the best plan so far without it (solve())
+    GRACE = 0.2
+
+    def __init__(self, domain: Domain, options: PlanOptions, variants: tuple = (),
+                 started: Optional[float] = None):
         self.domain = domain
         self.options = options
         self.variants = tuple(variants)
         self.progress = Progress("asp", None)      # solve() makes each round's
+        # --time-limit covers translation, grounding and solving: it counts from `started`
+        # (a perf_counter time: the command line gives its own start) or from here, and a
+        # session with a limit builds its program in solve(), on the planning thread
+        self.started = time.perf_counter() if started is None else started
+        self.abandoned = False       # a time-limited solve returned without its thread
+        self._worker = None          # that thread, still ending its clingo call
+        self._best_so_far = None     # the planning thread's best run and horizons (solve())
+        if options.time_limit is None:
+            self._build()
+
+    def __getattr__(self, name: str):
+        """A program attribute (facts, ctl, ...) asked for before a time-limited session has
+        built its program: build it now (once; a name still missing then is an error)."""
+        if name.startswith("__") or "options" not in self.__dict__ or self.__dict__.get("_building"):
+            raise AttributeError(name)
+        self._build()
+        return getattr(self, name)
+
+    def _build(self, deadline: Optional[float] = None) -> None:
+        """Translate and ground the base part (the rest is ground as the horizon grows)."""
+        self._building = True
+        options, domain = self.options, self.domain
         t0 = time.perf_counter()
         self.facts: Facts = reify(domain, options, self.variants)
         self.translate_s = time.perf_counter() - t0
@@ -206,6 +235,11 @@ class AspSession:
             args += ["--models=0"]
         self.ctl = clingo.Control(args, logger=lambda code, msg: None)
         t0 = time.perf_counter()
+        self.grounded = 0          # steps ground
+        self.ground_s = 0.0
+        self.rounds = 0
+        if self._stop(deadline):
+            return                 # past the limit already: solve() reports what it has
         self.ctl.add("base", [], self.facts.text)
         table = prune.statements(encodings_text())
         for (part, params), text in prune.by_part(table, ("base",)).items():
@@ -225,7 +259,6 @@ class AspSession:
         # the ticks from split_from on are ground with per-tick names (ticks.py)
         self.split: Optional[SplitProgram] = None
         self.split_from: Optional[int] = None
-        self.grounded = 0          # steps ground
         self.horizons: set[int] = set()
         self.dead_after: Optional[int] = None   # no task list is possible after this tick
         self.ground_s = time.perf_counter() - t0
@@ -236,6 +269,12 @@ class AspSession:
         self.rebuilt = False
         self._variant_syms = {a: clingo.parse_term(a) for atoms in self.facts.variant_externals
                               for a in atoms}
+        self._built = True
+
+    def _stop(self, deadline: Optional[float], ahead: float = 0.0) -> bool:
+        """Whether the planning thread stops here: its solve() returned without it, or the
+        deadline is past, or would be within `ahead` seconds (the last call's length)."""
+        return self.abandoned or (deadline is not None and time.perf_counter() + ahead >= deadline)
 
     # -- a belief sweep: one ground program, one variant at a time
     def select(self, i: int) -> None:
@@ -257,10 +296,17 @@ class AspSession:
     # ct5u (unordered roots) 1.7-2.0 s against 2.0-2.1 s, but 4-5 s with 8 per call.
     TICKS_PER_CALL = 4
 
-    def _ground_to(self, h: int) -> None:
-        """Ground step(1..h+1) and horizon(h)."""
+    def _ground_to(self, h: int, deadline: Optional[float] = None) -> bool:
+        """Ground step(1..h+1) and horizon(h); False when the deadline (a perf_counter
+        time) stops it first: a call is not begun when the last one, as long again, would
+        end past it. What is ground stays, and a later call goes on from there."""
         t0 = time.perf_counter()
+        last = 0.0
         while self.grounded < h + 1:
+            if self._stop(deadline, last):
+                self.ground_s += time.perf_counter() - t0
+                return False
+            c0 = time.perf_counter()
             first = self.grounded + 1
             if self.split is None and self._tick_names_from(first, h):
                 self.split, self.split_from = split_encodings(
@@ -278,6 +324,7 @@ class AspSession:
                     parts.append((f"step_{k}", [clingo.Number(k)]))
                 self.ctl.ground(parts)
             self.grounded = ks[-1]
+            last = time.perf_counter() - c0
             if self.progress.quiet_for_long() and self.grounded < h + 1:
                 self.progress.say(f"horizon {h}: grounding, {self.grounded} of {h + 1} ticks ground")
             if self.dead_after is None:
@@ -286,9 +333,13 @@ class AspSession:
                         self.dead_after = k
                         break
         if h not in self.horizons:
+            if self._stop(deadline):
+                self.ground_s += time.perf_counter() - t0
+                return False
             self.horizons.add(h)
             self.ctl.ground([("horizon", [clingo.Number(h)])])
         self.ground_s += time.perf_counter() - t0
+        return True
 
     def _tick_names_from(self, k: int, h: int) -> bool:
         """Whether tick k and the ticks after it are ground with per-tick names (ticks.py).
@@ -454,11 +505,70 @@ class AspSession:
         return f"a branch runs past {h} ticks{' and may cost less' if cost_matters else ''} ({self._conflicts()})"
 
     def solve(self) -> PlanResult:
+        """One round: the optimal plan, or with --time-limit the best found in the limit
+        (counted from the session's creation in the first round: translation and grounding
+        are in it). A time-limited round plans on a thread of its own; if that thread has
+        not stopped by itself GRACE seconds past the deadline (a grounding call or a solve's
+        preparation that clingo cannot interrupt), the round returns the best plan it had,
+        optimal false, and the thread ends its call and stops on its own."""
+        opts = self.options
+        if opts.time_limit is None:
+            return self._solve(None)
+        if self._worker is not None:
+            self._worker.join()          # the last round's thread, ending its clingo call
+            self._worker = None
+            self.abandoned = False
+        first = not self.__dict__.get("_built")
+        deadline = (self.started if first else time.perf_counter()) + opts.time_limit
+        box: dict[str, Any] = {}
+
+        def work() -> None:
+            try:
+                if not self.__dict__.get("_built"):
+                    self._build(deadline)
+                box["result"] = self._solve(deadline) if self.__dict__.get("_built") else None
+            except BaseException as err:      # handed to the caller's thread
+                box["error"] = err
+
+        self._best_so_far = None
+        worker = threading.Thread(target=work, name="hatp-asp-plan", daemon=True)
+        worker.start()
+        worker.join(max(0.0, deadline - time.perf_counter()) + self.GRACE)
+        if not worker.is_alive():
+            if "error" in box:
+                raise box["error"]
+            if box.get("result") is not None:
+                return box["result"]
+        else:
+            self.abandoned = True
+            self._worker = worker
+            ctl = self.__dict__.get("ctl")
+            if ctl is not None:
+                ctl.interrupt()
+        return self._so_far()
+
+    def _so_far(self) -> PlanResult:
+        """The result of a round stopped at the limit outside _solve: the best plan the
+        planning thread had found (optimal false), or NO_PLAN (optimal false)."""
+        d = self.__dict__
+        stats = {"ground_s": round(d.get("ground_s", 0.0), 4),
+                 "translate_s": round(d.get("translate_s", 0.0), 4),
+                 "stopped": "time limit"}
+        got = self._best_so_far
+        if got is not None:
+            stats["horizons"] = list(got[1])
+        if got is None or "symbols" not in got[0]:
+            return PlanResult(report="NO_PLAN", planner="asp", optimal=False, stats=stats)
+        result = decode(self.domain, self.facts, got[0]["symbols"])
+        result.optimal = False
+        result.stats = stats
+        return result
+
+    def _solve(self, deadline: Optional[float]) -> PlanResult:
         opts = self.options
         self.rounds += 1
         start = time.perf_counter()
         self.progress = Progress("asp", opts.progress, start=start)
-        deadline = None if opts.time_limit is None else start + opts.time_limit
         ground0 = 0.0 if self.rebuilt else self.ground_s
         self.rebuilt = False
         H = self.facts.horizon
@@ -473,10 +583,14 @@ class AspSession:
             if deadline is not None and time.perf_counter() >= deadline:
                 optimal = False      # no larger horizon is ground past the limit
                 break
-            self._ground_to(h)
+            if not self._ground_to(h, deadline):
+                optimal = False
+                break
             if self.dead_after is not None and h > self.dead_after:
                 h = self.dead_after
-                self._ground_to(h)
+                if not self._ground_to(h, deadline):
+                    optimal = False
+                    break
             horizons.append(h)
             self._set_mode(h, "complete")
             t0 = time.perf_counter()
@@ -497,6 +611,7 @@ class AspSession:
             models += run["models"]
             if "symbols" in run:
                 best = run
+                self._best_so_far = (best, tuple(horizons))
             if not run["finished"]:
                 optimal = False
                 break
