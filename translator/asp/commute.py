@@ -299,23 +299,46 @@ class Commute:
                     yield i, j
 
     def facts(self) -> list[str]:
+        """The commute facts; where they leave only the written order (forced()), also the
+        facts that fix it, and the Reifier's orderings made total for windows()."""
         out: list[str] = []
         r = self.r
         roots = r.root_syms
         if len(roots) > 1:
-            for i, j in self.unordered_pairs(len(roots), r.root_after):
-                if self.commute(roots[i], roots[j]):
-                    out.append(f"rcommute({i + 1},{j + 1}).")
+            pairs = list(self.unordered_pairs(len(roots), r.root_after))
+            good = [(i, j) for i, j in pairs if self.commute(roots[i], roots[j])]
+            out += [f"rcommute({i + 1},{j + 1})." for i, j in good]
+            if good and forced(r.root_after, pairs, good):
+                # rlin(J,J): one position each (decomposition.lp); the ranges of rrange/3
+                # already emitted hold it
+                out += [f"rrange({j + 1},{j + 1},{j + 1})." for j in range(len(roots))]
+                r.root_after = {j: ([j - 1] if j else []) for j in range(len(roots))}
+        index: dict[str, int] = {}
         for p, (g, subs, total, _conds) in r.full_decs.items():
+            k = index[g] = index.get(g, -1) + 1     # its place in dec_children[g]
             if total or len(subs) < 2:
                 continue
             # the orderings of the alternative P decomposes (Reifier.orderings)
             m = r.d.method(r.tasks[g].name)
             after = r.orderings(m.alternatives[r.dls[p][0]])[0]
-            for i, j in self.unordered_pairs(len(subs), after):
-                if self.commute(subs[i], subs[j]):
-                    out.append(f"commute({p},{i + 1},{j + 1}).")
+            pairs = list(self.unordered_pairs(len(subs), after))
+            good = [(i, j) for i, j in pairs if self.commute(subs[i], subs[j])]
+            out += [f"commute({p},{i + 1},{j + 1})." for i, j in good]
+            if good and forced(after, pairs, good):
+                out.append(f"dtotal({p}).")
+                decs = r.dec_children.get(g)
+                if decs is not None and k < len(decs) and decs[k][0] == tuple(subs):
+                    decs[k] = (decs[k][0], None)
         return out
+
+
+def forced(after: dict[int, list[int]], pairs: list, good: list) -> bool:
+    """Whether the reduction leaves only the written order: every ordering points forward
+    (each sibling comes after earlier ones only) and every unordered pair commutes. Then a
+    linearization other than the written one has an adjacent pair out of written order (a
+    descent), which is either unordered, so commuting and cut by reduction.lp, or ordered
+    against its ordering (docs/semantics.md, S25)."""
+    return len(pairs) == len(good) and all(i < j for j, js in after.items() for i in js)
 
 
 def commute_facts(reifier) -> list[str]:
