@@ -19,11 +19,13 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 from fractions import Fraction
 
 import pytest
 from hypothesis import HealthCheck, Phase, find, given, settings
+from hypothesis import strategies as st
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -243,6 +245,58 @@ def test_an_analysis_blind_to_variables_is_caught(tmp_path, monkeypatch):
     assert commute_facts(domain) == ["rcommute(1,2)."]
     problem = reduction_problem(domain, PlanOptions(max_steps=6))
     assert problem is not None and "reports differ" in problem
+
+
+# Order-sensitive roots: 2..4 unordered root actions over four flags, each maybe needing a
+# flag's value and setting one: whether a plan exists, and its cost, depend on the order.
+@st.composite
+def flag_scenarios(draw) -> str:
+    n = draw(st.integers(2, 4))
+    acts, tasks = [], []
+    for i in range(n):
+        pre = ""
+        if draw(st.booleans()):
+            pre = f"F{draw(st.integers(0, 3))}.v == {draw(st.sampled_from(['true', 'false']))};"
+        eff = f"F{draw(st.integers(0, 3))}.v = {draw(st.sampled_from(['true', 'false']))};"
+        acts.append(f"  action A{i}(Agent X) {{ preconditions {{ {pre} }}; effects {{ {eff} }}; "
+                    f"cost {{ {draw(st.integers(1, 3))} }}; duration {{ 1 }}; }}")
+        tasks.append(f"{i + 1}: A{i}(H);")
+    return ("factdatabase {\n  define entityType Flag;\n  define entityAttributes Flag { dynamic atom bool v; }\n"
+            "  H = new Agent;\n" + "".join(f"  F{k} = new Flag;\n  F{k}.v = false;\n" for k in range(4))
+            + "}\nHTN {\n" + "\n".join(acts) + "\n}\n"
+            + f"problem {{ tasks {{ {' '.join(tasks)} }}; }}\n")
+
+
+def flag_problem(text: str):
+    with tempfile.TemporaryDirectory() as d:      # private: mkdtemp's mode 0700
+        path = os.path.join(d, "flags.hatp")
+        with open(path, "w") as fh:
+            fh.write(text)
+        domain, _ = load_scenario([path])
+    return reduction_problem(domain, PlanOptions(max_steps=6))
+
+
+@settings(max_examples=max(25, _EXAMPLES), deadline=None, suppress_health_check=list(HealthCheck))
+@given(flag_scenarios())
+def test_reduction_keeps_the_optimum_of_order_sensitive_roots(text):
+    problem = flag_problem(text)
+    assert problem is None, problem + "\n" + text
+
+
+def reads_blind_commute(self, x, y):
+    """The mutant: commute() that sees writes against writes only, not against reads."""
+    a, b = self.tree(x), self.tree(y)
+    return not (a.asks or b.asks or a.writes & b.writes)
+
+
+@pytest.mark.parametrize("mutant", [blind_commute, reads_blind_commute])
+def test_a_mutant_fails_the_order_sensitive_property(monkeypatch, mutant):
+    # the property above, run on the mutant, finds a scenario it gets wrong
+    monkeypatch.setattr(commute_mod.Commute, "commute", mutant)
+    found = find(flag_scenarios(), lambda t: flag_problem(t) is not None,
+                 settings=settings(max_examples=300, database=None, deadline=None,
+                                   phases=[Phase.generate], suppress_health_check=list(HealthCheck)))
+    assert flag_problem(found) is not None
 
 
 # --------------------------------------------------------------------------- the time limit
