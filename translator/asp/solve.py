@@ -271,10 +271,10 @@ class AspSession:
                               for a in atoms}
         self._built = True
 
-    def _stop(self, deadline: Optional[float], ahead: float = 0.0) -> bool:
+    def _stop(self, deadline: Optional[float]) -> bool:
         """Whether the planning thread stops here: its solve() returned without it, or the
-        deadline is past, or would be within `ahead` seconds (the last call's length)."""
-        return self.abandoned or (deadline is not None and time.perf_counter() + ahead >= deadline)
+        deadline is past."""
+        return self.abandoned or (deadline is not None and time.perf_counter() >= deadline)
 
     # -- a belief sweep: one ground program, one variant at a time
     def select(self, i: int) -> None:
@@ -298,15 +298,14 @@ class AspSession:
 
     def _ground_to(self, h: int, deadline: Optional[float] = None) -> bool:
         """Ground step(1..h+1) and horizon(h); False when the deadline (a perf_counter
-        time) stops it first: a call is not begun when the last one, as long again, would
-        end past it. What is ground stays, and a later call goes on from there."""
+        time) is past between two calls. A call begun before it may end after it: solve()
+        then returns without waiting for it. What is ground stays, and a later call goes on
+        from there."""
         t0 = time.perf_counter()
-        last = 0.0
         while self.grounded < h + 1:
-            if self._stop(deadline, last):
+            if self._stop(deadline):
                 self.ground_s += time.perf_counter() - t0
                 return False
-            c0 = time.perf_counter()
             first = self.grounded + 1
             if self.split is None and self._tick_names_from(first, h):
                 self.split, self.split_from = split_encodings(
@@ -324,7 +323,6 @@ class AspSession:
                     parts.append((f"step_{k}", [clingo.Number(k)]))
                 self.ctl.ground(parts)
             self.grounded = ks[-1]
-            last = time.perf_counter() - c0
             if self.progress.quiet_for_long() and self.grounded < h + 1:
                 self.progress.say(f"horizon {h}: grounding, {self.grounded} of {h + 1} ticks ground")
             if self.dead_after is None:
