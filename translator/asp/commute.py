@@ -67,6 +67,8 @@ class Commute:
         self._expand_memo: dict = {}
         self._local: dict[str, Summary] = {}
         self._tree: dict[str, Summary] = {}
+        self._effect_writes: dict[str, set] = {}
+        self._action_writes: dict[str, set] = {}
         # the variables a question may be about (the question actions' arguments)
         self.askable: set[Var2] = set()
         self.comm_of: dict[tuple[str, str], list[str]] = {}     # (P, E) -> inserted comm tasks
@@ -270,8 +272,39 @@ class Commute:
         return self._recursive
 
     # ------------------------------------------------------------------ two siblings
+    def effect_writes(self, sym: str) -> set[Var2]:
+        """What the actions' own effects beneath sym write: part of W (tree()), cheaper to
+        find, and enough to tell most siblings that do not commute (the clean-table's tapes
+        all write the agents' hands)."""
+        got = self._effect_writes.get(sym)
+        if got is not None:
+            return got
+        out: set[Var2] = set()
+        seen = {sym}
+        stack = [sym]
+        r = self.r
+        while stack:
+            t = stack.pop()
+            gt = r.tasks[t]
+            if gt.primitive:
+                w = self._action_writes.get(t)
+                if w is None:
+                    a = r.action_of(gt.name)
+                    w = self._action_writes[t] = self.writes_of(
+                        a.effects, {p.name: v for p, v in zip(a.params, gt.args)})
+                out |= w
+            for kids in r.task_children.get(t, ()):
+                for c in kids:
+                    if c not in seen:
+                        seen.add(c)
+                        stack.append(c)
+        self._effect_writes[sym] = out
+        return out
+
     def commute(self, x: str, y: str) -> bool:
         """Whether sibling tasks x and y (no ordering between them) commute (S25)."""
+        if self.effect_writes(x) & self.effect_writes(y):
+            return False
         a, b = self.tree(x), self.tree(y)
         if a.asks or b.asks:
             return False
