@@ -531,7 +531,8 @@ class AspSession:
         self._best_so_far = None
         worker = threading.Thread(target=work, name="hatp-asp-plan", daemon=True)
         worker.start()
-        worker.join(max(0.0, deadline - time.perf_counter()) + self.GRACE)
+        # (a limit beyond what a wait can take, 1e300 s, waits as long as one can)
+        worker.join(min(max(0.0, deadline - time.perf_counter()) + self.GRACE, threading.TIMEOUT_MAX))
         if not worker.is_alive():
             if "error" in box:
                 raise box["error"]
