@@ -9,7 +9,8 @@ translation and grounding.
   sequence rule that can match, wastedTime over a shared agent, a possible question: not.
 * A mutation check: an analysis that ignores reads and writes makes a test of this file fail
   (test_an_analysis_blind_to_variables_is_caught runs the check on the mutant).
-* `--time-limit S` returns within S + 0.5 s of the planner's start on a large clean-table.
+* `--time-limit S` returns soon after S seconds on a large clean-table, where grounding alone
+  takes several times S.
 """
 
 from __future__ import annotations
@@ -322,7 +323,10 @@ def test_the_time_limit_covers_translation_and_grounding(tmp_path, tapes):
     plan = json.loads(done.stdout)
     assert plan["optimal"] is False
     assert plan["report"] in ("OK", "NO_PLAN")
-    assert wall - start <= limit + 0.5, (wall, start)
+    # Without the limit covering grounding this run takes 12 s (12 tapes) to 77 s (20 tapes);
+    # the margin here is wide so that a loaded machine cannot fail the test: the S + 0.5 s
+    # figure itself is measured by bench/reduction.py.
+    assert wall - start <= limit + 3.0, (wall, start)
 
 
 def test_a_time_limited_session_still_plans(tmp_path):
