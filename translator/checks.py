@@ -540,6 +540,7 @@ class _Checker:
                 raise self.fail(rule, f"two social rules are named {rule.name}: expected "
                                       f"different names")
             names[rule.name] = rule
+            self.check_rule_numbers(rule)
             if isinstance(rule, UndesirableState):
                 self.check_cond(rule.cond, _Env({}))
             elif isinstance(rule, UndesirableSequence):
@@ -552,6 +553,25 @@ class _Checker:
                     obj = self.objects.get(agent)
                     if obj is None or obj.type != AGENT:
                         raise self.fail(rule, f"{rule.name}: {agent} is not a declared agent")
+
+    def check_rule_numbers(self, rule) -> None:
+        """A penalty or weight is at most MAX_NUMBER with at most 6 decimals (what the ASP
+        planner scales exactly), a priority at most MAX_NUMBER - 2 (the objective's question
+        levels lie above the highest priority): docs/language.md, "Numbers and their range"."""
+        from .costs import MAX_NUMBER, show_number
+        from .printer import number
+        value = getattr(rule, "penalty", getattr(rule, "weight", None))
+        what = "penalty" if hasattr(rule, "penalty") else "weight"
+        if value is not None:
+            if abs(value) > MAX_NUMBER:
+                raise self.fail(rule, f"{rule.name}: the {what} {show_number(value)} is outside "
+                                      f"the supported range 0 to {MAX_NUMBER}")
+            if (Fraction(value) * 10 ** 6).denominator != 1:
+                raise self.fail(rule, f"{rule.name}: the {what} {number(value)} has more than 6 "
+                                      f"decimals")
+        if not 0 <= rule.priority <= MAX_NUMBER - 2:
+            raise self.fail(rule, f"{rule.name}: the priority {show_number(rule.priority)} is "
+                                  f"outside the supported range 0 to {MAX_NUMBER - 2}")
 
     def check_problem(self) -> None:
         p = self.d.problem

@@ -36,19 +36,62 @@ def load_costs_module(path: str) -> ModuleType:
     return module
 
 
+# The largest magnitude of any number a cost, duration or order expression evaluates to
+# (its operands included), on every planner: clingo's integers are 32-bit signed, and a value
+# the ASP planner could not even hold unscaled is refused everywhere, so that the planners
+# accept the same values (docs/language.md, "Numbers and their range"). The ASP planner's
+# further limits, after its scaling and over a plan's sum, are checked in translator/asp/facts.py.
+MAX_NUMBER = 2 ** 31 - 1
+
+
+def show_number(x: Number) -> str:
+    """A number for a message: in full up to 30 characters, else its size in digits."""
+    text = str(x)
+    if len(text) <= 30:
+        return text
+    digits = len(str(abs(math.floor(x))))
+    return f"a {'negative ' if x < 0 else ''}number of {digits} digits"
+
+
 def to_number(x: object, pos: Pos, what: str) -> Number:
-    """Numbers as exact values with at most 3 decimals (LANGUAGE.md section 6)."""
+    """Numbers as exact values rounded to 3 decimals (LANGUAGE.md section 6), at most
+    MAX_NUMBER in magnitude. A float is converted exactly before it is rounded, so that no
+    float arithmetic can overflow; inf and nan are errors."""
     if isinstance(x, bool) or not isinstance(x, (int, float, Fraction)):
-        raise HatpError(pos, f"{what} must be a number, got {x!r}")
+        raise HatpError(pos, f"{what} must be a number, got {_short_repr(x)}")
     if isinstance(x, float):
         if not math.isfinite(x):
             raise HatpError(pos, f"{what} must be finite, got {x!r}")
+        x = Fraction(x)
+    if isinstance(x, Fraction):
+        # cheap refusal first: a huge Fraction is not rounded digit by digit
+        if abs(x.numerator) > (MAX_NUMBER + 1) * x.denominator:
+            raise _out_of_range(pos, what, x)
         x = Fraction(round(x * 1000), 1000)
-    elif isinstance(x, Fraction):
-        x = Fraction(round(x * 1000), 1000)
-    if isinstance(x, Fraction) and x.denominator == 1:
-        return int(x)
+        if x.denominator == 1:
+            x = int(x)
+    if abs(x) > MAX_NUMBER:
+        raise _out_of_range(pos, what, x)
     return x
+
+
+def _out_of_range(pos: Pos, what: str, x: Number) -> HatpError:
+    return HatpError(pos, f"{what} is {show_number(x)}, outside the supported range "
+                          f"-{MAX_NUMBER} to {MAX_NUMBER} (docs/language.md, \"Numbers and their "
+                          f"range\")")
+
+
+def _short_repr(x: object) -> str:
+    try:
+        text = repr(x)
+    except Exception:            # an arbitrary object of the user's module
+        text = f"a {type(x).__name__}"
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def ground_name(name: str, args: tuple) -> str:
+    """`Name(a, b)` for messages about one ground action."""
+    return f"{name}({', '.join(str(a) for a in args)})"
 
 
 class CostEvaluator:
@@ -86,8 +129,8 @@ class CostEvaluator:
         if isinstance(term, BinOp):
             a = self.value(term.left, env)
             b = self.value(term.right, env)
-            a = to_number(a, term.pos, "an operand")
-            b = to_number(b, term.pos, "an operand")
+            a = to_number(a, _pos_of(term.left, term.pos), _operand(term.left))
+            b = to_number(b, _pos_of(term.right, term.pos), _operand(term.right))
             if term.op == "+":
                 return a + b
             if term.op == "-":
@@ -115,32 +158,46 @@ class CostEvaluator:
 
     def cost(self, action: Action, args: tuple[Value, ...]) -> Number:
         env = {p.name: a for p, a in zip(action.params, args)}
-        c = to_number(self.value(action.cost, env), action.cost.pos, f"the cost of {action.name}")
+        what = f"the cost of {ground_name(action.name, args)}"
+        c = to_number(self.value(action.cost, env), action.cost.pos, what)
         if c < 0:
-            raise HatpError(action.cost.pos, f"the cost of {action.name} is negative ({c})")
+            raise HatpError(action.cost.pos, f"{what} is negative ({c})")
         return c
 
     def duration(self, action: Action, args: tuple[Value, ...]) -> tuple[Number, Number]:
         """(lo, hi); a single number d is (d, d); a function may return a (lo, hi) pair."""
         env = {p.name: a for p, a in zip(action.params, args)}
         d = action.duration
+        what = f"the duration of {ground_name(action.name, args)}"
         if isinstance(d, tuple):
-            lo = to_number(self.value(d[0], env), d[0].pos, "a duration")
-            hi = to_number(self.value(d[1], env), d[1].pos, "a duration")
+            lo = to_number(self.value(d[0], env), d[0].pos, what)
+            hi = to_number(self.value(d[1], env), d[1].pos, what)
         else:
             v = self.value(d, env)
             if isinstance(v, (tuple, list)) and len(v) == 2:
-                lo = to_number(v[0], d.pos, "a duration")
-                hi = to_number(v[1], d.pos, "a duration")
+                lo = to_number(v[0], d.pos, what)
+                hi = to_number(v[1], d.pos, what)
             else:
-                lo = hi = to_number(v, d.pos, "a duration")
+                lo = hi = to_number(v, d.pos, what)
         if lo < 0 or hi < lo:
             raise HatpError(getattr(d, "pos", action.pos) if not isinstance(d, tuple) else d[0].pos,
-                            f"the duration of {action.name} must be 0 <= lo <= hi, got ({lo}, {hi})")
+                            f"{what} must be 0 <= lo <= hi, got ({lo}, {hi})")
         return lo, hi
 
     def order_key(self, call: Call, env: Mapping[str, Value]) -> Number:
-        return to_number(self.value(call, env), call.pos, f"order function {call.name}")
+        args = tuple(self.value(a, env) for a in call.args)
+        return to_number(self.value(call, env), call.pos,
+                         f"the value of order function {ground_name(call.name, args)}")
+
+
+def _pos_of(term: Term, fallback: Pos) -> Pos:
+    pos = getattr(term, "pos", None)
+    return pos if isinstance(pos, Pos) and pos.line > 0 else fallback
+
+
+def _operand(term: Term) -> str:
+    """What an operand is, for a message: a function's value names the function."""
+    return f"the value of cost function {term.name}" if isinstance(term, Call) else "an operand"
 
 
 def _static_values(domain: Domain) -> dict[tuple[object, str], Value]:

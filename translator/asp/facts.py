@@ -57,7 +57,7 @@ from fractions import Fraction
 from math import lcm
 from typing import Any, Optional
 
-from ..costs import CostEvaluator
+from ..costs import MAX_NUMBER, CostEvaluator, ground_name, show_number
 from ..errors import HatpError
 from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, Binding, Call,
                      Compare, Domain, EffortBalancing, ForallEff, IfEff, IntricateLinks, Lit,
@@ -65,6 +65,7 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
                      StrVal, Subtask, UndesirableSequence, UndesirableState, Var, WastedTime,
                      NOPOS)
 from ..options import PlanOptions
+from ..printer import number as num_text
 from .knowledge import may_become_unknown
 from . import projection
 
@@ -234,9 +235,16 @@ class Reifier:
 
     # ------------------------------------------------------------------ values
     def _number_scale(self) -> int:
+        """10 ** the most decimals of a number value of the domain (S23); every value, so
+        scaled, must fit clingo's 32-bit integers (num(N) terms): else a positioned error."""
         d = 0
+        seen: list[tuple[Any, Any]] = []      # (number, position)
+        where = [self.d.pos]
+
         def visit(v):
             nonlocal d
+            if isinstance(v, (int, Fraction)) and not isinstance(v, bool):
+                seen.append((v, where[0]))
             if isinstance(v, Fraction) and not isinstance(v, bool):
                 d = max(d, decimals(v))
         statements = []
@@ -244,13 +252,16 @@ class Reifier:
             world = dom.problem.world if dom.problem else ()
             statements += list(dom.initial) + list(world)   # world values answer questions (S12)
         for iv in statements:
+            where[0] = iv.pos
             if isinstance(iv.value, frozenset):
                 for x in iv.value:
                     visit(x)
             else:
                 visit(iv.value)
+
         def walk(x):
             if isinstance(x, Lit):
+                where[0] = x.pos
                 visit(x.value)
             elif isinstance(x, tuple):
                 for y in x:
@@ -263,7 +274,14 @@ class Reifier:
         walk(tuple(a.effects for a in self.d.actions))
         walk(self.d.social_rules)
         walk(self.d.problem.goal if self.d.problem else None)
-        return 10 ** d
+        ns = 10 ** d
+        for v, pos in seen:
+            if abs(v * ns) > MAX_NUMBER:
+                scaled = (f" is {show_number(v * ns)} in the ASP planner's units (x {ns} for the "
+                          f"values' {d} decimals), which is" if d else " is")
+                raise HatpError(pos, f"the number {show_number(v)}{scaled} beyond clingo's "
+                                     f"{MAX_NUMBER} (docs/language.md, \"Numbers and their range\")")
+        return ns
 
     def val(self, v) -> str:
         if type(v) is str:              # an object name, by far the most frequent
@@ -1932,15 +1950,174 @@ class Reifier:
         # the pattern's last action is at tick k: the rule belongs to part step(k)
         self.step_rules.append(f"seqmatch({rid},{ticks[0]},k) :- {', '.join(body)}.")
 
+    def objective_unit(self) -> int:
+        """The objective's unit (S23): the least integer that makes every weight of the weak
+        constraints an integer: a cost, a penalty and an intricateLinks weight, an
+        effortBalancing weight times a cost in units of 1/unit_cost (wc), a wastedTime weight
+        times a time quantum (wt). The least one keeps the scaled numbers far from clingo's
+        32-bit bound (check_ranges): a product of the powers of ten of every decimal place
+        in use reached 10^7 in the random domains with costs like 2.125."""
+        unit = self.unit_cost
+        quantum = Fraction(self.tq, self.unit_time)
+        for r in self.d.social_rules:
+            if r.name in self.o.disabled_rules:
+                continue
+            if isinstance(r, (UndesirableState, UndesirableSequence)):
+                unit = lcm(unit, Fraction(r.penalty).denominator)
+            elif isinstance(r, IntricateLinks):
+                unit = lcm(unit, Fraction(r.weight).denominator)
+            elif isinstance(r, EffortBalancing):
+                unit = lcm(unit, self.unit_cost * Fraction(r.weight).denominator)
+            elif isinstance(r, WastedTime):
+                unit = lcm(unit, (Fraction(r.weight) * quantum).denominator)
+        return unit
+
     # weights in the objective's unit
     def w(self, x) -> int:
-        return int(Fraction(x) * self.unit)
+        return _exact(Fraction(x) * self.unit)
 
     def wc(self, x) -> int:      # weight x cost: cost already carries unit_cost
-        return int(Fraction(x) * self.unit // self.unit_cost)
+        return _exact(Fraction(x) * self.unit / self.unit_cost)
 
     def wt(self, x) -> int:      # weight x time: time in quanta of tq / unit_time
-        return int(Fraction(x) * self.unit * self.tq // self.unit_time)
+        return _exact(Fraction(x) * self.unit * self.tq / self.unit_time)
+
+    def charge_bound(self) -> int:
+        """The most the least costs charged along one branch can add up to, in the
+        objective's unit (check_ranges): the costs paid in advance (prepaid_costs), or the
+        work left of a cut branch (objective.lp), both sums of least costs of entries of the
+        task list. V(G) bounds what entering G charges, whatever G expands into: its least
+        cost, or for a decomposition its charge max(least(G), the least costs of the
+        subtasks) plus what each subtask's own expansion adds beyond its least cost; the
+        depth bound ends the expansion as it ends the branch (S17). Actions taken from the
+        list add nothing more; inserted communication actions are counted apart."""
+        val = self.least_cost_of
+        if val is None:
+            return 0
+        inf = float("inf")
+
+        def least(sym) -> int:
+            c = val.get(sym, 0)
+            return 0 if c == inf else int(c)
+
+        depth = self.o.depth_bound
+        memo: dict[tuple[str, int], int] = {}
+
+        def V(sym, dd):
+            key = (sym, dd)
+            if key not in memo:
+                r = least(sym)
+                if not self.tasks[sym].primitive and dd <= depth:
+                    for ch in self.task_children.get(sym, []):
+                        r = max(r, max(least(sym), sum(least(c) for c in ch))
+                                + sum(V(c, dd + 1) - least(c) for c in ch))
+                memo[key] = r
+            return memo[key]
+        import sys
+        old = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(old, 20000))
+        try:
+            return sum(V(r, 1) for r in self.root_syms)
+        finally:
+            sys.setrecursionlimit(old)
+
+    # ------------------------------------------------------------------ the range of numbers
+    # the longest schedule, in time quanta, that the thresholds of schedule.lp may be ground
+    # for (check_ranges): they are ground once per tick and quantum, so the program grows
+    # with the durations' length, not only with the plan's
+    SCHEDULE_LIMIT = 65536
+
+    def check_ranges(self) -> None:
+        """Every number the ASP planner turns into arithmetic fits clingo's 32-bit signed
+        integers (gringo's terms and clasp's weights and sums wrap beyond), and the schedule's
+        thresholds stay within SCHEDULE_LIMIT quanta; else a positioned error before grounding
+        (docs/language.md, "Numbers and their range").
+
+        Each level of the objective is bounded by the most its weak constraints can add up to
+        in any assignment, the truncated branches of the optimality proof included: a branch
+        holds at most M = --max-steps actions (decomposition.lp, S17), one decomposition is
+        chosen per tick, and T = horizon + 2 ticks are ever ground (solve.py). The bound of a
+        level is the sum, over what it holds, of (most occurrences) x (largest weight):
+        actions M x the largest cost; costs paid in advance rootcost + T x the largest dextra;
+        the work left of a cut branch maxlist x the largest leastcost; an undesirable state or
+        sequence M x its penalty; effortBalancing, per pair of agents, M x weight x the largest
+        cost; wastedTime, per agent, weight x 3 x S (the stream's first begin, its last end
+        and its durations are each at most S = min(M, T) x the longest duration); intricateLinks
+        M (M - 1) / 2 x its weight; a question's cost T x the largest cost, its mark T."""
+        M = self.o.max_steps
+        T = self.h + 2
+        unit = self.unit
+        top = self.top
+        if not self.costs:
+            return
+        cu = {sym: Fraction(c) * unit for sym, c in self.costs.items()}
+        cmax_sym = max(cu, key=cu.get)
+        cmax = int(cu[cmax_sym])
+        gt = self.tasks[cmax_sym]
+        action = self.action_of(gt.name)
+        cost_pos = action.cost.pos
+        cost_what = f"the cost of {ground_name(gt.name, gt.args)} ({num_text(self.costs[cmax_sym])})"
+        scale = f" (x {unit}: the objective's unit, for the decimals of the costs, durations, penalties and weights)" if unit > 1 else ""
+        if cmax > MAX_NUMBER:
+            raise HatpError(cost_pos, f"{cost_what} is {show_number(cmax)} in the ASP planner's "
+                                      f"units{scale}, beyond clingo's {MAX_NUMBER}")
+        # the schedule's longest stream in quanta (only with a rule that needs the schedule)
+        tq_max_sym = max(self.durs, key=lambda s: Fraction(self.durs[s][1]))
+        tq_max = int(Fraction(self.durs[tq_max_sym][1]) * self.unit_time) // self.tq
+        span = min(M, T) * tq_max
+        if any(isinstance(r, (WastedTime, IntricateLinks)) for r in self.kept_rules):
+            if span > self.SCHEDULE_LIMIT:
+                dgt = self.tasks[tq_max_sym]
+                da = self.action_of(dgt.name)
+                dpos = da.duration[1].pos if isinstance(da.duration, tuple) else da.duration.pos
+                unit_text = (f" time quanta of {num_text(Fraction(self.tq, self.unit_time))}"
+                             if Fraction(self.tq, self.unit_time) != 1 else "")
+                raise HatpError(dpos, f"the duration of {ground_name(dgt.name, dgt.args)} "
+                                      f"({num_text(self.durs[tq_max_sym][1])}) makes a schedule of up "
+                                      f"to {span}{unit_text or ' time units'} ({min(M, T)} actions "
+                                      f"x {tq_max}), beyond the {self.SCHEDULE_LIMIT} the ASP "
+                                      f"planner's wastedTime and intricateLinks rules can ground "
+                                      f"(docs/language.md, \"Numbers and their range\"); lower the "
+                                      f"durations or --max-steps, or use --planner procedural")
+        # contributions per priority level: (amount, position, what)
+        levels: dict[int, list] = {}
+
+        def add(level, amount, pos, what):
+            levels.setdefault(level, []).append((int(amount), pos, what))
+
+        actions = f"{cost_what}, {M} action{'s' if M != 1 else ''} at most (--max-steps)"
+        add(1, M * cmax, cost_pos, actions)
+        if self.prepay or self.leastcost_max:
+            add(1, self.charge_bound(), cost_pos, actions)
+        qcosts = [cu[sym] for sym, t in self.tasks.items() if t.comm == "question" and sym in cu]
+        if self.questions and qcosts:
+            add(top, T * max(qcosts), cost_pos, actions)
+            add(top + 1, T, cost_pos, actions)
+        for r in self.kept_rules:
+            rpos = r.pos
+            if isinstance(r, (UndesirableState, UndesirableSequence)):
+                w = self.w(r.penalty)
+                add(r.priority, M * w, rpos, f"the penalty of {r.name} ({num_text(r.penalty)})")
+            elif isinstance(r, EffortBalancing):
+                pairs = len(r.agents) * (len(r.agents) - 1) // 2
+                raw = int(Fraction(self.costs[cmax_sym]) * self.unit_cost)
+                add(r.priority, pairs * M * self.wc(r.weight) * raw, rpos,
+                    f"the weight of {r.name} ({num_text(r.weight)}) with {cost_what}")
+            elif isinstance(r, WastedTime):
+                add(r.priority, len(r.agents) * self.wt(r.weight) * 3 * span, rpos,
+                    f"the weight of {r.name} ({num_text(r.weight)}) with schedules of up to "
+                    f"{span} time quanta")
+            elif isinstance(r, IntricateLinks):
+                add(r.priority, M * (M - 1) // 2 * self.w(r.weight), rpos,
+                    f"the weight of {r.name} ({num_text(r.weight)}) with up to {M * (M - 1) // 2} links")
+        for level, parts in sorted(levels.items()):
+            total = sum(a for a, _, _ in parts)
+            if total > MAX_NUMBER:
+                amount, pos, what = max(parts, key=lambda x: x[0])
+                raise HatpError(pos, f"{what}: the ASP planner's objective at priority {level} "
+                                     f"could reach {show_number(total)}{scale}, beyond clingo's "
+                                     f"{MAX_NUMBER} (docs/language.md, \"Numbers and their range\"); "
+                                     f"lower the numbers or --max-steps, or use --planner procedural")
 
     # ------------------------------------------------------------------ bounds
     def horizon(self) -> int:
@@ -2048,6 +2225,7 @@ class Reifier:
         for sym in self.tasks if val is not None else ():
             c = val.get(sym, 0)
             if 0 < c < float("inf"):
+                self.leastcost_max = max(self.leastcost_max, int(c))
                 self.emit(f"leastcost({sym},{int(c)}).")
 
     def prepaid_costs(self) -> None:
@@ -2082,13 +2260,16 @@ class Reifier:
                 # an action's least cost is its cost: taken from the list, it adds nothing
                 assert least(sym) == int(Fraction(self.costs[sym]) * self.unit), sym
         self.emit("prepay.")
+        self.prepay = True
         roots = sum(least(r) for r in self.root_syms)
+        self.rootcost = roots
         if roots:
             self.emit(f"rootcost({roots}).")
         for p, (task, subs, _total, _conds) in self.full_decs.items():
             # a decomposition with a subtask that never finishes is in no plan: clipped at 0
             extra = max(0, sum(least(s) for s in subs) - least(task))
             if extra:
+                self.dextra_max = max(self.dextra_max, extra)
                 self.emit(f"dextra({p},{extra}).")
 
     def min_ticks(self) -> int:
@@ -2341,6 +2522,10 @@ class Reifier:
     def run(self) -> Facts:
         self.costs = {}
         self.durs = {}
+        self.prepay = False       # the numbers of the objective's charges, for check_ranges
+        self.rootcost = 0
+        self.dextra_max = 0
+        self.leastcost_max = 0
         self.state()
         # objective units (S23)
         self.roots()
@@ -2352,24 +2537,19 @@ class Reifier:
             # no question action: a read of a variable myself does not know ends its branch
             # without a plan, so a branch ends well only by executing its whole list
             self.emit("noquestion.")
-        dcost = max([0] + [decimals(c) for c in self.costs.values()])
         dtime = max([0] + [decimals(x) for d in self.durs.values() for x in d])
-        dw = 0
-        for r in self.d.social_rules:
-            dw = max(dw, decimals(getattr(r, "penalty", getattr(r, "weight", 0))))
-        self.unit_cost = 10 ** dcost
+        # costs are integers in units of 1/unit_cost (rawcost/2, for effortBalancing's sums)
+        self.unit_cost = lcm(1, *(Fraction(c).denominator for c in self.costs.values()))
         self.unit_time = 10 ** dtime
-        self.unit = self.unit_cost * self.unit_time * 10 ** dw
         # the time quantum of the schedule's thresholds (schedule.lp): gcd of the durations
         import math
         scaled = [int(Fraction(hi) * self.unit_time) for (_, hi) in self.durs.values()]
         self.tq = max(1, math.gcd(*scaled)) if scaled else 1
+        self.unit = self.objective_unit()
         for sym, (lo, hi) in self.durs.items():
             self.emit(f"tdur({sym},{int(Fraction(hi) * self.unit_time) // self.tq}).")
         for sym, c in self.costs.items():
             self.emit(f"cost({sym},{int(Fraction(c) * self.unit)}). rawcost({sym},{int(Fraction(c) * self.unit_cost)}).")
-            lo, hi = self.durs[sym]
-            self.emit(f"dur({sym},{int(Fraction(hi) * self.unit_time)}).")
         self.least_costs()
         self.social()
         self.prepaid_costs()
@@ -2385,6 +2565,7 @@ class Reifier:
             self.windows()
         finally:
             sys.setrecursionlimit(old)
+        self.check_ranges()
         self.emit(f"#const horizon={self.h}.")
         self.emit(f"#const maxlist={self.list_bound()}.")
         self.emit(f"#const maxsteps={self.o.max_steps}.")
@@ -2414,6 +2595,12 @@ class Reifier:
         f.top = self.top
         f.variant_externals = self.variant_externals
         return f
+
+
+def _exact(x: Fraction) -> int:
+    """A weight in the objective's unit, which makes it an integer (objective_unit)."""
+    assert x.denominator == 1, x
+    return int(x)
 
 
 def strongly_connected(graph: dict[str, set[str]]) -> dict[str, int]:
