@@ -8,7 +8,9 @@ subtasks with orderings (unordered siblings included), recursion (a method calli
 guarded by a goal or just bounded by --max-steps / --max-depth), IF, FORALL and set effects,
 belief reads and writes, integer and decimal costs and durations (literals, static attributes,
 functions of tests/strategy_costs.py), belief divergences of every kind of Table 1 and a world
-block, and a problem with 1..3 root tasks (sometimes a goal).
+block, and a problem with 1..3 root tasks (sometimes a goal). Sometimes large costs, penalties
+and weights near clingo's 32-bit range (`_Gen.large_costs`, `large_weights`), kept where the
+ASP planner accepts them (`fits_asp`).
 
 `domains_with_rules()` adds random social rules of all five kinds (random weights, penalties
 and priorities). `plan_options()` draws the small bounds the tests use (the exhaustive
@@ -721,6 +723,56 @@ class _Gen:
         return tuple(out)
 
 
+    # large values ---------------------------------------------------------------------
+    # Edge values near clingo's 32-bit integers (docs/language.md, "Numbers and their
+    # range"): sums over a plan that pass 2^24 .. 2^30, where a wrapped weight or a lost
+    # digit of the scaling would change the optimum. Drawn last, so that the domains drawn
+    # before are unchanged; kept only when the ASP planner accepts them at the largest bounds
+    # of plan_options() (fits_asp): the differential tests compare both planners' answers.
+    BIG_COSTS = (2 ** 20, 10 ** 6 + 1, 2 ** 24 - 1, 2 ** 26, Fraction(50000005, 1000))
+    BIG_WEIGHTS = (Fraction(10 ** 5), Fraction(2 ** 16 + 1, 2), Fraction(2 ** 20), Fraction(12345678))
+
+    def large_costs(self, d: Domain) -> Optional[Domain]:
+        """Some actions' costs replaced by one large value, the others by small integers
+        (decimals elsewhere would raise the objective's unit past the range); None: no
+        large values drawn."""
+        if not self.bool(0.15):
+            return None
+        big = self.pick(self.BIG_COSTS)
+        acts = []
+        for a in d.actions:
+            acts.append(replace(a, cost=Lit(big) if not a.is_comm and self.bool(0.5)
+                                else Lit(self.int(0, 4))))
+        return replace(d, actions=tuple(acts))
+
+    def large_weights(self, d: Domain) -> Optional[Domain]:
+        """Some social rules' penalties or weights replaced by a large value."""
+        if not d.social_rules or not self.bool(0.15):
+            return None
+        big = self.pick(self.BIG_WEIGHTS)
+        rules = []
+        for r in d.social_rules:
+            if self.bool(0.5):
+                r = replace(r, **{"penalty" if hasattr(r, "penalty") else "weight": big})
+            rules.append(r)
+        return replace(d, social_rules=tuple(rules))
+
+
+def fits_asp(domain: Domain) -> bool:
+    """Whether the ASP planner accepts the domain's numbers at the largest bounds of
+    plan_options() (its range check grows with max_steps and with the horizon, which grows
+    with max_steps; max_depth is fixed)."""
+    from translator.asp.facts import reify
+    from translator.errors import HatpError
+    try:
+        reify(domain, PlanOptions(max_steps=10, max_depth=6))
+    except HatpError as err:
+        if "clingo" in err.message or "ASP planner" in err.message:
+            return False
+        raise
+    return True
+
+
 TRUE_ = And(())
 
 
@@ -758,7 +810,10 @@ def _attr_refs(node) -> list[AttrRef]:
 @st.composite
 def domains(draw) -> Domain:
     """A random small well-formed scenario (see the module docstring)."""
-    return _Gen(draw).domain()
+    g = _Gen(draw)
+    d = g.domain()
+    big = g.large_costs(d)
+    return big if big is not None and fits_asp(big) else d
 
 
 @st.composite
@@ -766,7 +821,9 @@ def domains_with_rules(draw) -> Domain:
     """A random scenario with random social rules of the five kinds."""
     g = _Gen(draw)
     d = g.domain()
-    return replace(d, social_rules=g.rules(d))
+    d = replace(d, social_rules=g.rules(d))
+    big = g.large_costs(d) or g.large_weights(d)
+    return big if big is not None and fits_asp(big) else d
 
 
 def plan_options() -> st.SearchStrategy[PlanOptions]:

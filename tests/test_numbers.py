@@ -323,3 +323,33 @@ def test_the_objective_unit_is_the_least_that_makes_the_weights_integers(tmp_pat
     facts = reify(load(tmp_path, text), PlanOptions(max_steps=3))
     assert facts.unit == 8 * 1000
     both_planners(load(tmp_path, text, "again.hatp"), PlanOptions(max_steps=3))
+
+
+# --------------------------------------------------------------------------- the strategies
+
+def test_the_differential_strategies_draw_large_values_the_asp_planner_accepts():
+    # tests/test_differential.py compares both planners on these domains; the large values
+    # must be there (not all dropped by fits_asp) and within the ASP planner's range
+    from hypothesis import HealthCheck, Phase, find, settings
+    sys.path.insert(0, str(ROOT / "tests"))
+    from strategies import domains, domains_with_rules, fits_asp
+
+    # generation only: shrinking the example found would reify every candidate again
+    quick = settings(max_examples=400, database=None, phases=(Phase.generate,),
+                     suppress_health_check=list(HealthCheck))
+    big_cost = find(domains(), lambda d: any(isinstance(a.cost.value, int) and a.cost.value >= 2 ** 20
+                                             for a in d.actions if hasattr(a.cost, "value")),
+                    settings=quick)
+    assert fits_asp(big_cost)
+    big_weight = find(domains_with_rules(),
+                      lambda d: any(getattr(r, "penalty", getattr(r, "weight", 0)) >= 10 ** 5
+                                    for r in d.social_rules), settings=quick)
+    assert fits_asp(big_weight)
+
+
+def test_fits_asp_tells_the_asp_planners_range(tmp_path):
+    sys.path.insert(0, str(ROOT / "tests"))
+    from strategies import fits_asp
+    # at max_steps 10 (plan_options' largest): 10 C + C <= MAX
+    assert fits_asp(load(tmp_path, domain_text(cost=str(MAX_NUMBER // 11))))
+    assert not fits_asp(load(tmp_path, domain_text(cost=str(MAX_NUMBER // 11 + 1)), "over.hatp"))
