@@ -114,9 +114,11 @@ def fn(value: str) -> str:
 # Refused by both planners: each number itself is out of range.
 BOTH = [
     ("literal cost 4294967297 (wrapped to 1, reported optimal)",
-     domain_text(cost="@@4294967297"), "", "is 4294967297, outside the supported range"),
+     domain_text(cost="@@4294967297"), "", "the number 4294967297 is outside the supported range"),
     ("literal cost 2147483648 (clingo: weight too large)",
-     domain_text(cost="@@2147483648"), "", "is 2147483648, outside the supported range"),
+     domain_text(cost="@@2147483648"), "", "the number 2147483648 is outside the supported range"),
+    ("literal duration 10**30", domain_text(duration="@@1000000000000000000000000000000"), "",
+     "the duration of Dear: the number 1000000000000000000000000000000 is outside"),
     ("cost function 10**400", domain_text(cost="@@f(A, O)"), fn("10**400"),
      "the cost of Dear(R, T) is a number of 401 digits"),
     ("cost function 1e308 (OverflowError)", domain_text(cost="@@f(A, O)"), fn("1e308"),

@@ -490,9 +490,17 @@ class _Checker:
     # ------------------------------------------------------------------ costs (S24)
 
     def check_cost_term(self, t: Term, env: _Env, what: str) -> None:
-        """Literals, parameters, static attributes, arithmetic and calls; no dynamic reads."""
+        """Literals, parameters, static attributes, arithmetic and calls; no dynamic reads.
+        A number literal must lie in the range every planner supports (costs.MAX_NUMBER), so
+        that `check` refuses it too, not only a planner that evaluates the expression."""
         if isinstance(t, (Lit, ObjRef, Myself)):
             self.term_type(t, env)
+            if isinstance(t, Lit):
+                from .costs import MAX_NUMBER, show_number
+                v = t.value
+                if isinstance(v, (int, Fraction)) and not isinstance(v, bool) and abs(v) > MAX_NUMBER:
+                    raise self.fail(t, f"{what}: the number {show_number(v)} is outside the "
+                                       f"supported range -{MAX_NUMBER} to {MAX_NUMBER}")
         elif isinstance(t, Var):
             self.term_type(t, env)
         elif isinstance(t, AttrRef):
