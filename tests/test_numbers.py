@@ -118,7 +118,7 @@ BOTH = [
     ("literal cost 2147483648 (clingo: weight too large)",
      domain_text(cost="@@2147483648"), "", "the number 2147483648 is outside the supported range"),
     ("literal duration 10**30", domain_text(duration="@@1000000000000000000000000000000"), "",
-     "the duration of Dear: the number 1000000000000000000000000000000 is outside"),
+     "the duration of Dear: a number of 31 digits is outside the supported range"),
     ("cost function 10**400", domain_text(cost="@@f(A, O)"), fn("10**400"),
      "the cost of Dear(R, T) is a number of 401 digits"),
     ("cost function 1e308 (OverflowError)", domain_text(cost="@@f(A, O)"), fn("1e308"),

@@ -496,10 +496,10 @@ class _Checker:
         if isinstance(t, (Lit, ObjRef, Myself)):
             self.term_type(t, env)
             if isinstance(t, Lit):
-                from .costs import MAX_NUMBER, show_number
+                from .costs import MAX_NUMBER, number_phrase
                 v = t.value
                 if isinstance(v, (int, Fraction)) and not isinstance(v, bool) and abs(v) > MAX_NUMBER:
-                    raise self.fail(t, f"{what}: the number {show_number(v)} is outside the "
+                    raise self.fail(t, f"{what}: {number_phrase(v)} is outside the "
                                        f"supported range -{MAX_NUMBER} to {MAX_NUMBER}")
         elif isinstance(t, Var):
             self.term_type(t, env)

@@ -53,6 +53,12 @@ def show_number(x: Number) -> str:
     return f"a {'negative ' if x < 0 else ''}number of {digits} digits"
 
 
+def number_phrase(x: Number) -> str:
+    """`the number 7`, or `a number of 401 digits` for one too long to print."""
+    text = show_number(x)
+    return text if text.startswith("a ") else f"the number {text}"
+
+
 def to_number(x: object, pos: Pos, what: str) -> Number:
     """Numbers as exact values rounded to 3 decimals (LANGUAGE.md section 6), at most
     MAX_NUMBER in magnitude. A float is converted exactly before it is rounded, so that no

@@ -57,7 +57,7 @@ from fractions import Fraction
 from math import lcm
 from typing import Any, Optional
 
-from ..costs import MAX_NUMBER, CostEvaluator, ground_name, show_number
+from ..costs import MAX_NUMBER, CostEvaluator, ground_name, number_phrase, show_number
 from ..errors import HatpError
 from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, Binding, Call,
                      Compare, Domain, EffortBalancing, ForallEff, IfEff, IntricateLinks, Lit,
@@ -279,7 +279,7 @@ class Reifier:
             if abs(v * ns) > MAX_NUMBER:
                 scaled = (f" is {show_number(v * ns)} in the ASP planner's units (x {ns} for the "
                           f"values' {d} decimals), which is" if d else " is")
-                raise HatpError(pos, f"the number {show_number(v)}{scaled} beyond clingo's "
+                raise HatpError(pos, f"{number_phrase(v)}{scaled} beyond clingo's "
                                      f"{MAX_NUMBER} (docs/language.md, \"Numbers and their range\")")
         return ns
 
