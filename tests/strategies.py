@@ -736,26 +736,23 @@ class _Gen:
         """Some actions' costs replaced by one large value, the others by small integers
         (decimals elsewhere would raise the objective's unit past the range); None: no
         large values drawn."""
-        if not self.bool(0.5):
+        if not self.bool(0.15):
             return None
         big = self.pick(self.BIG_COSTS)
-        plain = [i for i, a in enumerate(d.actions) if not a.is_comm]
-        first = self.pick(plain)
         acts = []
-        for i, a in enumerate(d.actions):
-            large = i == first or (i in plain and self.bool(0.5))
-            acts.append(replace(a, cost=Lit(big) if large else Lit(self.int(0, 4))))
+        for a in d.actions:
+            acts.append(replace(a, cost=Lit(big) if not a.is_comm and self.bool(0.5)
+                                else Lit(self.int(0, 4))))
         return replace(d, actions=tuple(acts))
 
     def large_weights(self, d: Domain) -> Optional[Domain]:
         """Some social rules' penalties or weights replaced by a large value."""
-        if not d.social_rules or not self.bool(0.5):
+        if not d.social_rules or not self.bool(0.15):
             return None
         big = self.pick(self.BIG_WEIGHTS)
-        first = self.int(0, len(d.social_rules) - 1)
         rules = []
-        for i, r in enumerate(d.social_rules):
-            if i == first or self.bool(0.5):
+        for r in d.social_rules:
+            if self.bool(0.5):
                 r = replace(r, **{"penalty" if hasattr(r, "penalty") else "weight": big})
             rules.append(r)
         return replace(d, social_rules=tuple(rules))
