@@ -74,7 +74,7 @@ EXIT_INTERRUPTED = 130      # Ctrl-C: 128 + SIGINT's number, as shells report it
 PROGRESS_AFTER = 1.0
 
 
-def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry,
+def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction,
              progress=False) -> PlanOptions:
     if progress is None:
         progress = PROGRESS_AFTER if sys.stderr.isatty() else None
@@ -82,7 +82,8 @@ def _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symme
         progress = 0.0 if progress else None
     return PlanOptions(max_steps=max_steps, max_depth=max_depth, time_limit=time_limit,
                        threads=threads, first=first, disabled_rules=frozenset(no_rule),
-                       symmetry=not no_symmetry, progress=progress)
+                       symmetry=not no_symmetry, reduction=not no_reduction,
+                       progress=progress)
 
 
 # What the process built and never frees: run_and_exit ends it with os._exit, and the
@@ -145,6 +146,7 @@ plan_args = [
                       "repeatable). A name the domain does not declare is an error."),
     click.option("--no-symmetry", is_flag=True,
                  help="Try every renaming of interchangeable objects (HDDL; docs/hddl.md)."),
+    click.option("--no-reduction", is_flag=True, help="Search every order of subtasks that commute (docs/semantics.md)."),
 ]
 # for the commands that plan: how the search is going, on stderr
 progress_args = [
@@ -194,11 +196,11 @@ def check(paths, task, costs):
 @main.command()
 @_with(scenario_args + plan_args)
 @_fail_on_input_errors
-def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry):
+def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction):
     """Print the clingo program (facts and encodings) for a scenario."""
     from translator.asp.solve import program_text
     domain = _load(paths, costs, task)
-    click.echo(program_text(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry)))
+    click.echo(program_text(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction)))
 
 
 @main.command()
@@ -206,12 +208,12 @@ def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, fir
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
 @_fail_on_input_errors
-def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
+def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress,
           planner, fmt):
     """Plan once. Exit 0 with a plan or a question, 1 with no plan."""
     domain = _load(paths, costs, task)
     result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
-                                                no_symmetry, progress))
+                                                no_symmetry, no_reduction, progress))
     _print(domain, result, fmt)
     sys.exit(0 if result.report in ("OK", "QUESTION") else 1)
 
@@ -224,12 +226,12 @@ def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, 
 @click.option("--max-rounds", type=click.IntRange(min=1), default=10, show_default=True,
               help="Stop after this many planning rounds, at least 1.")
 @_fail_on_input_errors
-def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
+def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress,
         planner, fmt, interactive, max_rounds):
     """Plan, ask, re-plan until a complete plan or no plan; every round is reported."""
     from translator.driver import NoAnswer, run_rounds
     domain = _load(paths, costs, task)
-    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress)
+    opts = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress)
     try:
         result = run_rounds(domain, planner, opts, interactive=interactive, max_rounds=max_rounds,
                             echo=(lambda s: click.echo(s, err=True)) if fmt == "json" else click.echo,
@@ -247,7 +249,7 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
 @click.option("--plan", "plan_file", required=True, type=click.Path(exists=True, dir_okay=False),
               help="A plan as written by `solve --format json`.")
 @_fail_on_input_errors
-def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, plan_file):
+def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, plan_file):
     """Replay a JSON plan against the scenario; exit 0 if it is valid, 1 if not."""
     import json
     from translator.validate import result_from_json, validate as replay
@@ -258,7 +260,7 @@ def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, firs
     except json.JSONDecodeError as err:
         raise HatpError(Pos(plan_file, err.lineno, err.colno), f"not a JSON plan: {err.msg}")
     problems = replay(domain, result_from_json(domain, data),
-                      _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry))
+                      _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction))
     for problem in problems:
         click.echo(problem)
     click.echo("valid" if not problems else f"{len(problems)} problem(s)")
@@ -268,12 +270,12 @@ def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, firs
 @main.command()
 @_with(scenario_args + plan_args + progress_args)
 @_fail_on_input_errors
-def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress):
+def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress):
     """Run both planners on one scenario: plans, objectives, times, and whether they agree."""
     from translator.compare import compare_planners
     domain = _load(paths, costs, task)
     text, agree = compare_planners(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
-                                                    no_symmetry, progress))
+                                                    no_symmetry, no_reduction, progress))
     click.echo(text)
     sys.exit(0 if agree else 1)
 
@@ -283,13 +285,13 @@ def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="plan.svg or plan.html")
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @_fail_on_input_errors
-def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, progress,
+def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress,
            output, planner):
     """Draw the agents' streams on a time axis (SVG, or HTML with the decomposition tree)."""
     from translator.render import render_file
     domain = _load(paths, costs, task)
     result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
-                                                no_symmetry, progress))
+                                                no_symmetry, no_reduction, progress))
     render_file(domain, result, output)
     click.echo(f"wrote {output}")
 

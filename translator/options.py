@@ -32,6 +32,7 @@ class PlanOptions:
     disabled_rules: frozenset[str] = field(default_factory=frozenset)  # --no-rule NAME
     symmetry: bool = True               # keep one plan of each renaming of interchangeable
                                         # objects (Domain.interchangeable; --no-symmetry)
+    reduction: bool = True              # partial-order reduction of commuting subtasks (docs/semantics.md); --no-reduction
     progress: Optional[float] = None    # seconds after which progress lines go to stderr
                                         # (translator/progress.py); None: none
     tick_names: Optional[int] = None    # ASP: the first tick ground with per-tick predicate
