@@ -850,6 +850,10 @@ class Planner:
         self.dead_hits = 0
         self.completions = 0      # complete() calls
         self.bound_cuts = 0       # branches cut by the objective's bound (pruned())
+        # the partial-order reduction (options.reduction, linearize()): the independence
+        # analysis, made on the first decomposition with unordered subtasks
+        self.commute = None
+        self._commuting: dict = {}
 
     # ----------------------------------------------------------------- helpers
 
@@ -1276,6 +1280,11 @@ class Planner:
         ids = {s.id for s in subtasks}
         preds = {s.id: frozenset(k for k in s.after if k in ids) for s in subtasks}
         seen: set = set()
+        if self.options.reduction and len(ground) > 1:
+            free = self.commuting(ground, preds)
+            if free is not None:
+                yield from self.reduced(ground, preds, free, seen)
+                return
 
         def rec(done: frozenset, order: list) -> Iterator[list]:
             if len(order) == len(ground):
@@ -1290,6 +1299,101 @@ class Planner:
                     yield from rec(done | {s.id}, order)
                     order.pop()
         yield from rec(frozenset(), [])
+
+    def commuting(self, ground: list, preds: dict) -> Optional[tuple]:
+        """The commuting pairs of a decomposition's subtasks (docs/semantics.md, "Commuting
+        subtasks"), by position: for each position, the later-or-earlier positions it commutes
+        with; None when no two commute. Subtasks that a `>` ordering relates, directly or
+        transitively, never commute; a totally ordered list asks the analysis nothing.
+        Memoised per list of ground subtasks and orderings."""
+        n = len(ground)
+        pos = {s.id: i for i, (s, _) in enumerate(ground)}
+        key = (tuple((s.task, args) for s, args in ground),
+               tuple(frozenset(pos[k] for k in preds[s.id]) for s, _ in ground))
+        cache = self._commuting
+        if key in cache:
+            return cache[key]
+        before = [set(p) for p in key[1]]           # transitive closure of the orderings
+        changed = True
+        while changed:
+            changed = False
+            for i in range(n):
+                extra = set().union(*(before[k] for k in before[i])) - before[i]
+                if extra:
+                    before[i] |= extra
+                    changed = True
+        pairs = [(i, j) for i in range(n) for j in range(i + 1, n)
+                 if i not in before[j] and j not in before[i]]
+        out: Optional[tuple] = None
+        if pairs:
+            if self.commute is None:
+                from .procedural_commute import CommuteAnalysis
+                self.commute = CommuteAnalysis(self.w, self.scorer.rules, self.questions_possible,
+                                               self.members)
+            free = [set() for _ in range(n)]
+            for i, j in pairs:
+                if self.commute.commute(key[0][i], key[0][j]):
+                    free[i].add(j)
+                    free[j].add(i)
+            if any(free):
+                out = tuple(frozenset(f) for f in free)
+        cache[key] = out
+        return out
+
+    def reduced(self, ground: list, preds: dict, free: tuple, seen: set
+                ) -> Iterator[list[tuple[Subtask, tuple]]]:
+        """The linearizations with no adjacent commuting pair out of written order (the
+        representatives of docs/semantics.md): each class of orders equal up to swapping
+        adjacent commuting subtasks keeps at least its lexicographically least member.
+        Only prefixes that some such linearization extends are followed (`viable`, memoised
+        on the subtasks placed and the last one), so the enumeration costs no more than the
+        orders it yields, times the subtasks."""
+        n = len(ground)
+        full = (1 << n) - 1
+        pos = {s.id: i for i, (s, _) in enumerate(ground)}
+        need = [sum(1 << pos[k] for k in preds[s.id]) for s, _ in ground]
+        memo: dict = {}
+
+        def allowed(last: Optional[int], i: int) -> bool:
+            return last is None or not (i < last and i in free[last])
+
+        def possible(done: int, last: Optional[int]) -> bool:
+            """A quick necessary test: every subtask left but a first one can follow some
+            other subtask left (or the last placed)."""
+            left = [i for i in range(n) if not done >> i & 1]
+            orphans = 0
+            for z in left:
+                if not any(w != z and allowed(w, z) for w in left) and not (
+                        last is not None and allowed(last, z)):
+                    orphans += 1
+            return orphans <= (1 if last is None else 0)
+
+        def viable(done: int, last: Optional[int]) -> bool:
+            if done == full:
+                return True
+            key = (done, last)
+            hit = memo.get(key)
+            if hit is None:
+                hit = possible(done, last) and any(
+                    not done >> i & 1 and not need[i] & ~done and allowed(last, i)
+                    and viable(done | 1 << i, i) for i in range(n))
+                memo[key] = hit
+            return hit
+
+        def rec(done: int, last: Optional[int], order: list) -> Iterator[list]:
+            if done == full:
+                key = tuple((s.task, args) for s, args in order)
+                if key not in seen:
+                    seen.add(key)
+                    yield list(order)
+                return
+            for i in range(n):
+                if (not done >> i & 1 and not need[i] & ~done and allowed(last, i)
+                        and viable(done | 1 << i, i)):
+                    order.append(ground[i])
+                    yield from rec(done | 1 << i, i, order)
+                    order.pop()
+        yield from rec(0, None, [])
 
     # ----------------------------------------------------------------- primitive tasks (S15)
 
