@@ -113,10 +113,10 @@ def fetch_text(n: int, seed: int = 1, agents: int = 2, rule: str = "none",
     return "\n".join(lines) + "\n"
 
 
-def run_one(path: str, reduction: bool, limit: float) -> dict:
+def run_one(path: str, reduction: bool, limit: float, max_steps: int = 64) -> dict:
     """One process; its wall time, nodes, report and proven optimality (None: over limit)."""
     cmd = [sys.executable, str(ROOT / "cli.py"), "solve", path, "--planner", "procedural",
-           "--format", "json"] + ([] if reduction else ["--no-reduction"])
+           "--format", "json", "--max-steps", str(max_steps)] + ([] if reduction else ["--no-reduction"])
     t0 = time.monotonic()
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=limit, cwd=ROOT)
@@ -170,7 +170,7 @@ def main(argv=None) -> int:
                     path = os.path.join(tmp, f"fetch_{n}_{rule}.hatp")
                     with open(path, "w") as f:
                         f.write(fetch_text(n, args.seed, args.agents, rule, kinds))
-                    r = run_one(path, reduction, args.limit)
+                    r = run_one(path, reduction, args.limit, 2 * n + 2)
                     points.append((n, r["time"]))
                     cells.append(cell(r, args.limit))
                     stop = r["time"] is None        # larger sizes take longer still

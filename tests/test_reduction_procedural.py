@@ -21,7 +21,8 @@ from translator.procedural_commute import CommuteAnalysis
 
 
 def _examples(n: int) -> int:
-    return max(5, min(n, settings.default.max_examples))
+    """n examples under the default profile; the long profile's number under it."""
+    return n if settings.default.max_examples <= 50 else settings.default.max_examples
 
 
 def _domain(text: str):
@@ -50,12 +51,14 @@ KINDS = ("none", "info", "contradiction", "question")
 
 
 def fetch_text(items, agents: int = 2, rule: str = "", nested: bool = False,
-               orders: tuple = (), trolley: bool = False) -> str:
+               orders: tuple = (), trolley: bool = False, inspect: int = -1) -> str:
     """N Bring tasks, one per item. `items`: per item (agents reaching it (indexes), the
     belief divergence of KINDS, heavy). A heavy item is fetched with the trolley, which the
     first agent to use it keeps (a variable shared by the heavy items' tasks, so their order
     matters). `nested`: the tasks are the subtasks of one method instead of root tasks;
-    `orders`: (later, earlier) pairs of task numbers."""
+    `orders`: (later, earlier) pairs of task numbers. `inspect` >= 0: a first task
+    Inspect(ITEM_inspect), cheap once the item is in the box and dear before (it reads what
+    that item's Bring writes, so their order matters)."""
     names = ["ROBOT", "HUMAN", "HELPER"][:agents]
     out = ["factdatabase {",
            "  define entityType Item, Place, Trolley;",
@@ -102,10 +105,20 @@ def fetch_text(items, agents: int = 2, rule: str = "", nested: bool = False,
             "  commAction AskForInformation(Agent A, Agent B, Entity E, Attribute T) { cost { 1 }; }",
             "  beliefManagement { information { GiveInformationAbout; }; "
             "contradiction { ForceInformation; }; question { AskForInformation; }; }"]
+    out += ["  method Inspect(Item O) {",
+            "    { preconditions { O.isIn == BOX; }; subtasks { 1: Look(O); }; }",
+            "    { preconditions { O.isIn != BOX; }; subtasks { 1: Search(O); }; }",
+            "  }",
+            "  action Look(Item O) { cost { 1 }; }",
+            "  action Search(Item O) { cost { 4 }; }"]
+    shift = 1 if inspect >= 0 else 0
+
     def after(k):
-        prev = [str(b) for a, b in orders if a == k]
+        prev = [str(b + shift) for a, b in orders if a == k]
         return (" > " + ", ".join(prev)) if prev else ""
-    subs = " ".join(f"{k + 1}: Bring(ITEM_{k}){after(k + 1)};" for k in range(len(items)))
+    subs = " ".join(f"{k + 1 + shift}: Bring(ITEM_{k}){after(k + 1)};" for k in range(len(items)))
+    if inspect >= 0:
+        subs = f"1: Inspect(ITEM_{inspect}); " + subs
     if nested:
         out += ["  method BringAll() { { subtasks { " + subs + " }; } }"]
     out.append("}")
@@ -138,7 +151,7 @@ def fetch_domains(draw):
     orders = tuple((a, b) for a in range(2, n + 1) for b in range(1, a)
                    if draw(st.integers(0, 5)) == 0)
     text = fetch_text(items, agents, draw(_rules(n, agents)), draw(st.booleans()), orders,
-                      trolley=draw(st.booleans()))
+                      trolley=draw(st.booleans()), inspect=draw(st.integers(-1, n - 1)))
     return _domain(text)
 
 

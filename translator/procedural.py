@@ -854,6 +854,7 @@ class Planner:
         # analysis, made on the first decomposition with unordered subtasks
         self.commute = None
         self._commuting: dict = {}
+        self._relevant: dict = {}
 
     # ----------------------------------------------------------------- helpers
 
@@ -1080,11 +1081,45 @@ class Planner:
             self.dead[key] = entry
 
     def dead_key(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> tuple:
-        """What the search below a node depends on (search())."""
-        key = (state.key(self.state_sizes), tuple(t.key for t in tasks))
+        """What the search below a node depends on (search()). With the reduction's
+        analysis at hand, the state is projected onto the variables the tasks left (and the
+        problem's goal) may read or write (procedural_commute.Summary): the other variables
+        change nothing below the node, so tasks that commute are not searched again for each
+        way the tasks before them were done."""
+        names = tuple(t.key for t in tasks)
+        relevant = self.relevant(names) if self.commute is not None else None
+        if relevant is None:
+            key = (state.key(self.state_sizes), names)
+        else:
+            maps = state.maps
+            key = (tuple(maps[k][ea] for k, ea in relevant), names)
         if self.before:
             key += (self.named(tasks[0], tasks[1:], prefix) & self.members,)
         return key
+
+    def relevant(self, names: tuple) -> Optional[tuple]:
+        """The state variables (agent key, (E, a)) the tasks `names` (Pending.key) and the
+        problem's goal may read or write, in a fixed order; None when one of the tasks
+        cannot be analysed. Memoised per task list."""
+        cache = self._relevant
+        if names in cache:
+            return cache[names]
+        out: Optional[tuple] = None
+        variables: set = set()
+        goal = self.w.domain.problem.goal if self.w.domain.problem else None
+        for name, args, _ in names:
+            s = self.commute.summary((name, args))
+            if s is None:
+                break
+            variables |= s.reads | s.writes
+        else:
+            if goal is not None:
+                variables |= self.commute.condition_reads(goal)
+            if variables is not None:
+                key = self.w.self_key
+                out = tuple(sorted(((key if x is None else x), (e, a)) for x, e, a in variables))
+        cache[names] = out
+        return out
 
     def expand(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> None:
         """One node: the goal at the end, or the front task's decomposition or execution."""

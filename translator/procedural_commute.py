@@ -151,12 +151,22 @@ class CommuteAnalysis:
                 return False                # a rule this analysis does not know
         return True
 
+    def condition_reads(self, cond) -> frozenset:
+        """Every variable a condition without free variables (the problem's goal) may read;
+        a condition that cannot be analysed reads every variable."""
+        reads: set = set()
+        try:
+            self._cond(cond, {}, reads)
+        except _Opaque:
+            w = self.w
+            reads = {(None if k == w.self_key else k, e, a)
+                     for k, m in self._initial().maps.items() for e, a in m}
+        return frozenset(reads)
+
     def state_rule_reads(self, rule: UndesirableState) -> frozenset:
         hit = self._state_reads.get(id(rule))
         if hit is None:
-            reads: set = set()
-            self._cond(rule.cond, {}, reads)
-            hit = self._state_reads[id(rule)] = frozenset(reads)
+            hit = self._state_reads[id(rule)] = self.condition_reads(rule.cond)
         return hit
 
     # ----------------------------------------------------------------- summaries
