@@ -227,7 +227,7 @@ def test_a_shared_variable_does_not_commute():
 def test_a_question_does_not_commute():
     a = _analysis(_domain(fetch_text([((0,), "question", False), ((0,), "none", False),
                                       ((0,), "none", False)])))
-    assert a.summary(_bring(0)).asks
+    assert a.asks(_bring(0)) and not a.asks(_bring(1))
     assert not a.commute(_bring(0), _bring(1))
     assert a.commute(_bring(1), _bring(2))
 

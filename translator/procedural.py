@@ -36,6 +36,14 @@ Readings chosen where docs/semantics.md leaves room (each is marked in the code)
     communication action is labelled with its Table 1 type; a commAction used as a task with
     the first type it is mapped to (None if unmapped).
 
+Of the linearizations of unordered siblings (and root tasks) the search follows only those
+with no adjacent pair of commuting subtasks out of the order written (options.reduction;
+translator/procedural_commute.py decides which ground tasks commute, docs/semantics.md): each
+class of orders equal up to such swaps keeps its lexicographically least member, and every
+member of a class gives the same plans up to the order of independent actions, so the
+optimum is kept. With that analysis at hand, a dead end's state is the part of it the tasks
+left can read or write.
+
 The search explores one branch per distinct ground decomposition (two bindings or
 alternatives giving the same ground subtasks in the same order give the same plans; the first
 is kept, as a tie would be) and prunes with lower bounds that only grow along a branch: cost
@@ -1342,6 +1350,8 @@ class Planner:
         transitively, never commute; a totally ordered list asks the analysis nothing.
         Memoised per list of ground subtasks and orderings."""
         n = len(ground)
+        if all(ground[i - 1][0].id in preds[ground[i][0].id] for i in range(1, n)):
+            return None                 # a chain in the order written: one linearization
         pos = {s.id: i for i, (s, _) in enumerate(ground)}
         key = (tuple((s.task, args) for s, args in ground),
                tuple(frozenset(pos[k] for k in preds[s.id]) for s, _ in ground))

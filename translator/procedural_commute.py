@@ -15,8 +15,8 @@ task network beneath t (every alternative, every SELECT candidate, every action)
          branches), the communication actions included;
   acts   the ground actions (name, arguments), the inserted communication actions included;
   agents the participants of those actions;
-  asks   whether t may end a branch with a question (it reads a variable myself may not know
-         while the question action is mapped).
+and, apart (CommuteAnalysis.asks), whether t may end a branch with a question (it reads a
+variable myself may not know while a question can be asked).
 Variables are (None, E, a) for myself's state and (X, E, a) for X's belief, as in S19.
 
 Everything is an over-approximation of what any state can make the planner do: a value read
@@ -80,12 +80,11 @@ class _Direct:
 
 @dataclass(frozen=True)
 class Summary:
-    """R, W, actions, agents and the question flag of a ground task's whole network."""
+    """R, W, actions and agents of a ground task's whole network."""
     reads: frozenset
     writes: frozenset
     acts: frozenset
     agents: frozenset
-    asks: bool
     names_members: bool
 
 
@@ -109,6 +108,9 @@ class CommuteAnalysis:
         self._maybe_unknown: Optional[frozenset] = None
         self._state_reads: dict[int, frozenset] = {}
         self._init = None
+        self._asks: dict[tuple, bool] = {}
+        self._actions: dict[tuple, tuple] = {}
+        self._types: dict[tuple, Any] = {}
         self._stable: Optional[bool] = None
         self.expanded = 0
         self.exhausted = False      # GROUND_LIMIT reached: nothing commutes from then on
@@ -128,14 +130,14 @@ class CommuteAnalysis:
         sa, sb = self.summary(a), self.summary(b)
         if sa is OPAQUE or sb is OPAQUE:
             return False
-        if sa.asks or sb.asks:
-            return False                    # a question ends the branch: the order shows
         if sa.names_members or sb.names_members:
             return False
         if sa.writes & (sb.reads | sb.writes) or sb.writes & sa.reads:
             return False
         if self.wasted_time and sa.agents & sb.agents:
             return False
+        if self.asks(a) or self.asks(b):
+            return False                    # a question ends the branch: the order shows
         written = sa.writes | sb.writes
         for r in self.rules:
             if isinstance(r, UndesirableState):
@@ -206,12 +208,20 @@ class CommuteAnalysis:
                 if c not in seen:
                     seen.add(c)
                     todo.append(c)
-        asks = False
-        if self.questions:
-            unknown = self.maybe_unknown()
-            asks = any(v[0] is None and (v[1], v[2]) in unknown for v in reads)
         return Summary(frozenset(reads), frozenset(writes), frozenset(acts), frozenset(agents),
-                       asks, names_members)
+                       names_members)
+
+    def asks(self, task: tuple) -> bool:
+        """May the task end a branch with a question? It reads a variable of myself's
+        state that may be unknown to myself (maybe_unknown), and a question can be asked at
+        all. Made only for tasks that pass the other tests (it needs the problem's network)."""
+        hit = self._asks.get(task)
+        if hit is None:
+            s = self.summary(task)
+            hit = s is OPAQUE or self.questions and any(
+                v[0] is None and (v[1], v[2]) in self.maybe_unknown() for v in s.reads)
+            self._asks[task] = hit
+        return hit
 
     def direct(self, task: tuple) -> Optional[_Direct]:
         if task in self._direct:
@@ -312,7 +322,22 @@ class CommuteAnalysis:
 
     def _action(self, action, args: tuple, d: _Direct) -> set:
         """Add one ground action's reads, writes, agents (S16, S19) to d; its precondition
-        reads are returned (the variables S15 checks)."""
+        reads are returned (the variables S15 checks). Memoised per ground action (one
+        communication action is inserted for many)."""
+        key = (action.name, args)
+        hit = self._actions.get(key)
+        if hit is None:
+            one = _Direct(set(), set(), set(), set(), set())
+            pre = self._action_once(action, args, one)
+            hit = self._actions[key] = (one, pre)
+        one, pre = hit
+        d.reads |= one.reads
+        d.writes |= one.writes
+        d.acts |= one.acts
+        d.agents |= one.agents
+        return pre
+
+    def _action_once(self, action, args: tuple, d: _Direct) -> set:
         w = self.w
         from .procedural import _implicit_comm_effect
         env = {p.name: frozenset((v,)) for p, v in zip(action.params, args)}
@@ -537,15 +562,18 @@ class CommuteAnalysis:
     def _value_type(self, e: str, a: str):
         """The values (e, a) may hold: objects of its type, NULL, unknown, known; TOP for a
         primitive type."""
-        w = self.w
-        attr = w.domain.attribute(w.obj_type[e], a)
-        if attr is None:
-            return TOP
-        vt = attr.value_type
-        if vt in ("string", "bool", "int", "number"):
-            return TOP
-        objs = w.objects_of(vt) if vt != ENTITY else tuple(w.obj_type)
-        return frozenset(objs) | {None, UNKNOWN, KNOWN}
+        hit = self._types.get((e, a))
+        if hit is None:
+            w = self.w
+            attr = w.domain.attribute(w.obj_type[e], a)
+            if attr is None or attr.value_type in ("string", "bool", "int", "number"):
+                hit = TOP
+            else:
+                vt = attr.value_type
+                objs = w.objects_of(vt) if vt != ENTITY else tuple(w.obj_type)
+                hit = frozenset(objs) | {None, UNKNOWN, KNOWN}
+            self._types[(e, a)] = hit
+        return hit
 
     def _cond(self, c, env, reads: set) -> None:
         tc = type(c)
