@@ -360,3 +360,17 @@ def test_a_network_beyond_the_limit_commutes_with_nothing(monkeypatch):
     monkeypatch.setattr(commute_module, "GROUND_LIMIT", 1)
     a = _analysis(_domain(fetch_text([((0,), "none", False)] * 2)))
     assert not a.commute(_bring(0), _bring(1))
+
+
+def test_nodes_grow_linearly_on_independent_items():
+    """Independent items: one root order, and the dead ends keyed on the variables the tasks
+    left touch stop the search of the items after one from being repeated for each way that
+    one was done at no lower cost. (Each better choice found for an item searches the items
+    after it again, once: at most quadratic.)"""
+    def nodes(n):
+        items = [((0, 1), ("info", "contradiction", "none")[i % 3], False) for i in range(n)]
+        r = solve(_domain(fetch_text(items)), PlanOptions(max_steps=2 * n + 2))
+        assert r.report == "OK" and r.optimal
+        return r.stats["nodes"]
+    small, large = nodes(8), nodes(16)
+    assert large <= 4 * small
