@@ -362,7 +362,7 @@ def test_a_network_beyond_the_limit_commutes_with_nothing(monkeypatch):
     assert not a.commute(_bring(0), _bring(1))
 
 
-def test_nodes_grow_linearly_on_independent_items():
+def test_nodes_grow_at_most_quadratically_on_independent_items():
     """Independent items: one root order, and the dead ends keyed on the variables the tasks
     left touch stop the search of the items after one from being repeated for each way that
     one was done at no lower cost. (Each better choice found for an item searches the items
