@@ -11,15 +11,19 @@ of the paper's Table 1, drawn at random with a fixed seed:
   contradiction  the human believes it is on another shelf (contradiction),
   question       the robot does not know and the human knows (question).
 Every variable a Bring task reads or writes is its item's (or a belief about it), so the
-tasks commute (none with a question, which ends the branch); the row "rule R" adds one
-social rule to the same domain.
+tasks commute, but for an item of the question kind: a task that may ask commutes with
+nothing (a question ends the branch), and the answer is then a question. The first row
+draws from all three kinds; the others from information and contradiction only, with no
+rule or one social rule (RULES) switched on.
 
 Each cell is one process, `python3 cli.py solve FILE --planner procedural --format json`
-(with --no-reduction for the unreduced column), timed from outside: its time, the nodes the
-search visited, and whether the answer is proven optimal. A run past --limit seconds is
-stopped and shown as "> limit". The growth exponent is the slope of log(time) over log(N)
-between the two largest sizes both solved within the limit, over at least 2 s of time
-(smaller times are mostly the process's start).
+(with --no-reduction for the unreduced rows, and --max-steps 2N + 2: each item needs a
+fetch and at most one communication action), timed from outside: its time, in brackets the
+search's own time (stats.solve_s), the nodes the search visited, and whether the answer is
+proven optimal. A run past --limit seconds is stopped and shown as "> limit"; the larger
+sizes of that row are not run. The growth exponents are the slope of log(time) over log(N)
+between the two largest sizes solved: of the process time over at least 2 s (below that it
+is mostly the process's start), and of the search time over at least 0.05 s.
 
 --write replaces this script's section of bench/RESULTS.md with the table.
 """
@@ -127,12 +131,13 @@ def run_one(path: str, reduction: bool, limit: float, max_steps: int = 64) -> di
         raise SystemExit(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stderr}")
     data = json.loads(p.stdout)
     return {"time": elapsed, "nodes": data.get("stats", {}).get("nodes"),
+            "solve": data.get("stats", {}).get("solve_s"),
             "report": data.get("report"), "optimal": data.get("optimal"),
             "objective": data.get("objective")}
 
 
-def exponent(points: list[tuple[int, float]]) -> str:
-    pts = [(n, t) for n, t in points if t is not None and t >= 2.0]
+def exponent(points: list[tuple[int, float]], floor: float) -> str:
+    pts = [(n, t) for n, t in points if t is not None and t >= floor]
     if len(pts) < 2:
         return "-"
     (n1, t1), (n2, t2) = pts[-2], pts[-1]
@@ -143,7 +148,7 @@ def cell(r: dict, limit: float) -> str:
     if r["time"] is None:
         return f"> {limit:g} s"
     opt = "" if r["optimal"] else ", not proven"
-    return f"{r['time']:.2f} s, {r['nodes']:,} nodes{opt}"
+    return f"{r['time']:.2f} s ({r['solve']:.3f} s), {r['nodes']:,} nodes{opt}"
 
 
 def main(argv=None) -> int:
@@ -151,36 +156,43 @@ def main(argv=None) -> int:
     ap.add_argument("--sizes", default="2,4,8,16,32,64")
     ap.add_argument("--limit", type=float, default=60.0, help="seconds per process")
     ap.add_argument("--agents", type=int, default=2, choices=(2, 3))
-    ap.add_argument("--rules", default=",".join(RULES), help="rows: none and/or rule names")
-    ap.add_argument("--kinds", default=",".join(KINDS), help="divergence kinds drawn from")
+    ap.add_argument("--rules", default=",".join(RULES),
+                    help="rows: none and/or rule names; the rule rows draw no question kind")
+    ap.add_argument("--no-question-row", action="store_true",
+                    help="leave out the row of all three kinds (no rule)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--write", action="store_true", help="write the table to bench/RESULTS.md")
     args = ap.parse_args(argv)
     sizes = [int(x) for x in args.sizes.split(",")]
-    kinds = tuple(args.kinds.split(","))
+    no_question = ("info", "contradiction")
+    plan = [] if args.no_question_row else [("none", "all three", KINDS)]
+    plan += [(rule, "info, contradiction", no_question) for rule in args.rules.split(",")]
     rows = []
     with tempfile.TemporaryDirectory(prefix="hatp-fetch-") as tmp:
-        for rule in args.rules.split(","):
+        for rule, label, kinds in plan:
             for reduction in (True, False):
-                points, cells, stop = [], [], False
+                points, solves, cells, stop = [], [], [], False
                 for n in sizes:
                     if stop:
                         cells.append("not run")
                         continue
-                    path = os.path.join(tmp, f"fetch_{n}_{rule}.hatp")
+                    path = os.path.join(tmp, f"fetch_{n}_{rule}_{len(kinds)}.hatp")
                     with open(path, "w") as f:
-                        f.write(fetch_text(n, args.seed, args.agents, rule, kinds))
+                                f.write(fetch_text(n, args.seed, args.agents, rule, kinds))
                     r = run_one(path, reduction, args.limit, 2 * n + 2)
                     points.append((n, r["time"]))
+                    solves.append((n, r.get("solve")))
                     cells.append(cell(r, args.limit))
                     stop = r["time"] is None        # larger sizes take longer still
                     print(f"{rule} reduction={reduction} N={n}: {cells[-1]} "
                           f"{r.get('report', '')} {r.get('objective', '')}", file=sys.stderr)
-                rows.append((rule, "yes" if reduction else "no", cells, exponent(points)))
-    head = "| rule | reduction | " + " | ".join(f"N = {n}" for n in sizes) + " | exponent |"
-    sep = "| --- | --- | " + " | ".join("---:" for _ in sizes) + " | ---: |"
-    table = [head, sep] + [f"| {r} | {red} | " + " | ".join(c) + f" | {e} |"
-                           for r, red, c, e in rows]
+                rows.append((rule, label, "yes" if reduction else "no", cells,
+                             exponent(points, 2.0), exponent(solves, 0.05)))
+    head = ("| rule | divergences | reduction | " + " | ".join(f"N = {n}" for n in sizes)
+            + " | exponent (process) | exponent (search) |")
+    sep = "| --- | --- | --- | " + " | ".join("---:" for _ in sizes) + " | ---: | ---: |"
+    table = [head, sep] + [f"| {r} | {k} | {red} | " + " | ".join(c) + f" | {e} | {e2} |"
+                           for r, k, red, c, e, e2 in rows]
     text = "\n".join(table)
     print(text)
     if args.write:
