@@ -859,8 +859,10 @@ class Planner:
         self.completions = 0      # complete() calls
         self.bound_cuts = 0       # branches cut by the objective's bound (pruned())
         # the partial-order reduction (options.reduction, linearize()): the independence
-        # analysis, made on the first decomposition with unordered subtasks
+        # analysis, made on the first decomposition with unordered subtasks; `reducing` once
+        # two subtasks commute (then dead ends are keyed on what the tasks left touch)
         self.commute = None
+        self.reducing = False
         self._commuting: dict = {}
         self._relevant: dict = {}
 
@@ -1089,13 +1091,13 @@ class Planner:
             self.dead[key] = entry
 
     def dead_key(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> tuple:
-        """What the search below a node depends on (search()). With the reduction's
-        analysis at hand, the state is projected onto the variables the tasks left (and the
+        """What the search below a node depends on (search()). Once the reduction has
+        found subtasks that commute, the state is projected onto the variables the tasks left (and the
         problem's goal) may read or write (procedural_commute.Summary): the other variables
         change nothing below the node, so tasks that commute are not searched again for each
         way the tasks before them were done."""
         names = tuple(t.key for t in tasks)
-        relevant = self.relevant(names) if self.commute is not None else None
+        relevant = self.relevant(names) if self.reducing else None
         if relevant is None:
             key = (state.key(self.state_sizes), names)
         else:
@@ -1123,9 +1125,8 @@ class Planner:
         else:
             if goal is not None:
                 variables |= self.commute.condition_reads(goal)
-            if variables is not None:
-                key = self.w.self_key
-                out = tuple(sorted(((key if x is None else x), (e, a)) for x, e, a in variables))
+            key = self.w.self_key
+            out = tuple(sorted(((key if x is None else x), (e, a)) for x, e, a in variables))
         cache[names] = out
         return out
 
@@ -1382,6 +1383,7 @@ class Planner:
                     free[j].add(i)
             if any(free):
                 out = tuple(frozenset(f) for f in free)
+                self.reducing = True
         cache[key] = out
         return out
 
@@ -1391,8 +1393,8 @@ class Planner:
         representatives of docs/semantics.md): each class of orders equal up to swapping
         adjacent commuting subtasks keeps at least its lexicographically least member.
         Only prefixes that some such linearization extends are followed (`viable`, memoised
-        on the subtasks placed and the last one), so the enumeration costs no more than the
-        orders it yields, times the subtasks."""
+        on the subtasks placed and the last one): no search starts on an order that cannot
+        be completed."""
         n = len(ground)
         full = (1 << n) - 1
         pos = {s.id: i for i, (s, _) in enumerate(ground)}
