@@ -212,8 +212,9 @@ def write_section(table: str, argv: list[str]) -> None:
         f"`python3 bench/reduction_procedural.py {' '.join(argv)}` at {commit}"
         f"{' (with uncommitted changes)' if dirty else ''}, {when}, {machine}. One process per "
         "cell (`cli.py solve FILE --planner procedural --format json`, and `--no-reduction`), "
-        "timed from outside: wall time, nodes, proven optimality. The family and the "
-        "exponent are described in the script's docstring.", "",
+        "timed from outside: wall time, in brackets the search's own time (stats.solve_s), "
+        "nodes, and \"not proven\" for an answer not proven optimal. The family and the "
+        "exponents are described in the script's docstring.", "",
         table, ""])
     path = ROOT / "bench" / "RESULTS.md"
     old = path.read_text() if path.exists() else "# Benchmark results\n"
