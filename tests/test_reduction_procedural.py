@@ -230,6 +230,18 @@ def test_a_question_does_not_commute():
     assert a.asks(_bring(0)) and not a.asks(_bring(1))
     assert not a.commute(_bring(0), _bring(1))
     assert a.commute(_bring(1), _bring(2))
+    # but the task that may ask can go first: the orders it starts keep every outcome
+    assert a.relation(_bring(1), _bring(0)) == _bring(0)
+    b = _analysis(_domain(fetch_text([((0,), "question", False)] * 2)))
+    assert b.relation(_bring(0), _bring(1)) is None      # which question first matters
+
+
+def test_questions_first_keeps_the_answer():
+    items = [((0,), "none", False), ((0, 1), "info", False), ((0,), "question", False),
+             ((1,), "contradiction", False), ((0,), "question", False)]
+    reduced, full = _same(_domain(fetch_text(items)), PlanOptions(max_steps=12))
+    assert reduced.report == "QUESTION"
+    assert reduced.stats["nodes"] < full.stats["nodes"]
 
 
 def test_a_matching_sequence_rule_does_not_commute():

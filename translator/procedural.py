@@ -41,7 +41,8 @@ with no adjacent pair of commuting subtasks out of the order written (options.re
 translator/procedural_commute.py decides which ground tasks commute, docs/semantics.md): each
 class of orders equal up to such swaps keeps its lexicographically least member, and every
 member of a class gives the same plans up to the order of independent actions, so the
-optimum is kept. With that analysis at hand, a dead end's state is the part of it the tasks
+optimum is kept (a subtask that may ask a question goes before the ones it commutes with
+otherwise: that order keeps every outcome of the other). With that analysis at hand, a dead end's state is the part of it the tasks
 left can read or write.
 
 The search explores one branch per distinct ground decomposition (two bindings or
@@ -1346,8 +1347,9 @@ class Planner:
 
     def commuting(self, ground: list, preds: dict) -> Optional[tuple]:
         """The commuting pairs of a decomposition's subtasks (docs/semantics.md, "Commuting
-        subtasks"), by position: for each position, the later-or-earlier positions it commutes
-        with; None when no two commute. Subtasks that a `>` ordering relates, directly or
+        subtasks"), by position: for each position, the positions it commutes with, and the
+        rank of each position in the order the representatives keep (`reduced`); None when
+        no two commute. Subtasks that a `>` ordering relates, directly or
         transitively, never commute; a totally ordered list asks the analysis nothing.
         Memoised per list of ground subtasks and orderings."""
         n = len(ground)
@@ -1377,21 +1379,34 @@ class Planner:
                 self.commute = CommuteAnalysis(self.w, self.scorer.rules, self.questions_possible,
                                                self.members)
             free = [set() for _ in range(n)]
+            first: set = set()
             for i, j in pairs:
-                if self.commute.commute(key[0][i], key[0][j]):
+                rel = self.commute.relation(key[0][i], key[0][j])
+                if rel is not None:
                     free[i].add(j)
                     free[j].add(i)
+                    if rel == key[0][i]:
+                        first.add(i)
+                    elif rel == key[0][j]:
+                        first.add(j)
             if any(free):
-                out = tuple(frozenset(f) for f in free)
+                # the order the representatives keep: a subtask that may ask a question before
+                # one that commutes with it and cannot, else the order written
+                rank = tuple((0 if i in first else 1, i) for i in range(n))
+                out = (tuple(frozenset(f) for f in free), rank)
                 self.reducing = True
         cache[key] = out
         return out
 
-    def reduced(self, ground: list, preds: dict, free: tuple, seen: set
+    def reduced(self, ground: list, preds: dict, relation: tuple, seen: set
                 ) -> Iterator[list[tuple[Subtask, tuple]]]:
-        """The linearizations with no adjacent commuting pair out of written order (the
-        representatives of docs/semantics.md): each class of orders equal up to swapping
-        adjacent commuting subtasks keeps at least its lexicographically least member.
+        """The linearizations with no adjacent commuting pair out of order (the
+        representatives of docs/semantics.md; the order is `rank`: written order, but a
+        subtask that may ask a question comes before one that commutes with it and cannot).
+        Each class of orders equal up to swapping adjacent commuting subtasks keeps at least
+        its least member; a swap that puts the asking subtask first loses no outcome (a
+        question is then asked at least as early, every complete branch is kept), so from
+        any order such swaps lead to a representative with every outcome it had.
         Only prefixes that some such linearization extends are followed (`viable`, memoised
         on the subtasks placed and the last one): no search starts on an order that cannot
         be completed."""
@@ -1401,19 +1416,30 @@ class Planner:
         need = [sum(1 << pos[k] for k in preds[s.id]) for s, _ in ground]
         memo: dict = {}
 
+        free, rank = relation
+
         def allowed(last: Optional[int], i: int) -> bool:
-            return last is None or not (i < last and i in free[last])
+            return last is None or not (rank[i] < rank[last] and i in free[last])
 
         def possible(done: int, last: Optional[int]) -> bool:
-            """A quick necessary test: every subtask left but a first one can follow some
-            other subtask left (or the last placed)."""
+            """A quick necessary test: after the last subtask placed, every subtask left can
+            be reached through subtasks that may follow one another; at the start, every one
+            but a first can follow some other."""
             left = [i for i in range(n) if not done >> i & 1]
-            orphans = 0
-            for z in left:
-                if not any(w != z and allowed(w, z) for w in left) and not (
-                        last is not None and allowed(last, z)):
-                    orphans += 1
-            return orphans <= (1 if last is None else 0)
+            if last is None:
+                orphans = sum(1 for z in left if not any(w != z and allowed(w, z) for w in left))
+                return orphans <= 1
+            reached = {last}
+            todo = [last]
+            while todo:
+                u = todo.pop()
+                for v in left:
+                    if v not in reached and allowed(u, v):
+                        reached.add(v)
+                        todo.append(v)
+            return len(reached) == len(left) + 1
+
+        deadline = self.deadline
 
         def viable(done: int, last: Optional[int]) -> bool:
             if done == full:
@@ -1421,6 +1447,9 @@ class Planner:
             key = (done, last)
             hit = memo.get(key)
             if hit is None:
+                if deadline is not None and time.monotonic() > deadline:
+                    self.timed_out = True
+                    raise _Stop()
                 hit = possible(done, last) and any(
                     not done >> i & 1 and not need[i] & ~done and allowed(last, i)
                     and viable(done | 1 << i, i) for i in range(n))

@@ -36,6 +36,15 @@ Two ground tasks a and b commute when (docs/semantics.md):
   (Domain.interchangeable) a task whose bindings can name a class member commutes with
   nothing: which members are already named depends on the order (Planner.bind).
 The caller (Planner.linearize) also requires that no `>` ordering relates the two.
+
+One step beyond that definition (CommuteAnalysis.relation): when exactly one of the two may
+ask, and the sets above stay apart with what its question reads (whom S10 asks, the question
+action's preconditions), the order with the asking task first loses nothing. Every branch
+of the other order, b then a, is a branch of a then b with the same plan up to the order of
+independent actions, or, where a asks, the same question (same variable, agent and cost),
+asked earlier: so it also needs no completion of b, and no step of b under max_steps. Only
+the orders with the asking task first need be searched; two tasks that may both ask are
+searched in both orders (which question comes first is the answer).
 """
 
 from __future__ import annotations
@@ -89,6 +98,7 @@ class Summary:
 
 
 OPAQUE = None      # the summary of a task that cannot be analysed
+BOTH = "both"      # CommuteAnalysis.relation: the two tasks commute
 
 
 class CommuteAnalysis:
@@ -109,6 +119,7 @@ class CommuteAnalysis:
         self._state_reads: dict[int, frozenset] = {}
         self._init = None
         self._asks: dict[tuple, bool] = {}
+        self._question_reads: dict[tuple, frozenset] = {}
         self._actions: dict[tuple, tuple] = {}
         self._types: dict[tuple, Any] = {}
         self._stable: Optional[bool] = None
@@ -119,39 +130,79 @@ class CommuteAnalysis:
     # ----------------------------------------------------------------- the pair test
 
     def commute(self, a: tuple, b: tuple) -> bool:
-        """Do the ground tasks a and b (name, args) commute? Symmetric, memoised."""
-        key = (a, b) if repr(a) <= repr(b) else (b, a)
-        hit = self._pair.get(key)
-        if hit is None:
-            hit = self._pair[key] = self._commute(a, b)
-        return hit
+        """Do the ground tasks a and b (name, args) commute (neither may ask)?"""
+        return self.relation(a, b) is BOTH
 
-    def _commute(self, a: tuple, b: tuple) -> bool:
+    def relation(self, a: tuple, b: tuple):
+        """BOTH when a and b commute; a (or b) when they would but that one may end a
+        branch with a question: then putting it first loses no outcome (every branch of
+        the other order is one of this order, and the question comes earlier); None
+        otherwise. Symmetric, memoised."""
+        key = (a, b) if repr(a) <= repr(b) else (b, a)
+        if key not in self._pair:
+            self._pair[key] = self._relation(*key)
+        return self._pair[key]
+
+    def _relation(self, a: tuple, b: tuple):
         sa, sb = self.summary(a), self.summary(b)
         if sa is OPAQUE or sb is OPAQUE:
-            return False
+            return None
         if sa.names_members or sb.names_members:
-            return False
-        if sa.writes & (sb.reads | sb.writes) or sb.writes & sa.reads:
-            return False
+            return None
+        if not self._apart(sa.reads, sa.writes, sb.reads, sb.writes):
+            return None
         if self.wasted_time and sa.agents & sb.agents:
-            return False
-        if self.asks(a) or self.asks(b):
-            return False                    # a question ends the branch: the order shows
+            return None
+        qa, qb = self.asks(a), self.asks(b)
+        if qa and qb:
+            return None                 # which question comes first changes the answer
+        if qa and not self._apart(sa.reads | self.question_reads(a), sa.writes,
+                                  sb.reads, sb.writes):
+            return None
+        if qb and not self._apart(sa.reads, sa.writes,
+                                  sb.reads | self.question_reads(b), sb.writes):
+            return None
         written = sa.writes | sb.writes
         for r in self.rules:
             if isinstance(r, UndesirableState):
                 if self.state_rule_reads(r) & written:
-                    return False
+                    return None
             elif isinstance(r, UndesirableSequence):
                 if any(_may_match(step, act) for step in r.pattern
                        for act in itertools.chain(sa.acts, sb.acts)):
-                    return False
+                    return None
             elif isinstance(r, (EffortBalancing, IntricateLinks, WastedTime)):
                 continue                    # sums over the plan; links and schedule unchanged
             else:
-                return False                # a rule this analysis does not know
-        return True
+                return None                 # a rule this analysis does not know
+        return a if qa else b if qb else BOTH
+
+    @staticmethod
+    def _apart(ra, wa, rb, wb) -> bool:
+        """W(a) ∩ (R(b) ∪ W(b)) = ∅ and W(b) ∩ R(a) = ∅."""
+        return not (wa & (rb | wb) or wb & ra)
+
+    def question_reads(self, task: tuple) -> frozenset:
+        """What a question the task may ask reads beyond the task's own reads: whether the
+        other agents know the variable (S10 chooses whom to ask) and the question action's
+        preconditions (S11 evaluates them in the state reached)."""
+        hit = self._question_reads.get(task)
+        if hit is None:
+            w = self.w
+            out: set = set()
+            name = w.domain.comm_action("question")
+            qa = w.actions.get(name) if name is not None else None
+            unknown = self.maybe_unknown()
+            for x, e, a in self.summary(task).reads:
+                if x is None and (e, a) in unknown:
+                    for other in w.others:
+                        out.add((other, e, a))
+                        if qa is not None and qa.is_comm and len(qa.params) >= 4:
+                            scratch = _Direct(set(), set(), set(), set(), set())
+                            self._action(qa, (w.myself, other, e, AttrName(a)), scratch)
+                            out |= scratch.reads
+            hit = self._question_reads[task] = frozenset(out)
+        return hit
 
     def condition_reads(self, cond) -> frozenset:
         """Every variable a condition without free variables (the problem's goal) may read;
