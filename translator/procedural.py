@@ -36,6 +36,15 @@ Readings chosen where docs/semantics.md leaves room (each is marked in the code)
     communication action is labelled with its Table 1 type; a commAction used as a task with
     the first type it is mapped to (None if unmapped).
 
+Of the linearizations of unordered siblings (and root tasks) the search follows only those
+with no adjacent pair of commuting subtasks out of the order written (options.reduction;
+translator/procedural_commute.py decides which ground tasks commute, docs/semantics.md): each
+class of orders equal up to such swaps keeps its lexicographically least member, and every
+member of a class gives the same plans up to the order of independent actions, so the
+optimum is kept (a subtask that may ask a question goes before the ones it commutes with
+otherwise: that order keeps every outcome of the other). With that analysis at hand, a dead end's state is the part of it the tasks
+left can read or write.
+
 The search explores one branch per distinct ground decomposition (two bindings or
 alternatives giving the same ground subtasks in the same order give the same plans; the first
 is kept, as a tie would be) and prunes with lower bounds that only grow along a branch: cost
@@ -850,6 +859,13 @@ class Planner:
         self.dead_hits = 0
         self.completions = 0      # complete() calls
         self.bound_cuts = 0       # branches cut by the objective's bound (pruned())
+        # the partial-order reduction (options.reduction, linearize()): the independence
+        # analysis, made on the first decomposition with unordered subtasks; `reducing` once
+        # two subtasks commute (then dead ends are keyed on what the tasks left touch)
+        self.commute = None
+        self.reducing = False
+        self._commuting: dict = {}
+        self._relevant: dict = {}
 
     # ----------------------------------------------------------------- helpers
 
@@ -1076,11 +1092,44 @@ class Planner:
             self.dead[key] = entry
 
     def dead_key(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> tuple:
-        """What the search below a node depends on (search())."""
-        key = (state.key(self.state_sizes), tuple(t.key for t in tasks))
+        """What the search below a node depends on (search()). Once the reduction has
+        found subtasks that commute, the state is projected onto the variables the tasks left (and the
+        problem's goal) may read or write (procedural_commute.Summary): the other variables
+        change nothing below the node, so tasks that commute are not searched again for each
+        way the tasks before them were done."""
+        names = tuple(t.key for t in tasks)
+        relevant = self.relevant(names) if self.reducing else None
+        if relevant is None:
+            key = (state.key(self.state_sizes), names)
+        else:
+            maps = state.maps
+            key = (tuple(maps[k][ea] for k, ea in relevant), names)
         if self.before:
             key += (self.named(tasks[0], tasks[1:], prefix) & self.members,)
         return key
+
+    def relevant(self, names: tuple) -> Optional[tuple]:
+        """The state variables (agent key, (E, a)) the tasks `names` (Pending.key) and the
+        problem's goal may read or write, in a fixed order; None when one of the tasks
+        cannot be analysed. Memoised per task list."""
+        cache = self._relevant
+        if names in cache:
+            return cache[names]
+        out: Optional[tuple] = None
+        variables: set = set()
+        goal = self.w.domain.problem.goal if self.w.domain.problem else None
+        for name, args, _ in names:
+            s = self.commute.summary((name, args))
+            if s is None:
+                break
+            variables |= s.reads | s.writes
+        else:
+            if goal is not None:
+                variables |= self.commute.condition_reads(goal)
+            key = self.w.self_key
+            out = tuple(sorted(((key if x is None else x), (e, a)) for x, e, a in variables))
+        cache[names] = out
+        return out
 
     def expand(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> None:
         """One node: the goal at the end, or the front task's decomposition or execution."""
@@ -1276,6 +1325,11 @@ class Planner:
         ids = {s.id for s in subtasks}
         preds = {s.id: frozenset(k for k in s.after if k in ids) for s in subtasks}
         seen: set = set()
+        if self.options.reduction and len(ground) > 1:
+            free = self.commuting(ground, preds)
+            if free is not None:
+                yield from self.reduced(ground, preds, free, seen)
+                return
 
         def rec(done: frozenset, order: list) -> Iterator[list]:
             if len(order) == len(ground):
@@ -1290,6 +1344,132 @@ class Planner:
                     yield from rec(done | {s.id}, order)
                     order.pop()
         yield from rec(frozenset(), [])
+
+    def commuting(self, ground: list, preds: dict) -> Optional[tuple]:
+        """The commuting pairs of a decomposition's subtasks (docs/semantics.md, "Commuting
+        subtasks"), by position: for each position, the positions it commutes with, and the
+        rank of each position in the order the representatives keep (`reduced`); None when
+        no two commute. Subtasks that a `>` ordering relates, directly or
+        transitively, never commute; a totally ordered list asks the analysis nothing.
+        Memoised per list of ground subtasks and orderings."""
+        n = len(ground)
+        if all(ground[i - 1][0].id in preds[ground[i][0].id] for i in range(1, n)):
+            return None                 # a chain in the order written: one linearization
+        pos = {s.id: i for i, (s, _) in enumerate(ground)}
+        key = (tuple((s.task, args) for s, args in ground),
+               tuple(frozenset(pos[k] for k in preds[s.id]) for s, _ in ground))
+        cache = self._commuting
+        if key in cache:
+            return cache[key]
+        before = [set(p) for p in key[1]]           # transitive closure of the orderings
+        changed = True
+        while changed:
+            changed = False
+            for i in range(n):
+                extra = set().union(*(before[k] for k in before[i])) - before[i]
+                if extra:
+                    before[i] |= extra
+                    changed = True
+        pairs = [(i, j) for i in range(n) for j in range(i + 1, n)
+                 if i not in before[j] and j not in before[i]]
+        out: Optional[tuple] = None
+        if pairs:
+            if self.commute is None:
+                from .procedural_commute import CommuteAnalysis
+                self.commute = CommuteAnalysis(self.w, self.scorer.rules, self.questions_possible,
+                                               self.members)
+            free = [set() for _ in range(n)]
+            first: set = set()
+            for i, j in pairs:
+                rel = self.commute.relation(key[0][i], key[0][j])
+                if rel is not None:
+                    free[i].add(j)
+                    free[j].add(i)
+                    if rel == key[0][i]:
+                        first.add(i)
+                    elif rel == key[0][j]:
+                        first.add(j)
+            if any(free):
+                # the order the representatives keep: a subtask that may ask a question before
+                # one that commutes with it and cannot, else the order written
+                rank = tuple((0 if i in first else 1, i) for i in range(n))
+                out = (tuple(frozenset(f) for f in free), rank)
+                self.reducing = True
+        cache[key] = out
+        return out
+
+    def reduced(self, ground: list, preds: dict, relation: tuple, seen: set
+                ) -> Iterator[list[tuple[Subtask, tuple]]]:
+        """The linearizations with no adjacent commuting pair out of order (the
+        representatives of docs/semantics.md; the order is `rank`: written order, but a
+        subtask that may ask a question comes before one that commutes with it and cannot).
+        Each class of orders equal up to swapping adjacent commuting subtasks keeps at least
+        its least member; a swap that puts the asking subtask first loses no outcome (a
+        question is then asked at least as early, every complete branch is kept), so from
+        any order such swaps lead to a representative with every outcome it had.
+        Only prefixes that some such linearization extends are followed (`viable`, memoised
+        on the subtasks placed and the last one): no search starts on an order that cannot
+        be completed."""
+        n = len(ground)
+        full = (1 << n) - 1
+        pos = {s.id: i for i, (s, _) in enumerate(ground)}
+        need = [sum(1 << pos[k] for k in preds[s.id]) for s, _ in ground]
+        memo: dict = {}
+
+        free, rank = relation
+
+        def allowed(last: Optional[int], i: int) -> bool:
+            return last is None or not (rank[i] < rank[last] and i in free[last])
+
+        def possible(done: int, last: Optional[int]) -> bool:
+            """A quick necessary test: after the last subtask placed, every subtask left can
+            be reached through subtasks that may follow one another; at the start, every one
+            but a first can follow some other."""
+            left = [i for i in range(n) if not done >> i & 1]
+            if last is None:
+                orphans = sum(1 for z in left if not any(w != z and allowed(w, z) for w in left))
+                return orphans <= 1
+            reached = {last}
+            todo = [last]
+            while todo:
+                u = todo.pop()
+                for v in left:
+                    if v not in reached and allowed(u, v):
+                        reached.add(v)
+                        todo.append(v)
+            return len(reached) == len(left) + 1
+
+        deadline = self.deadline
+
+        def viable(done: int, last: Optional[int]) -> bool:
+            if done == full:
+                return True
+            key = (done, last)
+            hit = memo.get(key)
+            if hit is None:
+                if deadline is not None and time.monotonic() > deadline:
+                    self.timed_out = True
+                    raise _Stop()
+                hit = possible(done, last) and any(
+                    not done >> i & 1 and not need[i] & ~done and allowed(last, i)
+                    and viable(done | 1 << i, i) for i in range(n))
+                memo[key] = hit
+            return hit
+
+        def rec(done: int, last: Optional[int], order: list) -> Iterator[list]:
+            if done == full:
+                key = tuple((s.task, args) for s, args in order)
+                if key not in seen:
+                    seen.add(key)
+                    yield list(order)
+                return
+            for i in range(n):
+                if (not done >> i & 1 and not need[i] & ~done and allowed(last, i)
+                        and viable(done | 1 << i, i)):
+                    order.append(ground[i])
+                    yield from rec(done | 1 << i, i, order)
+                    order.pop()
+        yield from rec(0, None, [])
 
     # ----------------------------------------------------------------- primitive tasks (S15)
 
