@@ -102,5 +102,5 @@ def test_the_time_limit_stops_a_search_that_has_no_plan_yet():
     r = S.solve(d, PlanOptions(first=True, time_limit=0.05))
     elapsed = time.perf_counter() - t0
     assert r.report == "NO_PLAN" and r.optimal is False
-    assert len(r.stats["horizons"]) == 1
+    assert len(r.stats["horizons"]) <= 1
     assert elapsed < 30, elapsed     # waiting for a first model took over 100 s

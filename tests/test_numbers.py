@@ -337,7 +337,7 @@ def test_the_differential_strategies_draw_large_values_the_asp_planner_accepts()
     from strategies import domains, domains_with_rules, fits_asp
 
     # generation only: shrinking the example found would reify every candidate again
-    quick = settings(max_examples=400, database=None, phases=(Phase.generate,),
+    quick = settings(max_examples=1000, database=None, phases=(Phase.generate,), derandomize=True,
                      suppress_health_check=list(HealthCheck))
     big_cost = find(domains(), lambda d: any(isinstance(a.cost.value, int) and a.cost.value >= 2 ** 20
                                              for a in d.actions if hasattr(a.cost, "value")),

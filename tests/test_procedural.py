@@ -494,7 +494,7 @@ def test_first_and_time_limit():
     d = _two_agent_world()
     r = plan(d, first=True)
     assert r.report == "OK" and r.optimal is False
-    r = plan(d, time_limit=0.0)
+    r = plan(d, time_limit=1e-9)     # passed before the search starts
     assert r.optimal is False
 
 

@@ -567,7 +567,6 @@ class _Checker:
         planner scales exactly), a priority at most MAX_NUMBER - 2 (the objective's question
         levels lie above the highest priority): docs/language.md, "Numbers and their range"."""
         from .costs import MAX_NUMBER, show_number
-        from .printer import number
         value = getattr(rule, "penalty", getattr(rule, "weight", None))
         what = "penalty" if hasattr(rule, "penalty") else "weight"
         if value is not None:
@@ -575,6 +574,7 @@ class _Checker:
                 raise self.fail(rule, f"{rule.name}: the {what} {show_number(value)} is outside "
                                       f"the supported range 0 to {MAX_NUMBER}")
             if (Fraction(value) * 10 ** 6).denominator != 1:
+                from .printer import number      # only for the message: solve never loads it
                 raise self.fail(rule, f"{rule.name}: the {what} {number(value)} has more than 6 "
                                       f"decimals")
         if not 0 <= rule.priority <= MAX_NUMBER - 2:

@@ -65,10 +65,17 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
                      StrVal, Subtask, UndesirableSequence, UndesirableState, Var, WastedTime,
                      NOPOS)
 from ..options import PlanOptions
-from ..printer import number as num_text
 from .knowledge import may_become_unknown
 from . import projection
 from .commute import commute_facts
+
+
+def num_text(v) -> str:
+    """An exact decimal for a range error's message; the printer is imported only then, so
+    that planning never loads it (tests/test_startup.py)."""
+    from ..printer import number
+    return number(v)
+
 
 NOMYSELF = "$world"      # the one shared state when no agent is myself (S3)
 _UNDECIDED = object()    # static_term: the value depends on the state
@@ -2057,10 +2064,12 @@ class Reifier:
         gt = self.tasks[cmax_sym]
         action = self.action_of(gt.name)
         cost_pos = action.cost.pos
-        cost_what = f"the cost of {ground_name(gt.name, gt.args)} ({num_text(self.costs[cmax_sym])})"
+        # the messages are made only for an error (they load the printer)
+        def cost_what() -> str:
+            return f"the cost of {ground_name(gt.name, gt.args)} ({num_text(self.costs[cmax_sym])})"
         scale = f" (x {unit}: the objective's unit, for the decimals of the costs, durations, penalties and weights)" if unit > 1 else ""
         if cmax > MAX_NUMBER:
-            raise HatpError(cost_pos, f"{cost_what} is {show_number(cmax)} in the ASP planner's "
+            raise HatpError(cost_pos, f"{cost_what()} is {show_number(cmax)} in the ASP planner's "
                                       f"units{scale}, beyond clingo's {MAX_NUMBER}")
         # the schedule's longest stream in quanta (only with a rule that needs the schedule)
         tq_max_sym = max(self.durs, key=lambda s: Fraction(self.durs[s][1]))
@@ -2080,13 +2089,14 @@ class Reifier:
                                       f"planner's wastedTime and intricateLinks rules can ground "
                                       f"(docs/language.md, \"Numbers and their range\"); lower the "
                                       f"durations or --max-steps, or use --planner procedural")
-        # contributions per priority level: (amount, position, what)
+        # contributions per priority level: (amount, position, what), `what` making the text
         levels: dict[int, list] = {}
 
         def add(level, amount, pos, what):
             levels.setdefault(level, []).append((int(amount), pos, what))
 
-        actions = f"{cost_what}, {M} action{'s' if M != 1 else ''} at most (--max-steps)"
+        def actions() -> str:
+            return f"{cost_what()}, {M} action{'s' if M != 1 else ''} at most (--max-steps)"
         add(1, M * cmax, cost_pos, actions)
         if self.prepay or self.leastcost_max:
             add(1, self.charge_bound(), cost_pos, actions)
@@ -2098,24 +2108,26 @@ class Reifier:
             rpos = r.pos
             if isinstance(r, (UndesirableState, UndesirableSequence)):
                 w = self.w(r.penalty)
-                add(r.priority, M * w, rpos, f"the penalty of {r.name} ({num_text(r.penalty)})")
+                add(r.priority, M * w, rpos,
+                    lambda r=r: f"the penalty of {r.name} ({num_text(r.penalty)})")
             elif isinstance(r, EffortBalancing):
                 pairs = len(r.agents) * (len(r.agents) - 1) // 2
                 raw = int(Fraction(self.costs[cmax_sym]) * self.unit_cost)
                 add(r.priority, pairs * M * self.wc(r.weight) * raw, rpos,
-                    f"the weight of {r.name} ({num_text(r.weight)}) with {cost_what}")
+                    lambda r=r: f"the weight of {r.name} ({num_text(r.weight)}) with {cost_what()}")
             elif isinstance(r, WastedTime):
                 add(r.priority, len(r.agents) * self.wt(r.weight) * 3 * span, rpos,
-                    f"the weight of {r.name} ({num_text(r.weight)}) with schedules of up to "
-                    f"{span} time quanta")
+                    lambda r=r: f"the weight of {r.name} ({num_text(r.weight)}) with schedules "
+                                f"of up to {span} time quanta")
             elif isinstance(r, IntricateLinks):
                 add(r.priority, M * (M - 1) // 2 * self.w(r.weight), rpos,
-                    f"the weight of {r.name} ({num_text(r.weight)}) with up to {M * (M - 1) // 2} links")
+                    lambda r=r: f"the weight of {r.name} ({num_text(r.weight)}) with up to "
+                                f"{M * (M - 1) // 2} links")
         for level, parts in sorted(levels.items()):
             total = sum(a for a, _, _ in parts)
             if total > MAX_NUMBER:
                 amount, pos, what = max(parts, key=lambda x: x[0])
-                raise HatpError(pos, f"{what}: the ASP planner's objective at priority {level} "
+                raise HatpError(pos, f"{what()}: the ASP planner's objective at priority {level} "
                                      f"could reach {show_number(total)}{scale}, beyond clingo's "
                                      f"{MAX_NUMBER} (docs/language.md, \"Numbers and their range\"); "
                                      f"lower the numbers or --max-steps, or use --planner procedural")

@@ -565,8 +565,8 @@ class AspSession:
                  "translate_s": round(d.get("translate_s", 0.0), 4),
                  "stopped": "time limit"}
         got = self._best_so_far
-        if got is not None:
-            stats["horizons"] = list(got[1])
+        stats["horizons"] = list(got[1]) if got is not None else []
+        stats["models"] = got[0].get("models", 0) if got is not None else 0
         if got is None or "symbols" not in got[0]:
             return PlanResult(report="NO_PLAN", planner="asp", optimal=False, stats=stats)
         result = decode(self.domain, self.facts, got[0]["symbols"])
