@@ -11,7 +11,7 @@ the strongly connected components of more than one atom: how many, their sizes, 
 predicates in them, and the atoms of the largest. Exit 0: tight; 1: loops; 2: bad input.
 --encodings grounds another encodings directory (a variant under study) with the same facts.
 
-Session 7 found the loops this way (docs/architecture.md, "Positive loops").
+docs/architecture.md, "Positive loops", tells what the loops were and how they went.
 """
 
 from __future__ import annotations

@@ -81,8 +81,8 @@ def test_without_belief_management_the_program_is_tight(domain, problem, horizon
 def test_with_belief_management_the_program_is_tight(scenario, horizon):
     # an inserted communication action's preconditions are nodes of their own (facts.py,
     # stage "comm") and no executed action derives its own preconditions' contexts
-    # (decomposition.lp). Before (session 20) clean_table_7 to 9 ticks had 10 loops of
-    # 4,318 atoms: the inserted action's evaluation supported the reads that insert it
+    # (decomposition.lp). Otherwise clean_table_7 to 9 ticks has 10 loops of 4,318 atoms:
+    # the inserted action's evaluation supports the reads that insert it
     h, found = tightness.ground_loops([str(ROOT / "scenarios" / scenario)], horizon=horizon)
     assert horizon is None or h == horizon
     assert found == [], f"{len(found)} loops, the largest {max(map(len, found))} atoms"

@@ -25,7 +25,7 @@ PREPAID = [
     ([SCEN / "recursion.hatp"], None),
     ([SCEN / "fetch_deliver.hatp"], SCEN / "fetch_deliver_costs.py"),
     ([SCEN / "second_decomposition.hatp"], None),
-    # social rules kept (session 22): the penalties add to the same level-1 sum
+    # social rules kept: the penalties add to the same level-1 sum
     ([SCEN / "effort_balancing.hatp"], None),
     ([SCEN / "wasted_time.hatp"], None),
     ([TRANSPORT / "domain.hddl", TRANSPORT / "pfile01.hddl"], None),
@@ -82,7 +82,7 @@ def test_a_question_scenario_asks_the_same_and_its_plan_costs_what_clasp_minimiz
 
 
 def test_social_rules_are_prepaid_too():
-    """Since session 22 the charges are made where social rules are kept as well (facts.py,
+    """The charges are made where social rules are kept as well (facts.py,
     prepaid_costs): effort_balancing prepays with its rule, as without it."""
     domain, _ = load_scenario([str(SCEN / "effort_balancing.hatp")])
     assert domain.social_rules
@@ -102,8 +102,8 @@ def test_the_proof_solve_sees_the_bound_while_it_searches():
     branch still running after 45 ticks that costs at most 18. With its list paid for as it
     is made, a branch is cut as soon as its cost so far and its list's least cost reach 19,
     and the question is refuted within 500 conflicts. Charged only at the cut (tick 46), the
-    list's cost came too late to cut anything: more than 5,000 conflicts and no answer
-    (measured at cb06e6e), and the whole optimization was not proven in 60 s."""
+    list's cost comes too late to cut anything: more than 5,000 conflicts and no answer,
+    and the whole optimization is not proven in 60 s."""
     domain, _ = load_scenario([str(TRANSPORT / "domain.hddl"), str(TRANSPORT / "pfile02.hddl")])
     s = AspSession(domain, PlanOptions())
     s._ground_to(45)

@@ -54,7 +54,7 @@ so far (appending an action never moves an earlier one); effort balancing counts
 Where no branch can end with a question, a node whose search found no plan and cut nothing by
 the bound is a dead end: the same state and task list (and named interchangeable objects)
 with no more actions left is not searched again; where the objective is the actions' cost
-alone, neither is one searched at a cost no higher (session 10; Planner.search,
+alone, neither is one searched at a cost no higher (Planner.search,
 docs/architecture.md).
 """
 

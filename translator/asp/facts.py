@@ -322,8 +322,8 @@ class Reifier:
         self.out.append(s)
 
     # ------------------------------------------------------------------ nodes (hash-consed)
-    # Nodes are shared between condition trees of one stage only (in_stage; session 10, and
-    # with belief management since session 21). A tick evaluates its conditions in stages: a
+    # Nodes are shared between condition trees of one stage only (in_stage), with belief
+    # management too. A tick evaluates its conditions in stages: a
     # front task's goal, the preconditions of its alternatives or of the action (stage 0), of
     # an inserted communication action ("comm", belief management); the filters of its i-th
     # binding (stage i), reached when a context of the stage before it passed; an executed
@@ -425,8 +425,8 @@ class Reifier:
 
     @contextlib.contextmanager
     def in_stage(self, stage):
-        """Reify with the nodes of `stage` (node()). With belief management as well since
-        session 21: there the communication actions' preconditions are a stage of their own
+        """Reify with the nodes of `stage` (node()). With belief management as well: there
+        the communication actions' preconditions are a stage of their own
         ("comm", action()), so the program is tight there too (docs/architecture.md,
         "Positive loops")."""
         old = self.stage
@@ -1917,7 +1917,7 @@ class Reifier:
         # matched); seqmatch/3 joins the steps on those over consecutive visible actions.
         # Joining the actions themselves grounded a match for every pair of actions at every
         # pair of ticks: the clean-table giveBack pattern (the objects are its own to each
-        # step) grew as N^4 with the tapes (session 13: 10.6 k rules at 8 tapes).
+        # step) grew as N^4 with the tapes (10.6 k rules at 8 tapes).
         names = {s.action for s in r.pattern}
         with_comm = any(self.d.action(n) is not None and self.d.action(n).is_comm for n in names)
         rid = q(r.name)
@@ -2255,9 +2255,8 @@ class Reifier:
         levels of a question branch, which break ties between questions of the same cost
         (any of which S11 allows); a complete plan is preferred at the level above, so a
         question's charges never decide between it and a plan. Where social rules are kept
-        too (since session 22): the unordered clean-table with 8 tapes was proven optimal in
-        307.5 s against 567.0 s side by side; session 20 had kept them apart when that made
-        the 4- and 5-tape searches slower, before session 21's tight program.
+        too: with them the unordered clean-table with 8 tapes is proven optimal in about half
+        the time.
         docs/architecture.md, "Costs paid in advance"."""
         val = None if self.o.first else self.least_cost_of
         if val is None:

@@ -3,7 +3,7 @@
 Why: every ground() call prepares anew each statement of the parts it instantiates, whether
 or not the statement can derive anything. For the paper's scenarios that preparation was
 most of the grounding time: a call of `step(k)` that derives nothing cost 30-45 ms, for 300
-statements (session 17), and a domain without question actions still paid for their rules.
+statements, and a domain without question actions still paid for their rules.
 
 A statement whose positive body names a predicate that no fact and no live statement can
 derive never fires, and dropping it leaves every answer set as it was. So, once `base` is

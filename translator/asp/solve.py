@@ -222,10 +222,9 @@ class AspSession:
         self.facts: Facts = reify(domain, options, self.variants)
         self.translate_s = time.perf_counter() - t0
         # --no-init-moms: clasp otherwise gives every variable an initial score from its
-        # binary implications (MOMS). Side by side (session 11): the 16-tape clean-table's
-        # search 72 s to 33 s and 66 s to 31 s in two runs, Rover p04's preparation at 102
-        # ticks 16.5 s to 12.9 s, the IPC coverage unchanged (32 of 45 both), ct5u 32.0 s
-        # against 34.5 s
+        # binary implications (MOMS); without that initialisation the 16-tape clean-table's
+        # search takes half the time and Rover p04's preparation at 102 ticks a fifth less,
+        # the IPC coverage unchanged
         args = ["--opt-mode=opt", "--heuristic=Domain", "--no-init-moms", "-W", "none"]
         if options.threads and options.threads > 1:
             args += ["-t", str(options.threads)]
@@ -343,7 +342,7 @@ class AspSession:
     def _tick_names_from(self, k: int, h: int) -> bool:
         """Whether tick k and the ticks after it are ground with per-tick names (ticks.py).
         They pay where a tick derives many atoms and many ticks are ground: then each
-        tick's rules would scan large domains. Measured in session 6 (atoms per tick over
+        tick's rules would scan large domains. Measured (atoms per tick over
         the first 8 ticks, docs/architecture.md): faster from 1 k atoms per tick (Rover p04
         74 s to 42 s, Childsnack p04 36 s to 28.5 s, clean-table, Depots p02), slower below
         0.6 k (Towers, Blocksworld, Transport, Barman, Robot, Satellite, Rover p01), where
