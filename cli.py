@@ -17,8 +17,11 @@ import os
 import sys
 import time
 
-# --time-limit counts from here (translator/asp/solve.py, AspSession: started)
+# --time-limit counts from the process's first line when the process is the command
+# (run_and_exit), else from main()'s call (click's test runner, a program calling main()):
+# translator/asp/solve.py, AspSession's `started`
 _STARTED = time.perf_counter()
+_COUNT_FROM_IMPORT = [False]      # set by run_and_exit for its one call of main()
 from typing import Callable, Optional
 
 import click
@@ -187,6 +190,10 @@ def main() -> None:
       3    run --interactive: the input ended at the prompt, no answer
       130  interrupted (Ctrl-C)
     """
+    global _STARTED
+    if not _COUNT_FROM_IMPORT[0]:
+        _STARTED = time.perf_counter()
+    _COUNT_FROM_IMPORT[0] = False
 
 
 @main.command()
@@ -467,6 +474,7 @@ def run_and_exit() -> None:
     flushed first; the exit code is click's. Ctrl-C ends the process with exit 130
     (`_take_sigint`)."""
     _take_sigint()
+    _COUNT_FROM_IMPORT[0] = True
     try:
         main()
         code = 0
