@@ -236,6 +236,35 @@ def clean_table(tapes: int, agents: int = 2, seed: int = 0, divergences: int = 0
     return "\n".join(lines) + "\n"
 
 
+# The communication actions and their mapping, the same in the clean-table and the
+# independent-fetch families (those of scenarios/clean_table_7.hatp); the HTN block's end.
+_COMMUNICATION = """\
+  commAction GiveInformationAbout(Agent A, Agent B, Entity E, Attribute T) {
+    preconditions { A.isInRoom == B.isInRoom; };
+    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(A).T; }); };
+    cost { 1 };
+    duration { 1 };
+  }
+  commAction ForceInformation(Agent A, Agent B, Entity E, Attribute T) {
+    preconditions { A.isInRoom == B.isInRoom; };
+    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(A).T; }); };
+    cost { 2 };
+    duration { 2 };
+  }
+  commAction AskForInformation(Agent A, Agent B, Entity E, Attribute T) {
+    preconditions { A.isInRoom == B.isInRoom; };
+    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(B).T; }); };
+    cost { 1 };
+    duration { 1 };
+  }
+  beliefManagement {
+    information { GiveInformationAbout; };
+    contradiction { ForceInformation; };
+    question { AskForInformation; };
+  }
+}"""
+
+
 _CLEAN_TABLE_HTN = """HTN {
   // PutInto(O, C): put the tape O into the container C (scenarios/clean_table_7.hatp).
   method PutInto(GameArtifact O, Container C) {
@@ -288,30 +317,7 @@ _CLEAN_TABLE_HTN = """HTN {
     cost { 2 };
     duration { 2 };
   }
-  commAction GiveInformationAbout(Agent A, Agent B, Entity E, Attribute T) {
-    preconditions { A.isInRoom == B.isInRoom; };
-    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(A).T; }); };
-    cost { 1 };
-    duration { 1 };
-  }
-  commAction ForceInformation(Agent A, Agent B, Entity E, Attribute T) {
-    preconditions { A.isInRoom == B.isInRoom; };
-    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(A).T; }); };
-    cost { 2 };
-    duration { 2 };
-  }
-  commAction AskForInformation(Agent A, Agent B, Entity E, Attribute T) {
-    preconditions { A.isInRoom == B.isInRoom; };
-    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(B).T; }); };
-    cost { 1 };
-    duration { 1 };
-  }
-  beliefManagement {
-    information { GiveInformationAbout; };
-    contradiction { ForceInformation; };
-    question { AskForInformation; };
-  }
-}"""
+""" + _COMMUNICATION
 
 
 # --------------------------------------------------------------------------- fetch and deliver
@@ -536,7 +542,7 @@ def fetch(items: int, agents: int = 2, seed: int = 0, rule: Optional[str] = None
                 add(f"  {o}({h2}).isAt = {'known' if h2 == h else 'unknown'};")
             world.append(f"{o}.isAt = {at[o]};")
     add("}")
-    add(_FETCH_HTN)
+    add(_INDEPENDENT_FETCH_HTN)
     rules = {
         "undesirableState": f"  undesirableState firstLeftOut {{ {names[0]}.isIn == NULL; }} penalty 0.5;",
         "undesirableSequence": f"  undesirableSequence humanTwice {{ Carry({humans[0]}, O, B); "
@@ -555,7 +561,7 @@ def fetch(items: int, agents: int = 2, seed: int = 0, rule: Optional[str] = None
     return "\n".join(lines) + "\n"
 
 
-_FETCH_HTN = """HTN {
+_INDEPENDENT_FETCH_HTN = """HTN {
   // Fetch(O): someone who reaches the place where O is carries it into the box.
   method Fetch(Item O) {
     {
@@ -571,30 +577,7 @@ _FETCH_HTN = """HTN {
     cost { 2 };
     duration { 2 };
   }
-  commAction GiveInformationAbout(Agent A, Agent B, Entity E, Attribute T) {
-    preconditions { A.isInRoom == B.isInRoom; };
-    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(A).T; }); };
-    cost { 1 };
-    duration { 1 };
-  }
-  commAction ForceInformation(Agent A, Agent B, Entity E, Attribute T) {
-    preconditions { A.isInRoom == B.isInRoom; };
-    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(A).T; }); };
-    cost { 2 };
-    duration { 2 };
-  }
-  commAction AskForInformation(Agent A, Agent B, Entity E, Attribute T) {
-    preconditions { A.isInRoom == B.isInRoom; };
-    effects { FORALL(Agent X, { X != A; X != B; X.isInRoom == A.isInRoom; }, { E(X).T = E(B).T; }); };
-    cost { 1 };
-    duration { 1 };
-  }
-  beliefManagement {
-    information { GiveInformationAbout; };
-    contradiction { ForceInformation; };
-    question { AskForInformation; };
-  }
-}"""
+""" + _COMMUNICATION
 
 
 # --------------------------------------------------------------------------- command line
