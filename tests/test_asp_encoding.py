@@ -417,6 +417,7 @@ def test_program_text_is_a_complete_program():
     d = dom(BASE, TWO, "1: Put(T1, B1);")
     text = program_text(d, OPTS)
     assert "#program step(k)." in text and "rtask(1,1)." in text
+    assert text.startswith("% A multi-shot program") and "stop(h+1)" in "".join(text.splitlines()[:6])
     assert 'task(1,t("Put","T1","B1")).' in text     # what the task's number stands for
 
 

@@ -133,12 +133,23 @@ def split_encodings(facts: Facts, encodings: Optional[str] = None) -> SplitProgr
     return sp
 
 
+# The first lines of `hatp translate`: how the planner solves the program it prints
+MULTI_SHOT_NOTE = """\
+% A multi-shot program (docs/architecture.md, "How the ASP planner finds and proves the
+% optimum"): the planner grounds #program base, then step(k) for k = 1, 2, ... and horizon(h),
+% and at each horizon h solves twice, with the external stop(h+1) (the best branch finished
+% within h ticks) and with trunc(h+1) (a branch still running after h ticks: the optimality
+% proof), deepening h until no such branch can cost less. clingo run on this text alone grounds
+% base only; the encodings' manifest is encodings/hatp.lp.
+"""
+
+
 def program_text(domain: Domain, options: PlanOptions) -> str:
     """Facts and encodings, as one clingo program. solve.py grounds `base`, then `step(k)`
     for k = 1, 2, ... up to the horizon h + 1 and `horizon(h)`, solving with the externals
     stop(h+1) (a finished branch) and trunc(h+1) (the optimality proof), deepening h."""
     facts = reify(domain, options)
-    return ("% ---- facts (translator/asp/facts.py)\n#program base.\n" + facts.text
+    return (MULTI_SHOT_NOTE + "% ---- facts (translator/asp/facts.py)\n#program base.\n" + facts.text
             + "#program step(k).\n" + facts.step_rules + "\n" + encodings_text()
             + f"\n% horizon bound of the translator: {facts.horizon} ticks\n")
 
