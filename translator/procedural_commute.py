@@ -333,8 +333,8 @@ class CommuteAnalysis:
                     children.add((s.task, tuple(combo)))
         return _Direct(reads, set(), set(), set(), children, names)
 
-    def _simple_term(self, t, env) -> frozenset:
-        """The values a subtask argument may take (Planner.linearize evaluates them)."""
+    def _plain_values(self, t, env) -> Optional[frozenset]:
+        """The values of a variable, object, literal or `myself`; None for another term."""
         tt = type(t)
         if tt is Var:
             if t.name not in env:
@@ -342,11 +342,18 @@ class CommuteAnalysis:
             return env[t.name]
         if tt is ObjRef:
             return frozenset((t.name,))
-        if tt is Lit:
+        if tt is Lit or tt is BeliefLit:
             return frozenset((t.value,))
         if tt is Myself:
             return frozenset((self.w.myself,))
-        raise _Opaque()             # a state-dependent argument: not followed
+        return None
+
+    def _simple_term(self, t, env) -> frozenset:
+        """The values a subtask argument may take (Planner.linearize evaluates them)."""
+        values = self._plain_values(t, env)
+        if values is None:
+            raise _Opaque()         # a state-dependent argument: not followed
+        return values
 
     def _primitive(self, action, args: tuple) -> _Direct:
         w = self.w
@@ -568,16 +575,9 @@ class CommuteAnalysis:
         tt = type(t)
         if tt is AttrRef:
             return self._ref(t, env, reads)
-        if tt is Var:
-            if t.name not in env:
-                raise _Opaque()
-            return env[t.name]
-        if tt is ObjRef:
-            return frozenset((t.name,))
-        if tt is Lit or tt is BeliefLit:
-            return frozenset((t.value,))
-        if tt is Myself:
-            return frozenset((self.w.myself,))
+        values = self._plain_values(t, env)
+        if values is not None:
+            return values
         if tt is Size:
             self._ref(t.ref, env, reads)
             return TOP
