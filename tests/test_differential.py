@@ -119,9 +119,20 @@ def disagreement(domain, options) -> Optional[str]:
     return None
 
 
+_FAILURES: list[str] = []
+
+
+def _failures_folder() -> str:
+    """A new directory of this run's own (mkdtemp: mode 0700, a name no one else holds), so
+    that no one else can plant or read the pickles kept there."""
+    if not _FAILURES:
+        _FAILURES.append(tempfile.mkdtemp(prefix="hatp-failures-"))
+    return _FAILURES[0]
+
+
 def _save(domain, options, prefix: str = "disagreement") -> str:
     """Keep a failing scenario for `python tests/test_differential.py minimize FILE`."""
-    folder = os.environ.get("HATP_FAILURES", os.path.join(tempfile.gettempdir(), "hatp_failures"))
+    folder = os.environ.get("HATP_FAILURES") or _failures_folder()
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, f"{prefix}_{abs(hash(to_hatp(domain))) % 10**10}.pickle")
     with open(path, "wb") as fh:
