@@ -19,7 +19,7 @@ procedural planner must finish in well under a second).
 `belief_configurations()` draws belief configurations of the clean-the-table family of the
 paper (bench/generate.py writes the scenario; tests/test_beliefs_property.py uses them).
 
-Every domain is well-formed per LANGUAGE.md: every name is declared, arities and types agree
+Every domain is well-formed per docs/language.md: every name is declared, arities and types agree
 (a comparison relates values of one type, `<` only numbers, `in` an element of the set's
 type), effects never write static attributes, `known` is never myself's value, `E(A)` forms
 appear only when myself is declared, communication actions have the prototype
@@ -1030,7 +1030,7 @@ def _subtask(s: Subtask) -> str:
 
 
 def to_hatp(domain: Domain) -> str:
-    """The domain as HATP text (LANGUAGE.md), for failure reports and parser round trips.
+    """The domain as HATP text (docs/language.md), for failure reports and parser round trips.
     A problem goal (HDDL only) has no HATP syntax: it is printed as a comment."""
     out = ["factdatabase {"]
     if domain.types:

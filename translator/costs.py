@@ -1,4 +1,4 @@
-"""Cost, duration and order-function values (LANGUAGE.md section 6, docs/semantics.md S24).
+"""Cost, duration and order-function values (docs/language.md section 6, docs/semantics.md S24).
 
 HATP reads cost functions from a Python file; this module loads that file and evaluates the
 expressions of `cost { }`, `duration { }` and SELECTORDERED order functions for ground
@@ -87,7 +87,7 @@ def number_phrase(x: Number) -> str:
 
 
 def to_number(x: object, pos: Pos, what: str) -> Number:
-    """Numbers as exact values rounded to 3 decimals (LANGUAGE.md section 6), at most
+    """Numbers as exact values rounded to 3 decimals (docs/language.md section 6), at most
     MAX_NUMBER in magnitude. A float is converted exactly before it is rounded, so that no
     float arithmetic can overflow; inf and nan are errors."""
     if isinstance(x, bool) or not isinstance(x, (int, float, Fraction)):

@@ -11,7 +11,7 @@ Runtime values (initial state, world, literals) are represented as:
   int / decimal      -> int / fractions.Fraction (exact; decimals are written with at most 3 places)
   bool               -> bool
   NULL               -> None
-  unknown / known    -> UNKNOWN / KNOWN      (belief values, see LANGUAGE.md sections 3 and 7)
+  unknown / known    -> UNKNOWN / KNOWN      (belief values, see docs/language.md sections 3 and 7)
   set value          -> frozenset of the above
   attribute name     -> AttrName("isIn")    (the 4th parameter of a communication action)
 """

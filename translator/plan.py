@@ -1,4 +1,4 @@
-"""The result of planning: the JSON object of OUTPUT.md as dataclasses.
+"""The result of planning: the JSON object of docs/output.md as dataclasses.
 
 Both planners return a PlanResult; the validator replays one; the output module prints one.
 It carries data only. Task ids are canonical so that plans of the two planners compare:

@@ -538,7 +538,7 @@ class Executor:
              participants) -> Union[None, Asked, _NoKnower]:
         """Evaluate every effect in the state before the action, recording the writes of the
         active ones. Every part is evaluated (both IF branches, every FORALL object), so that
-        the reads are complete (LANGUAGE.md section 5: all branches of OR and IF count)."""
+        the reads are complete (docs/language.md section 5: all branches of OR and IF count)."""
         for eff in effects:
             if isinstance(eff, (Assign, SetAdd, SetRemove)):
                 self.simple(eff, env, ev, out, active)

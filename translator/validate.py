@@ -1473,7 +1473,7 @@ def _show_where(where: tuple) -> str:
 
 
 class _PlanReader:
-    """The JSON of a plan checked field by field against OUTPUT.md's format: every value of the
+    """The JSON of a plan checked field by field against docs/output.md's format: every value of the
     wrong type, a number out of range or text that is not Unicode is a HatpError at the value
     (`locate(path)` gives its position in the file)."""
 
@@ -1665,7 +1665,7 @@ def _param(domain: Domain, v: Any, type_name: Optional[str]) -> Value:
 
 def result_from_json(domain: Domain, obj: Any,
                      locate: Optional[Callable[[tuple], Pos]] = None) -> PlanResult:
-    """Read OUTPUT.md's JSON back into a PlanResult, parameters resolved to model values
+    """Read docs/output.md's JSON back into a PlanResult, parameters resolved to model values
     (entity names, AttrName for Attribute parameters, None for "NULL", StrVal for strings).
     Every value of the wrong shape is a HatpError at `locate(path)` (plan.PlanFile.pos; without
     it, at <plan>:1:1), never another exception."""
