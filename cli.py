@@ -308,7 +308,7 @@ def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first,
 
 
 @main.command()
-@click.argument("paths", nargs=-1, required=True, metavar="DOMAIN...", type=click.Path(dir_okay=False))
+@click.argument("paths", nargs=-1, required=True, metavar="DOMAIN...", type=click.Path())
 @click.option("--costs", multiple=True, metavar="DOMAIN=FILE",
               help="The cost functions of a domain, by its name (repeatable).")
 @click.option("--name", "names", multiple=True, metavar="NAME",
@@ -381,7 +381,7 @@ def serve(paths, costs, names, host, port, workers, max_time_limit, cache_size, 
 
 @main.command()
 @_with(scenario_args + plan_args)
-@click.option("--vary", "vary", required=True, type=click.Path(dir_okay=False),
+@click.option("--vary", "vary", required=True, type=click.Path(),
               help="The varied beliefs and their alternatives (docs/sweep.md), e.g. "
                    "'BLACK_TAPE(HERAKLES).isIn = unknown | BLUE_TRASHBIN | known;'.")
 @click.option("--planner", type=click.Choice(["asp", "procedural", "both"]), default="asp",

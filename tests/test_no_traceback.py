@@ -425,3 +425,12 @@ def test_a_file_name_that_is_not_utf8(tmp_path):
     p = subprocess.run([sys.executable, "cli.py", "check", bad], cwd=ROOT, capture_output=True,
                        timeout=300, env={**os.environ, "HATP_ASP_PARSE_CACHE": "1"})
     assert p.returncode == 0, p.stderr
+
+
+@pytest.mark.parametrize("vary", ["/dev/zero", "{d}"])
+def test_a_vary_file_that_is_not_a_regular_file(tmp_path, vary):
+    """The --vary file is read as a scenario is: a device (read whole, it would fill the
+    memory) or a directory is refused before reading, in one line."""
+    path = vary.format(d=tmp_path)
+    message = one_error(cli("sweep", "scenarios/clean_table_7.hatp", "--vary", path), path, "1:1")
+    assert message.startswith("cannot read the --vary file: ")

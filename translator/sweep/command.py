@@ -9,11 +9,10 @@ import sys
 import time
 from typing import Callable, Optional
 
-from ..errors import HatpError
-from ..model import Domain, Pos
+from ..model import Domain
 from ..options import PlanOptions
 from . import engine, results
-from .vary import VarySpec, parse_vary
+from .vary import VarySpec, parse_vary, read_vary_text
 from .worker import SweepJob
 
 
@@ -68,11 +67,7 @@ def sweep(base: Domain, paths, costs, task, vary_path: str, options: PlanOptions
           echo: Callable[[str], None]) -> int:
     """Plan the configurations, print the summary, write the files; the exit code (1 when
     the planners disagree on a configuration)."""
-    try:
-        with open(vary_path, encoding="utf-8") as fh:
-            text = fh.read()
-    except (OSError, UnicodeDecodeError) as err:
-        raise HatpError(Pos(vary_path, 1, 1), f"cannot read the --vary file: {err}") from None
+    text = read_vary_text(vary_path)
     spec = parse_vary(text, vary_path, base)
     job = SweepJob(tuple(paths), costs, task, vary_path, text, options, planner, run, max_rounds)
     indices = selected(spec, sample, seed)

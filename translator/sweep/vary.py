@@ -317,11 +317,12 @@ def _word(name: str) -> str:
     return name.lower()
 
 
-def read_vary(path: str, base: Domain) -> VarySpec:
-    """The --vary file at `path`, parsed (an unreadable file is an error at its line 1)."""
+def read_vary_text(path: str) -> str:
+    """The text of the --vary file at `path`, read as a scenario is (frontend.read_source: a
+    regular file within the input size bound, UTF-8); one that cannot be read is an error
+    at its line 1."""
+    from ..frontend import read_source
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except (OSError, UnicodeDecodeError) as err:
-        raise HatpError(Pos(path, 1, 1), f"cannot read the --vary file: {err}") from None
-    return parse_vary(text, path, base)
+        return read_source(path)
+    except HatpError as err:
+        raise HatpError(err.pos, f"cannot read the --vary file: {err.message}") from None
