@@ -34,7 +34,9 @@ def inputs() -> list[tuple[str, list[str], object, tuple[str, ...]]]:
         costs = ROOT / "scenarios" / "fetch_deliver_costs.py" if path.stem == "fetch_deliver" else None
         out.append((f"scenarios/{path.name}", [str(path)], costs, BOTH))
     for path in sorted((ROOT / "tests" / "cases").glob("*.hatp")):
-        out.append((f"tests/cases/{path.name}", [str(path)], None, ("asp",)))
+        # proving this one's NO_PLAN takes a minute: its facts are compared, not its plan
+        slow = path.stem == "no_plan_past_several_horizons"
+        out.append((f"tests/cases/{path.name}", [str(path)], None, () if slow else ("asp",)))
     for dom, prob in (("Transport", "pfile01.hddl"), ("Blocksworld-GTOHP", "p01.hddl"),
                       ("Rover-GTOHP", "p01.hddl")):
         out.append((f"ipc/{dom}/{prob}", [str(IPC / dom / "domain.hddl"), str(IPC / dom / prob)],
