@@ -9,7 +9,7 @@ error is click's usage error (`Error: Invalid value for ...`), also exit 2.
 
 from __future__ import annotations
 
-# Each command imports what it needs when it runs (translator.validate, render, procedural,
+# Each command imports what it needs when it runs (translator.validator.validate, render, procedural,
 # hddl... are large): every process pays for its imports (issue 6, bench/startup.py).
 import functools
 import math
@@ -46,7 +46,7 @@ def _fail_on_input_errors(fn: Callable) -> Callable:
 def _load(paths: tuple[str, ...], costs: Optional[str], task: Optional[str]):
     """The scenario's model, its warnings printed; the command's options that name something
     in the domain (--no-rule) are checked against it here, where it first exists."""
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     domain, warnings = load_scenario(paths, costs=costs, task=task)
     for w in warnings:
         click.echo(str(w), err=True)
@@ -109,7 +109,7 @@ def _planner(name: str):
             _RETAINED.append(session)
             return session.solve()
     else:
-        from translator.procedural import solve
+        from translator.procedural.search import solve
     return solve
 
 
@@ -201,7 +201,7 @@ def main() -> None:
 @_fail_on_input_errors
 def check(paths, task, costs):
     """Parse and validate a scenario; print a summary of it."""
-    from translator.summary import summary
+    from translator.presentation.summary import summary
     domain = _load(paths, costs, task)
     click.echo(summary(domain))
 
@@ -265,7 +265,7 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
 def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, plan_file):
     """Replay a JSON plan against the scenario; exit 0 if it is valid, 1 if not."""
     from translator.plan import read_plan_file
-    from translator.validate import result_from_json, validate as replay
+    from translator.validator.validate import result_from_json, validate as replay
     domain = _load(paths, costs, task)
     plan = read_plan_file(plan_file)
     problems = replay(domain, result_from_json(domain, plan.data, plan.pos),
@@ -282,7 +282,7 @@ def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, firs
 @_fail_on_input_errors
 def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress):
     """Run both planners on one scenario: plans, objectives, times, and whether they agree."""
-    from translator.compare import compare_planners
+    from translator.validator.compare import compare_planners
     domain = _load(paths, costs, task)
     text, agree = compare_planners(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
                                                     no_symmetry, progress, no_reduction=no_reduction))
@@ -298,7 +298,7 @@ def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first
 def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress,
            output, planner):
     """Draw the agents' streams on a time axis (SVG, or HTML with the decomposition tree)."""
-    from translator.render import check_output, render_file
+    from translator.presentation.render import check_output, render_file
     domain = _load(paths, costs, task)
     check_output(output)
     result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
@@ -332,7 +332,7 @@ def serve(paths, costs, names, host, port, workers, max_time_limit, cache_size, 
     GET /domains, the OpenAPI description at /openapi.json. Each DOMAIN is a HATP file, or an
     HDDL domain file followed by its problem file; each is loaded, checked and ground at
     start. SIGTERM stops it after the responses in flight."""
-    from translator.frontend import is_hddl, load_scenario, read_source
+    from translator.frontend.load import is_hddl, load_scenario, read_source
     try:
         from translator.service.app import ServeError, domain_info, serve as run_server
     except ModuleNotFoundError as err:
@@ -422,7 +422,7 @@ def sweep(paths, task, costs, max_steps, max_depth, time_limit, threads, first, 
 
 
 def _print(domain, result, fmt: str) -> None:
-    from translator import output
+    from translator.presentation import output
     from translator.plan import to_json
     if fmt == "json":
         import json

@@ -30,7 +30,7 @@ import clingo  # noqa: E402
 from translator.asp import prune  # noqa: E402
 from translator.asp import solve as S  # noqa: E402
 from translator.errors import HatpError  # noqa: E402
-from translator.frontend import load_scenario  # noqa: E402
+from translator.frontend.load import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 
 

@@ -146,7 +146,7 @@ def time_first_plan(path: Path, timeout: float) -> Optional[float]:
 
 def main(argv: list[str]) -> int:
     sys.path.insert(0, str(ROOT))
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     domain, _ = load_scenario((argv[0],))
     plan, seconds = build_and_plan(domain)
     if "--json" in argv:

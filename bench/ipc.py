@@ -4,7 +4,7 @@ Runs the first N instances of each domain with each planner and mode, one subpro
 (`python cli.py solve DOMAIN PROBLEM --format json ...`), so that a hang or a memory blow-up is
 contained: a per-instance time limit (wall clock, for all the horizons tried together), an
 address-space limit, wall time and the child's peak memory (ru_maxrss from wait4) measured.
-Every plan is replayed by translator/validate.py. Prints coverage and times per domain as a
+Every plan is replayed by translator/validator/validate.py. Prints coverage and times per domain as a
 table; `--csv FILE` writes one row per run.
 
 Horizon (`--max-steps`): with `--max-steps auto` (the default) the bound starts at a lower
@@ -100,7 +100,7 @@ def check_data(data: str, domains: list[str], instances: int) -> str:
 
 def lower_bound(domain_file: str, problem_file: str) -> int:
     """The fewest actions the root tasks can decompose into (methods only, no preconditions)."""
-    from translator.hddl import parse_hddl
+    from translator.frontend.hddl import parse_hddl
     with open(domain_file) as f:
         dt = f.read()
     with open(problem_file) as f:
@@ -256,9 +256,9 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
 
 
 def validate_plan(dfile: str, pfile: str, obj: dict, h: int, depth: Optional[int]) -> list[str]:
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     from translator.options import PlanOptions
-    from translator.validate import result_from_json, validate
+    from translator.validator.validate import result_from_json, validate
     d, _ = load_scenario((dfile, pfile))
     result = result_from_json(d, obj)
     return validate(d, result, PlanOptions(max_steps=h, max_depth=depth,

@@ -34,7 +34,7 @@ def replan_rounds(path: Path) -> list[float]:
     """Per-round solve times of `run` in one process (the ASP session reuses its grounding)."""
     sys.path.insert(0, str(ROOT))
     from translator.driver import run_rounds
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     from translator.options import PlanOptions
     domain, _ = load_scenario((str(path),))
     result = run_rounds(domain, "asp", PlanOptions(), echo=lambda s: None)

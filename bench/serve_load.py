@@ -181,7 +181,7 @@ def warm_compare() -> list[str]:
     on its first request and solved again on the later ones. Per scenario: the first
     grounding and solve, and the median of 10 later solves."""
     from translator.asp.solve import AspSession
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     from translator.model import KNOWN, UNKNOWN, InitialValue
     from translator.options import PlanOptions
     from contextlib import redirect_stderr

@@ -91,7 +91,7 @@ def ground_loops(paths, horizon=None, encodings=None):
     horizon(h); the horizon h and the loops, each a list of clingo symbols (None for an
     auxiliary atom). HatpError for bad input."""
     from translator.asp import solve as asp
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     from translator.options import PlanOptions
 
     domain, _ = load_scenario(tuple(paths))

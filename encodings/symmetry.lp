@@ -1,5 +1,5 @@
 % ============================================================================ symmetry
-% Interchangeable objects (translator/symmetry.py: every permutation of a class maps the
+% Interchangeable objects (translator/frontend/symmetry.py: every permutation of a class maps the
 % problem to itself). Of the plans that rename each other, the one kept names the objects of
 % a class in declaration order: a task naming an object is put on the list only once the
 % object before it in its class has been named by a task on the list, or by an earlier

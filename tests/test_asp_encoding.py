@@ -1,7 +1,7 @@
 """Encoding unit tests for the ASP planner: one tiny domain per construct, the exact plan or
 objective worked out by hand from docs/semantics.md.
 
-Domains are written in HATP and parsed (translator/parser.py); two tests build the model
+Domains are written in HATP and parsed (translator/frontend/parser.py); two tests build the model
 directly so that the ASP side does not depend on the parser only.
 """
 
@@ -18,7 +18,7 @@ from translator.model import (AGENT, And, Action, Assign, AttrRef, Attribute, Co
                               EntityType, InitialValue, Lit, Method, Decomposition, Obj, ObjRef,
                               Param, Problem, Subtask, Var, UNKNOWN, KNOWN)
 from translator.options import PlanOptions
-from translator.parser import parse_hatp
+from translator.frontend.parser import parse_hatp
 from translator.asp.facts import reify
 from translator.asp.solve import AspSession, solve, program_text
 

@@ -17,8 +17,8 @@ import pytest
 from translator.asp.facts import domain_facts
 from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
-from translator.parser import parse_hatp
-from translator.procedural import solve as procedural_solve
+from translator.frontend.parser import parse_hatp
+from translator.procedural.search import solve as procedural_solve
 
 TEXT = """
 factdatabase {
@@ -204,7 +204,7 @@ problem { tasks { 1: Fix(H, R2); 2: Drive(R, K, A, B) > 1; }; }
 
 
 def test_a_dynamic_read_of_an_object_the_filter_rules_out_still_orders_the_schedule():
-    from translator.validate import validate
+    from translator.validator.validate import validate
     domain, opts, asp, proc = solve_both(OPEN_ROADS, "open_roads.hatp")
     assert [p.name for p in asp.primitives] == ["Fix", "Drive"]
     drive = asp.primitives[1]

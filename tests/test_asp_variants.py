@@ -15,7 +15,7 @@ from bench.belief_sweep import _configuration, pairs, statements
 from bench.generate import _Truth, clean_table
 from translator.asp.solve import AspSession, solve
 from translator.options import PlanOptions
-from translator.parser import parse_hatp
+from translator.frontend.parser import parse_hatp
 
 
 def _key(r):

@@ -31,9 +31,9 @@ from strategies import belief_configurations  # noqa: E402
 from translator.model import KNOWN, UNKNOWN, AttrName  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 import translator.asp.solve as asp_solve  # noqa: E402
-import translator.parser as parser  # noqa: E402
-import translator.procedural as procedural  # noqa: E402
-import translator.validate as validate_mod  # noqa: E402
+import translator.frontend.parser as parser  # noqa: E402
+import translator.procedural.search as procedural  # noqa: E402
+import translator.validator.validate as validate_mod  # noqa: E402
 
 # ASP takes seconds per clean-table instance: a tenth of the profile's count (5 in CI, 200 long)
 _SETTINGS = settings(max_examples=max(4, settings.default.max_examples // 10), deadline=None,
@@ -41,7 +41,7 @@ _SETTINGS = settings(max_examples=max(4, settings.default.max_examples // 10), d
 
 
 def load(config):
-    from translator.checks import check_domain
+    from translator.frontend.checks import check_domain
     domain = parser.parse_hatp(config.hatp(), f"clean_table_{config.tapes}_{config.agents}.hatp")
     check_domain(domain)
     return domain

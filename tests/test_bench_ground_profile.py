@@ -13,7 +13,7 @@ spec.loader.exec_module(ground_profile)
 
 def test_the_calls_cover_the_ticks_four_at_a_time_and_sum_to_the_atoms(capsys):
     from translator.asp.solve import AspSession
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     from translator.options import PlanOptions
     path = str(ROOT / "scenarios" / "clean_table_6_1.hatp")
     assert ground_profile.main([path, "--horizon", "8", "--top", "3"]) == 0

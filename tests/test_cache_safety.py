@@ -1,4 +1,4 @@
-"""The caches kept between processes (translator/private_dir.py) in a shared temporary
+"""The caches kept between processes (translator/cache/private_dir.py) in a shared temporary
 directory that another user has prepared: files and symbolic links planted at every name the
 planner may use (its directory, the files in it, the table names beside it, lark's own cache
 name) are never loaded, never written through, and the planner's answer stays right; what a
@@ -26,7 +26,7 @@ DIRNAME = f"hatp-asp-{os.getuid()}"
 # what a run does: the command line's solve (the model, lark's parser, the statement table),
 # check, and a solve with per-tick names (the rewriting ticks.py keeps)
 TICKS = ("import json, sys\n"
-         "from translator.frontend import load_scenario\n"
+         "from translator.frontend.load import load_scenario\n"
          "from translator.asp.solve import solve\n"
          "from translator.options import PlanOptions\n"
          f"domain, _ = load_scenario([{SCENARIO!r}])\n"
@@ -41,10 +41,10 @@ RUNS = (
 
 # lark's own `cache=True` name for the parser as parser.py builds it (the name the planner
 # must not use): found by building it that way
-LARK_NAME = ("import translator.parse_cache as pc\n"
-             "from translator.lark_import import Lark\n"
+LARK_NAME = ("import translator.frontend.parse_cache as pc\n"
+             "from translator.frontend.lark_import import Lark\n"
              "pc.lark_parser = lambda grammar, **options: Lark(grammar, **options, cache=True)\n"
-             "import translator.parser\n")
+             "import translator.frontend.parser\n")
 
 
 def _env(tmpdir) -> dict:

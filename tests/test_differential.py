@@ -41,8 +41,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from strategies import domains, domains_with_rules, plan_options, to_hatp  # noqa: E402
 
 import translator.asp.solve as asp_solve  # noqa: E402
-import translator.procedural as procedural  # noqa: E402
-import translator.validate as validate_mod  # noqa: E402
+import translator.procedural.search as procedural  # noqa: E402
+import translator.validator.validate as validate_mod  # noqa: E402
 
 # 200 examples in CI (issue 3), the long profile's 2000 with HYPOTHESIS_PROFILE=long.
 _SETTINGS = settings(max_examples=max(200, settings.default.max_examples), deadline=None,
@@ -187,7 +187,7 @@ def test_the_long_profile_leaves_out_a_scenario_the_asp_planner_does_not_finish(
         monkeypatch, tmp_path):
     # with a limit below this scenario's ASP time (about 6 s), both() saves it and rejects it
     from hypothesis.errors import UnsatisfiedAssumption
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     from translator.options import PlanOptions
     here = os.path.dirname(os.path.abspath(__file__))
     domain, _ = load_scenario([os.path.join(here, "known", "asp_slow_solve.hatp")],
@@ -235,7 +235,7 @@ def _without(node, path, index):
 def minimize(domain, options, fails: Callable[[object, object], bool], echo=print):
     """Greedy one-element-removal minimization of a failing scenario (checks.py must accept
     every candidate). Returns the smallest (domain, options) found that still fails."""
-    from translator.checks import check_domain
+    from translator.frontend.checks import check_domain
     changed = True
     while changed:
         changed = False

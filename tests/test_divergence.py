@@ -9,10 +9,10 @@ import dataclasses
 from translator.asp.facts import Reifier, reify
 from translator.asp.measure import clean_table
 from translator.asp.solve import solve as asp_solve
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.model import ForallEff
 from translator.options import PlanOptions
-from translator.procedural import solve as procedural_solve
+from translator.procedural.search import solve as procedural_solve
 
 H, A, J = "HERAKLES_HUMAN", "ATHENA_HUMAN", "JIDO_ROBOT"
 

@@ -14,11 +14,11 @@ import pytest
 from click.testing import CliRunner
 
 import cli
-from translator.checks import check_domain
+from translator.frontend.checks import check_domain
 from translator.errors import HatpError
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.model import Pos, Var
-from translator.parser import parse_hatp
+from translator.frontend.parser import parse_hatp
 
 BAD = Path(__file__).parent / "bad"
 
@@ -518,7 +518,7 @@ def test_hddl_needs_a_domain_and_a_problem(tmp_path):
 
 
 def test_hddl_is_told_by_content_and_goes_to_the_hddl_front_end(tmp_path, monkeypatch):
-    import translator.hddl as hddl
+    import translator.frontend.hddl as hddl
     seen = []
     sample = parse_hatp(htn(""), "stand-in")
 
@@ -584,7 +584,7 @@ def test_cli_check_prints_the_summary(tmp_path):
 
 
 def test_summary_without_myself_and_with_set_differences(tmp_path):
-    from translator.summary import summary
+    from translator.presentation.summary import summary
     text = NO_MYSELF.rstrip().rstrip("}") + "CUP.by <<= H;\n}\nHTN {" + ACTIONS + "}\n"
     (domain, _), _ = load_text(tmp_path, text)
     out = summary(domain)

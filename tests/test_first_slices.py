@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 
 import translator.asp.solve as S
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.validate import validate
+from translator.validator.validate import validate
 
 from conftest import ipc_files
 

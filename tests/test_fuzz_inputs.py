@@ -24,14 +24,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from test_mutation import KINDS, apply_mutation
-from translator.checks import check_domain
+from translator.frontend.checks import check_domain
 from translator.errors import HatpError
-from translator.frontend import load_scenario
-from translator.hddl import _lark as hddl_lark, parse_hddl
+from translator.frontend.load import load_scenario
+from translator.frontend.hddl import _lark as hddl_lark, parse_hddl
 from translator.options import PlanOptions
 from translator.plan import parse_plan_text, to_json
-from translator.procedural import solve as procedural
-from translator.validate import result_from_json, validate
+from translator.procedural.search import solve as procedural
+from translator.validator.validate import result_from_json, validate
 
 ROOT = Path(__file__).resolve().parent.parent
 CORPUS = Path(__file__).resolve().parent / "corpus"

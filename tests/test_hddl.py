@@ -1,4 +1,4 @@
-"""The HDDL front end (translator/hddl.py): the IPC 2020 files, the feature tests as unit tests
+"""The HDDL front end (translator/frontend/hddl.py): the IPC 2020 files, the feature tests as unit tests
 of the model they give, the predicate mapping, errors, and small plans checked by the validator.
 
 Fast by default (a few seconds): every domain file and the first two problems of each IPC domain
@@ -16,15 +16,15 @@ import re
 import pytest
 
 from translator.errors import HatpError
-from translator import output
+from translator.presentation import output
 from translator.asp.solve import solve as asp_solve
-from translator.hddl import (HOLDS, WORLD, parse_hddl, read_sexps, read_sexps_lalr, tuple_attr,
+from translator.frontend.hddl import (HOLDS, WORLD, parse_hddl, read_sexps, read_sexps_lalr, tuple_attr,
                              tuple_type)
 from translator.model import (And, Assign, Binding, Compare, ForallEff, IfEff, Lit, Member, Not,
                               ObjRef, Quant, SetAdd, SetRemove, Var)
 from translator.options import PlanOptions
-from translator.procedural import solve as procedural_solve
-from translator.validate import validate
+from translator.procedural.search import solve as procedural_solve
+from translator.validator.validate import validate
 
 import conftest
 

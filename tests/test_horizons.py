@@ -12,9 +12,9 @@ import pytest
 import translator.asp.solve as S
 from translator.asp.facts import reify
 from translator.asp.measure import clean_table
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural import solve as procedural_solve
+from translator.procedural.search import solve as procedural_solve
 
 
 def run_with(left):

@@ -15,9 +15,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import SAMPLES
-from translator.checks import check_domain
+from translator.frontend.checks import check_domain
 from translator.errors import HatpError
-from translator.parser import _LARK, parse_hatp
+from translator.frontend.parser import _LARK, parse_hatp
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
@@ -155,7 +155,7 @@ FETCH_DOMAIN = parse_hatp(SAMPLES["fetch.hatp"], "fetch.hatp")
 def test_mutated_task_options_load_or_fail_inside_the_task_text(mutations, task):
     """`--task` text: success, or an error at `<--task>:1:COL` within the text (or a check
     error about the task, which points at the task too)."""
-    from translator.frontend import TASK_FILE, with_task
+    from translator.frontend.load import TASK_FILE, with_task
     for kind, i, j in mutations:
         task = apply_mutation(task, token_spans_safe(task), kind, i, j)
     try:

@@ -10,8 +10,8 @@ import os
 
 from translator.asp import facts as F
 from translator.asp.solve import AspSession
-from translator.frontend import load_scenario
-from translator.hddl import parse_hddl
+from translator.frontend.load import load_scenario
+from translator.frontend.hddl import parse_hddl
 from translator.options import PlanOptions
 
 from conftest import ipc_files

@@ -22,9 +22,9 @@ from pathlib import Path
 
 import pytest
 
-from translator.frontend import MAX_INPUT_BYTES
-from translator.hddl import MAX_NESTING as HDDL_MAX_NESTING
-from translator.parser import MAX_NESTING
+from translator.frontend.load import MAX_INPUT_BYTES
+from translator.frontend.hddl import MAX_NESTING as HDDL_MAX_NESTING
+from translator.frontend.parser import MAX_NESTING
 from translator.plan import MAX_JSON_DEPTH
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -22,12 +22,12 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from translator import procedural  # noqa: E402
+from translator.procedural import search as procedural  # noqa: E402
 from translator.asp import solve as asp_solve  # noqa: E402
 from translator.asp.facts import Reifier, reify  # noqa: E402
 from translator.costs import MAX_NUMBER  # noqa: E402
 from translator.errors import HatpError  # noqa: E402
-from translator.frontend import load_scenario  # noqa: E402
+from translator.frontend.load import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 
 ERROR_LINE = re.compile(r"^(?P<file>[^\n]+?):(?P<line>\d+):(?P<col>\d+): error: [^\n]+\n?$")

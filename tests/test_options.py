@@ -242,7 +242,7 @@ def test_end_of_input_at_the_interactive_prompt_exits_three():
 
 def test_the_driver_says_which_question_the_ended_input_left_open():
     from translator.driver import NoAnswer, run_rounds
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     domain, _ = load_scenario((str(ROOT / CT62),))
 
     def ended(prompt, choices):

@@ -1,11 +1,11 @@
-"""The text table and the IPC 2020 plan of translator/output.py on hand-made plans."""
+"""The text table and the IPC 2020 plan of translator/presentation/output.py on hand-made plans."""
 
 from __future__ import annotations
 
 import re
 
 from test_validate_fixtures import make_domain, ok_result, question_domain, question_result
-from translator.output import hddl_plan, text
+from translator.presentation.output import hddl_plan, text
 from translator.plan import Compound, PlanResult
 
 

@@ -118,7 +118,7 @@ def test_the_wheel_holds_the_encodings_the_grammar_and_every_module(installed):
     encodings = {p.name for p in (ROOT / "encodings").glob("*.lp")}
     assert "hatp.lp" in encodings and len(encodings) > 5
     assert {f"translator/encodings/{n}" for n in encodings} <= names
-    assert "translator/grammar.lark" in names and "cli.py" in names
+    assert "translator/frontend/grammar.lark" in names and "cli.py" in names
     modules = {p.relative_to(ROOT).as_posix() for p in (ROOT / "translator").rglob("*.py")
                if "__pycache__" not in p.parts}
     assert modules <= names

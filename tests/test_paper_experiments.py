@@ -34,18 +34,18 @@ def planner(name: str):
     if name == "asp":
         from translator.asp.solve import solve
     else:
-        from translator.procedural import solve
+        from translator.procedural.search import solve
     return solve
 
 
 def load(name: str):
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     domain, _warnings = load_scenario((str(SCENARIOS / name),))
     return domain
 
 
 def assert_valid(domain, result, options: PlanOptions = PlanOptions()) -> None:
-    from translator.validate import validate
+    from translator.validator.validate import validate
     problems = validate(domain, result, options)
     assert problems == [], "\n".join(problems)
 
@@ -254,7 +254,7 @@ def test_6_2_cli_run_ends_with_the_complete_plan(planner_name):
 # ------------------------------------------------------------------ Table 1, the other rows
 
 def _variant(tmp_path, name: str, old: str, new: str):
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     text = (SCENARIOS / name).read_text()
     assert text.count(old) == 1
     path = tmp_path / name

@@ -1,4 +1,4 @@
-"""translator/parse_cache.py: the parsed model kept between processes is the parser's own,
+"""translator/frontend/parse_cache.py: the parsed model kept between processes is the parser's own,
 positions included; anything else (another text, a broken file, a directory others can
 write) is parsed anew."""
 
@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from translator import parse_cache
+from translator.frontend import parse_cache
 from translator.errors import HatpError
-from translator.parser import parse_hatp
+from translator.frontend.parser import parse_hatp
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "scenarios" / "clean_table_6_2.hatp"
@@ -108,16 +108,16 @@ def test_a_kept_model_loads_without_lark(tmp_path):
     env = dict(os.environ, TMPDIR=str(tmp_path))
     env.pop("HATP_ASP_PARSE_CACHE", None)
     code = ("import sys\n"
-            "from translator.frontend import load_scenario\n"
+            "from translator.frontend.load import load_scenario\n"
             f"load_scenario([{str(SCENARIO)!r}])\n"
-            "print('lark' in sys.modules, 'translator.parser' in sys.modules)\n")
+            "print('lark' in sys.modules, 'translator.frontend.parser' in sys.modules)\n")
     runs = [subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True,
                            text=True, check=True).stdout.split() for _ in range(2)]
     assert runs == [["True", "True"], ["False", "False"]]
 
 
 def test_the_least_recently_used_models_are_removed_beyond_the_bound(cache_dir, monkeypatch):
-    from translator import cache_files
+    from translator.cache import files as cache_files
     monkeypatch.setattr(cache_files, "KEEP", 3)
     text = SCENARIO.read_text()
     parse, calls = counting_parse()
@@ -141,7 +141,7 @@ def test_the_least_recently_used_models_are_removed_beyond_the_bound(cache_dir, 
 
 
 def test_a_dead_writers_temporary_file_is_removed_when_old(cache_dir):
-    from translator import cache_files
+    from translator.cache import files as cache_files
     text = SCENARIO.read_text()
     parse, _ = counting_parse()
     parse_cache.parsed(text, "a.hatp", parse)

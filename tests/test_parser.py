@@ -14,7 +14,7 @@ from translator.model import (AGENT, KNOWN, UNKNOWN, And, Assign, AttrRef, Belie
                               StrVal, Subtask, UndesirableSequence, UndesirableState, Var,
                               WastedTime)
 from translator.errors import HatpError
-from translator.parser import parse_hatp, parse_task_call
+from translator.frontend.parser import parse_hatp, parse_task_call
 
 FACTS = """
 factdatabase {

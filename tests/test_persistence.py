@@ -1,10 +1,10 @@
-"""Persistent preconditions (translator/persistence.py): a literal a method's later subtask
+"""Persistent preconditions (translator/frontend/persistence.py): a literal a method's later subtask
 needs and nothing before it can write is checked when the method is chosen, and it never
 changes the optimum (checked against the plain translation, lift=False, with both planners)."""
 
 from __future__ import annotations
 
-from translator.hddl import parse_hddl
+from translator.frontend.hddl import parse_hddl
 from translator.model import AttrRef, Compare, Lit, Member, Var
 from translator.options import PlanOptions
 
@@ -77,7 +77,7 @@ def test_literal_an_earlier_subtask_can_write_is_not_checked_early():
 
 def test_the_pruned_branches_held_no_plan():
     from translator.asp.solve import solve as asp
-    from translator.procedural import solve as procedural
+    from translator.procedural.search import solve as procedural
     for lift in (True, False):
         d = parse(DOMAIN, PROBLEM, lift=lift)
         for planner in (asp, procedural):

@@ -14,8 +14,8 @@ from translator.model import (KNOWN, UNKNOWN, AttrName, Call, Compare, EffortBal
                               Lit, ObjRef, PatternStep, UndesirableSequence, UndesirableState,
                               Var, WastedTime)
 from translator.options import PlanOptions
-from translator.procedural import solve
-from translator.validate import validate
+from translator.procedural.search import solve
+from translator.validator.validate import validate
 
 from test_procedural_helpers import (ASK, BM, CONTRADICT, INFORM, Not_, Or_, T, action, add,
                                      alt, assign, attr, cmp, conds, domain, eq, forall,

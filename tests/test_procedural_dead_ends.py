@@ -11,9 +11,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural import Planner
+from translator.procedural.search import Planner
 
 import strategies
 from conftest import ipc_files

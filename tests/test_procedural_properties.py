@@ -10,8 +10,8 @@ import dataclasses
 from hypothesis import given, settings
 
 from translator.options import PlanOptions
-from translator.procedural import solve
-import translator.validate as validate_module
+from translator.procedural.search import solve
+import translator.validator.validate as validate_module
 
 import strategies
 

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from translator import frontend
+from translator.frontend import load as frontend
 from translator.model import AttrName
 from translator.options import PlanOptions
-from translator.procedural import solve
-from translator.validate import validate
+from translator.procedural.search import solve
+from translator.validator.validate import validate
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 

@@ -10,9 +10,9 @@ import pytest
 
 from translator.asp import facts as F
 from translator.asp import projection
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural import solve as procedural_plan
+from translator.procedural.search import solve as procedural_plan
 
 from conftest import IPC, ipc_files
 

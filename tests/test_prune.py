@@ -11,7 +11,7 @@ import pytest
 import translator.asp.prune as P
 from translator.asp import disk_cache
 import translator.asp.solve as S
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -69,7 +69,7 @@ def test_the_statement_table_is_kept_and_read_back_the_same(tmp_path, monkeypatc
 
 
 def test_the_kept_files_of_a_kind_are_bounded(tmp_path, monkeypatch):
-    from translator import cache_files
+    from translator.cache import files as cache_files
     monkeypatch.setenv("TMPDIR", str(tmp_path))
     tmp_path = tmp_path / f"hatp-asp-{os.getuid()}"     # the private cache directory
     monkeypatch.setattr(cache_files, "KEEP", 2)

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from translator.driver import run_rounds
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -35,9 +35,9 @@ from strategies import commuting_domains, plan_options, to_hatp  # noqa: E402
 
 import translator.asp.commute as commute_mod  # noqa: E402
 import translator.asp.solve as asp_solve  # noqa: E402
-import translator.validate as validate_mod  # noqa: E402
+import translator.validator.validate as validate_mod  # noqa: E402
 from translator.asp.facts import reify  # noqa: E402
-from translator.frontend import load_scenario  # noqa: E402
+from translator.frontend.load import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

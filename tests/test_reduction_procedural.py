@@ -1,5 +1,5 @@
 """The procedural planner's partial-order reduction (docs/semantics.md, "Commuting subtasks";
-translator/procedural_commute.py, Planner.linearize): the reduced search gives the report and
+translator/procedural/commute.py, Planner.linearize): the reduced search gives the report and
 the optimal objective of the search over every order, its plans replay, it visits fewer nodes
 where tasks are independent, and the analysis says "no" where the order can show."""
 
@@ -11,13 +11,13 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import strategies
-import translator.procedural_commute as commute_module
-import translator.validate as validate_module
-from translator.checks import check_domain
+import translator.procedural.commute as commute_module
+import translator.validator.validate as validate_module
+from translator.frontend.checks import check_domain
 from translator.options import PlanOptions
-from translator.parser import parse_hatp
-from translator.procedural import Planner, solve
-from translator.procedural_commute import CommuteAnalysis
+from translator.frontend.parser import parse_hatp
+from translator.procedural.search import Planner, solve
+from translator.procedural.commute import CommuteAnalysis
 
 
 def _examples(n: int) -> int:

@@ -12,7 +12,7 @@ import pytest
 
 from test_validate_fixtures import make_domain, ok_result, question_domain, question_result
 from translator.plan import PlanResult
-from translator.render import render_file, svg
+from translator.presentation.render import render_file, svg
 
 NS = "{http://www.w3.org/2000/svg}"
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -138,8 +138,8 @@ SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp")))
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=os.path.basename)
 def test_every_scenario_renders(path, tmp_path):
-    from translator import frontend
-    from translator.procedural import solve
+    from translator.frontend import load as frontend
+    from translator.procedural.search import solve
     costs = path[:-5] + "_costs.py"
     domain, _ = frontend.load_scenario((path,), costs=costs if os.path.exists(costs) else None)
     result = solve(domain)

@@ -8,8 +8,8 @@ from hypothesis import given, settings
 
 from test_mutation import SOURCES, mutated_sources
 from translator.errors import HatpError
-from translator.parser import parse_hatp
-from translator.printer import number, print_hatp
+from translator.frontend.parser import parse_hatp
+from translator.frontend.printer import number, print_hatp
 from fractions import Fraction
 
 
@@ -66,7 +66,7 @@ def _hatp_expressible(domain):
 @settings(max_examples=max(10, settings.default.max_examples // 2))   # generation is slow
 @given(strategies.domains_with_rules())
 def test_generated_domains_pass_the_checks_and_round_trip(domain):
-    from translator.checks import check_domain
+    from translator.frontend.checks import check_domain
     check_domain(domain)   # raises HatpError on anything the checks think is wrong
     domain = _hatp_expressible(domain)
     assert parse_hatp(print_hatp(domain), domain.source) == domain

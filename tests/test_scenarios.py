@@ -30,12 +30,12 @@ def planner(name: str):
     if name == "asp":
         from translator.asp.solve import solve
     else:
-        from translator.procedural import solve
+        from translator.procedural.search import solve
     return solve
 
 
 def load(name: str, costs: Optional[str] = None):
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     domain, _warnings = load_scenario((str(SCENARIOS / name),),
                                       costs=str(SCENARIOS / costs) if costs else None)
     return domain
@@ -52,7 +52,7 @@ def objective(result) -> list[tuple[int, object]]:
 
 
 def assert_valid(domain, result, options: PlanOptions = PlanOptions()) -> None:
-    from translator.validate import validate
+    from translator.validator.validate import validate
     problems = validate(domain, result, options)
     assert problems == [], "\n".join(problems)
 
@@ -275,7 +275,7 @@ def test_recursion_depth_bound_counts_the_goal_skipped_call(planner_name):
 def test_validator_rejects_the_recursion_plan_beyond_the_depth_bound():
     # The hand-worked plan, replayed under max_depth = 3: its 4th MoveAll is beyond the bound
     # (S17), so the validator must object. Uses the procedural planner to build the tree.
-    from translator.validate import validate
+    from translator.validator.validate import validate
     domain, result = run("recursion.hatp", "procedural", PlanOptions(max_depth=4))
     assert result.steps() == CASES["recursion.hatp"]["steps"]
     assert validate(domain, result, PlanOptions(max_depth=3)) != []
@@ -323,7 +323,7 @@ def test_the_same_variable_asked_of_another_agent_stops_the_rounds_too(planner_n
     # answer, not `known`; round 2 asks CARL about the same variable, which the answer of
     # round 1 could not keep known either: the rounds stop there
     from translator.driver import run_rounds
-    from translator.parser import parse_hatp
+    from translator.frontend.parser import parse_hatp
     text = (SCENARIOS / "question_after_hiding.hatp").read_text().replace(
         "K(myself).isIn = unknown; K(ANNA).isIn = unknown; K(H).isIn = known;",
         "K(myself).isIn = unknown;").replace(

@@ -15,7 +15,7 @@ import pytest
 from click.testing import CliRunner
 
 from cli import main
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 
 from conftest import FEATURES
 

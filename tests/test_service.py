@@ -338,8 +338,8 @@ def test_statements_in_process():
     """parse_initial_statements: the statements' places in their text; what is not an
     initial statement is refused at its place."""
     from translator.errors import HatpError
-    from translator.frontend import load_scenario
-    from translator.parser import parse_initial_statements
+    from translator.frontend.load import load_scenario
+    from translator.frontend.parser import parse_initial_statements
     domain, _ = load_scenario((str(SCENARIOS / "clean_table_6_1.hatp"),))
     ivs = parse_initial_statements("GREY_TAPE.isOn = NULL;\n  BLACK_TAPE(myself).isIn = unknown;",
                                    "<s>", domain)

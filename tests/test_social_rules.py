@@ -31,18 +31,18 @@ def planner(name: str):
     if name == "asp":
         from translator.asp.solve import solve
     else:
-        from translator.procedural import solve
+        from translator.procedural.search import solve
     return solve
 
 
 def load(name: str):
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     domain, _warnings = load_scenario((str(SCENARIOS / name),))
     return domain
 
 
 def assert_valid(domain, result, options: PlanOptions) -> None:
-    from translator.validate import validate
+    from translator.validator.validate import validate
     problems = validate(domain, result, options)
     assert problems == [], "\n".join(problems)
 
@@ -191,7 +191,7 @@ def _plan(steps) -> PlanResult:
 def test_penalty_of_each_hand_worked_plan_per_the_validator_replay(name, steps, rule, value):
     """Not a planner test: the validator's replay (an independent implementation of S22)
     agrees with the penalties worked out by hand, for the plan the rule rejects too."""
-    from translator.validate import objective_explanation
+    from translator.validator.validate import objective_explanation
     explain = objective_explanation(load(name), _plan(steps), ON)
     assert {n: v for n, _prio, v, _text in explain} == {rule: value}
 
@@ -201,7 +201,7 @@ def test_penalty_of_each_hand_worked_plan_per_the_validator_replay(name, steps, 
 def _variant(tmp_path, name: str, rules: str):
     """The scenario with its socialrules block replaced by `rules`, loaded from a file."""
     import re
-    from translator.frontend import load_scenario
+    from translator.frontend.load import load_scenario
     text = (SCENARIOS / name).read_text()
     text, n = re.subn(r"socialrules \{.*?\n\}\n", "socialrules {\n" + rules + "\n}\n", text,
                       flags=re.S)

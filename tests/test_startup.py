@@ -24,19 +24,19 @@ def test_solve_imports_only_what_it_needs():
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                          text=True, check=True)
     loaded = set(out.stderr.split())
-    for unneeded in ("translator.validate", "translator.render", "translator.procedural",
-                     "translator.hddl", "translator.printer", "translator.summary",
-                     "translator.compare", "translator.driver", "hypothesis"):
+    for unneeded in ("translator.validator.validate", "translator.presentation.render", "translator.procedural.search",
+                     "translator.frontend.hddl", "translator.frontend.printer", "translator.presentation.summary",
+                     "translator.validator.compare", "translator.driver", "hypothesis"):
         assert unneeded not in loaded, unneeded
 
 
 def test_lark_is_imported_without_the_regex_module_which_stays_importable():
-    # translator/lark_import.py: lark would import `regex` (10 ms) whenever it is installed
+    # translator/frontend/lark_import.py: lark would import `regex` (10 ms) whenever it is installed
     import importlib.util
     if importlib.util.find_spec("regex") is None:
         import pytest
         pytest.skip("the regex module is not installed here")
-    code = ("import sys, translator.parser, translator.hddl, lark.utils\n"
+    code = ("import sys, translator.frontend.parser, translator.frontend.hddl, lark.utils\n"
             "print('regex' in sys.modules, lark.utils._has_regex)\n"
             "import regex\n"
             "print(regex.__name__)\n")

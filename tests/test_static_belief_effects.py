@@ -12,9 +12,9 @@ import pytest
 
 import translator.asp.solve as S
 from translator.asp.facts import Reifier, reify
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural import solve as procedural_solve
+from translator.procedural.search import solve as procedural_solve
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -20,8 +20,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from strategies import (belief_configurations, domains, domains_with_rules, plan_options,  # noqa: E402
                         static_features, to_hatp)
-from translator.checks import check_domain  # noqa: E402
-from translator.parser import parse_hatp  # noqa: E402
+from translator.frontend.checks import check_domain  # noqa: E402
+from translator.frontend.parser import parse_hatp  # noqa: E402
 
 _FAST = settings(max_examples=max(20, settings.default.max_examples), database=None,
                  deadline=None, suppress_health_check=list(HealthCheck))
@@ -60,7 +60,7 @@ def measure(n: int, with_planner: bool = True) -> tuple[collections.Counter, int
     seen = [0]
     solve = None
     if with_planner:
-        from translator.procedural import solve
+        from translator.procedural.search import solve
 
     @settings(max_examples=n, database=None, deadline=None, derandomize=True,
               suppress_health_check=list(HealthCheck))

@@ -20,7 +20,7 @@ from click.testing import CliRunner
 import cli
 from translator.asp.solve import solve as asp_solve
 from translator.errors import HatpError
-from translator.frontend import load_scenario
+from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
 from translator.sweep import engine, results
 from translator.sweep.command import Bar, selected

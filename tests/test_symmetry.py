@@ -1,13 +1,13 @@
-"""Interchangeable objects (translator/symmetry.py, encodings/symmetry.lp): which objects a
+"""Interchangeable objects (translator/frontend/symmetry.py, encodings/symmetry.lp): which objects a
 renaming may permute, that both planners keep only plans naming them in declaration order,
 and that this never changes the optimum (checked against --no-symmetry)."""
 
 from __future__ import annotations
 
 from translator.asp.facts import reify
-from translator.hddl import parse_hddl
+from translator.frontend.hddl import parse_hddl
 from translator.options import PlanOptions
-from translator.validate import validate
+from translator.validator.validate import validate
 
 from conftest import ipc_files
 
@@ -71,7 +71,7 @@ def test_a_fact_that_tells_objects_apart_splits_their_class():
 
 def test_the_optimum_is_unchanged_and_fewer_branches_are_tried():
     from translator.asp.solve import solve as asp
-    from translator.procedural import solve as procedural
+    from translator.procedural.search import solve as procedural
     d = parse(DOMAIN, problem())
     lengths, nodes = {}, {}
     for planner in (asp, procedural):
@@ -90,7 +90,7 @@ def test_the_optimum_is_unchanged_and_fewer_branches_are_tried():
 
 def test_plans_name_the_objects_of_a_class_in_order():
     from translator.asp.solve import solve as asp
-    from translator.procedural import solve as procedural
+    from translator.procedural.search import solve as procedural
     d = parse(DOMAIN, problem())
     for planner in (asp, procedural):
         r = planner(d, PlanOptions(max_steps=12))

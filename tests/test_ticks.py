@@ -24,9 +24,9 @@ from strategies import domains_with_rules, plan_options  # noqa: E402
 from translator.asp import solve as asp_solve  # noqa: E402
 from translator.asp.facts import reify  # noqa: E402
 from translator.asp.ticks import split_program  # noqa: E402
-from translator.frontend import load_scenario  # noqa: E402
+from translator.frontend.load import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
-from translator.validate import validate  # noqa: E402
+from translator.validator.validate import validate  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

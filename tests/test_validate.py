@@ -11,7 +11,7 @@ from test_validate_fixtures import (clone, make_domain, ok_result, prim, questio
 from translator.model import KNOWN, UNKNOWN, AttrName, InitialValue, ObjRef, Subtask, Var
 from translator.options import PlanOptions
 from translator.plan import Compound, Link, PlanResult, to_json
-from translator.validate import result_from_json, validate
+from translator.validator.validate import result_from_json, validate
 
 J, H, BT, GT, WT, PINK = "JIDO", "HERAKLES", "BLACK_TAPE", "GREY_TAPE", "WHITE_TAPE", "PINK_TRASHBIN"
 
@@ -366,7 +366,7 @@ def test_question_unknown_to_the_asked_agent():
 
 
 def test_question_checks_fall_back_to_the_initial_state_without_search(monkeypatch):
-    import translator.validate as V
+    import translator.validator.validate as V
     monkeypatch.setattr(V, "SEARCH_BUDGET", 0)
     d = make_domain(initial_extra=(InitialValue(BT, "isIn", J, "=", UNKNOWN),))
     assert has(validate(d, question_result()), "HERAKLES is not known to know BLACK_TAPE.isIn")
@@ -419,7 +419,7 @@ def test_select_message_names_the_candidates():
 def test_set_effects_accumulate_in_the_order_written():
     """S16: each <<= / =>> works on the set the writes before it left."""
     from translator.model import Action, And, AttrRef, ForallEff, Lit, Param, SetAdd, SetRemove, Var
-    from translator.validate import Model, execute
+    from translator.validator.validate import Model, execute
     d = make_domain()
     share = Action("Share", (Param("A", "Agent"), Param("O", "GameArtifact")), And(()),
                    (ForallEff("Agent", "X", And(()), (SetAdd(AttrRef(Var("O"), "isReachableBy"), Var("X")),)),

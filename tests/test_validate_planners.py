@@ -10,12 +10,12 @@ import os
 import pytest
 
 from test_validate_fixtures import make_domain, ok_result
-from translator import frontend
+from translator.frontend import load as frontend
 from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.plan import to_json
-from translator.procedural import solve as procedural_solve
-from translator.validate import result_from_json, validate
+from translator.procedural.search import solve as procedural_solve
+from translator.validator.validate import result_from_json, validate
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp")))
@@ -62,13 +62,13 @@ def test_planners_agree_on_report_and_objective(path):
 
 def _fake(monkeypatch, asp_result, proc_result):
     import translator.asp.solve as asp_mod
-    import translator.procedural as proc_mod
+    import translator.procedural.search as proc_mod
     monkeypatch.setattr(asp_mod, "solve", lambda d, o=None: asp_result)
     monkeypatch.setattr(proc_mod, "solve", lambda d, o=None: proc_result)
 
 
 def test_compare_agreeing_results(monkeypatch):
-    from translator.compare import compare_planners
+    from translator.validator.compare import compare_planners
     _fake(monkeypatch, ok_result(), ok_result())
     text, agree = compare_planners(make_domain(), PlanOptions())
     assert agree
@@ -78,7 +78,7 @@ def test_compare_agreeing_results(monkeypatch):
 
 
 def test_compare_disagreeing_and_invalid_results(monkeypatch):
-    from translator.compare import compare_planners
+    from translator.validator.compare import compare_planners
     worse = ok_result()
     worse.objective = [(2, 3), (1, 18)]
     _fake(monkeypatch, worse, ok_result())
@@ -90,7 +90,7 @@ def test_compare_disagreeing_and_invalid_results(monkeypatch):
 
 def test_compare_real_planners_on_a_small_scenario():
     path = os.path.join(ROOT, "scenarios", "handover.hatp")
-    from translator.compare import compare_planners
+    from translator.validator.compare import compare_planners
     text, agree = compare_planners(load(path), PlanOptions())
     assert agree, text
     assert "== asp ==" in text and "== procedural ==" in text

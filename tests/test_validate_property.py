@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 from strategies import describe, domains_with_rules, plan_options
 from translator.errors import HatpError
 from translator.plan import PlanResult
-import translator.procedural as procedural
-from translator.validate import validate
+import translator.procedural.search as procedural
+from translator.validator.validate import validate
 
 
 def solve(domain, options) -> PlanResult:

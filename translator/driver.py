@@ -207,7 +207,7 @@ class _ProceduralSession:
         self.options = options
 
     def solve(self) -> PlanResult:
-        from .procedural import solve
+        from .procedural.search import solve
         return solve(self.domain, self.options)
 
     def answer(self, entity: str, attr: str, value: Value, agent: str) -> None:

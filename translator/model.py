@@ -72,7 +72,7 @@ class _Special:
 
     def __reduce__(self) -> str:
         # the two values are singletons (compared with `is`): a pickle names them
-        # (translator/parse_cache.py keeps models as pickles)
+        # (translator/frontend/parse_cache.py keeps models as pickles)
         return self.name.upper()
 
 

@@ -210,7 +210,7 @@ def read_plan_file(path: str) -> PlanFile:
     """Read a plan file (bounded like the scenario files, frontend.read_input_bytes) as JSON;
     HatpError at the position of a syntax error or of the first bracket nested too deeply."""
     from .errors import HatpError
-    from .frontend import read_input_bytes
+    from .frontend.load import read_input_bytes
     raw = read_input_bytes(path)
     try:
         text = raw.decode("utf-8-sig")

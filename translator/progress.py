@@ -7,7 +7,7 @@ better plan), and, while nothing happens, a line every `every` seconds (less oft
 run goes on) saying that it is still searching. Lines start only once the run has lasted
 `after` seconds (the CLI: 1 s when stderr is a terminal, 0 s with --progress), so a quick
 run stays quiet, and everything before then is summed up in the first line's time stamp.
-The planners write numbers and objectives as the text output does (translator/output.py).
+The planners write numbers and objectives as the text output does (translator/presentation/output.py).
 
 `always` lines are printed whatever the setting: --time-limit reports every improved plan
 on stderr as it is found (issue 6), as the ASP planner has done since then.

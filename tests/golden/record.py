@@ -58,7 +58,7 @@ def record_one(domain, planners) -> dict:
     from translator.asp.solve import AspSession
     from translator.options import PlanOptions
     from translator.plan import to_json
-    from translator import procedural
+    from translator.procedural import search as procedural
 
     options = PlanOptions(time_limit=60.0, progress=None)
     facts = sorted(set(line for line in domain_facts(domain, options).splitlines()
@@ -76,8 +76,8 @@ def record_one(domain, planners) -> dict:
 
 def cases() -> dict:
     """name -> (the checked model, the planners whose plans are recorded)."""
-    from translator.frontend import load_scenario
-    from translator.parser import parse_hatp
+    from translator.frontend.load import load_scenario
+    from translator.frontend.parser import parse_hatp
 
     out = {}
     for name, files, costs, planners in inputs():

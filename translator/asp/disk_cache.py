@@ -11,7 +11,7 @@ import hashlib
 import json
 from typing import Any, Callable, TypeVar
 
-from .. import cache_files, private_dir
+from ..cache import files as cache_files, private_dir
 
 T = TypeVar("T")
 

@@ -73,7 +73,7 @@ from .commute import commute_facts
 def num_text(v) -> str:
     """An exact decimal for a range error's message; the printer is imported only then, so
     that planning never loads it (tests/test_startup.py)."""
-    from ..printer import number
+    from ..frontend.printer import number
     return number(v)
 
 

@@ -30,7 +30,7 @@ from ..model import Pos
 from ..model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalancing, WastedTime, IntricateLinks, UndesirableState, UndesirableSequence
 from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
-from ..output import num, objective_text
+from ..presentation.output import num, objective_text
 from ..progress import Progress
 from .facts import Facts, reify, q
 from . import disk_cache, prune

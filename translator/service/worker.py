@@ -56,7 +56,7 @@ class Planner:
 
     def __init__(self, domains: dict[str, tuple[tuple[str, ...], Optional[str]]],
                  max_time_limit: float, cache_size: int = DEFAULT_CACHE_SIZE):
-        from ..frontend import load_scenario
+        from ..frontend.load import load_scenario
         self.bases: dict[str, Domain] = {}
         for name, (paths, costs) in domains.items():
             self.bases[name] = load_scenario(paths, costs=costs)[0]
@@ -150,8 +150,8 @@ class Planner:
 
     def _domain(self, base: Domain, request: PlanRequest, located, statements: Statements) -> Domain:
         """The checked model of the request: the domain, its task, its statements."""
-        from ..checks import check_domain
-        from ..parser import parse_initial_statements, parse_task_call
+        from ..frontend.checks import check_domain
+        from ..frontend.parser import parse_initial_statements, parse_task_call
         from ..model import Problem
         domain = base
         try:
@@ -205,9 +205,9 @@ class Planner:
     def _answer_value(self, domain: Domain, question: dict, answer: AnswerRequest, located):
         """The answer as a model value, checked against the attribute's type; without one,
         the domain's world block (as `hatp run`)."""
-        from ..checks import check_domain
+        from ..frontend.checks import check_domain
         from ..driver import world_value
-        from ..parser import parse_initial_statements
+        from ..frontend.parser import parse_initial_statements
         entity, attr = question["entity"], question["attribute"]
         if attr is None:
             raise RequestError(422, *located.places[()],
@@ -251,7 +251,7 @@ class Planner:
                        told: list):
         if request.planner == "procedural":
             from ..driver import with_answer
-            from ..procedural import solve
+            from ..procedural.search import solve
             domain = program.domain
             for (e, a, v, agent) in told:
                 domain = with_answer(domain, e, a, v, agent)

@@ -24,7 +24,7 @@ robot's belief was the truth). A world statement about a variable the scenario's
 gives already is an error.
 
 Errors are positioned in the --vary file like a scenario's (`FILE:LINE:COL: error: ...`):
-syntax, unknown names and types (translator/checks.py runs on every alternative alone, so each
+syntax, unknown names and types (translator/frontend/checks.py runs on every alternative alone, so each
 of its errors points at the alternative's statement), an alternative twice in one entry, and
 two entries that vary the same belief (one agent's value of one variable; they would override
 each other, and the ground program's externals assume they do not).
@@ -38,12 +38,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional, Union
 
-from ..checks import check_domain
+from ..frontend.checks import check_domain
 from ..errors import HatpError
-from ..lark_import import PatternStr, Token, Tree, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from ..frontend.lark_import import PatternStr, Token, Tree, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from ..model import KNOWN, UNKNOWN, Domain, InitialValue, Pos
-from ..parse_cache import lark_parser
-from ..parser import _Builder
+from ..frontend.parse_cache import lark_parser
+from ..frontend.parser import _Builder
 
 _GRAMMAR = Path(__file__).with_name("vary.lark")
 _LARK = None
@@ -321,7 +321,7 @@ def read_vary_text(path: str) -> str:
     """The text of the --vary file at `path`, read as a scenario is (frontend.read_source: a
     regular file within the input size bound, UTF-8); one that cannot be read is an error
     at its line 1."""
-    from ..frontend import read_source
+    from ..frontend.load import read_source
     try:
         return read_source(path)
     except HatpError as err:

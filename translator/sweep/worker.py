@@ -57,7 +57,7 @@ class SweepJob:
 
 def load(job: SweepJob):
     """(base domain, VarySpec) of the job."""
-    from ..frontend import load_scenario
+    from ..frontend.load import load_scenario
     from .vary import parse_vary
     base, _warnings = load_scenario(job.paths, costs=job.costs, task=job.task)
     return base, parse_vary(job.vary_text, job.vary_file, base)

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from .model import AGENT, Domain, InitialValue, ObjRef
+from ..model import AGENT, Domain, InitialValue, ObjRef
 
 Fact = tuple      # (entity, attr, agent, op, value) of an InitialValue
 

@@ -51,15 +51,15 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Callable, Iterable, Optional, Union
 
-from .costs import CostEvaluator
-from .errors import HatpError
-from .model import (AGENT, Pos, ATTRIBUTE, PRIMITIVE_TYPES, KNOWN, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
+from ..costs import CostEvaluator
+from ..errors import HatpError
+from ..model import (AGENT, Pos, ATTRIBUTE, PRIMITIVE_TYPES, KNOWN, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
                     BeliefLit, BinOp, Call, Compare, Domain, EffortBalancing, ForallEff, IfEff,
                     IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef, Or, Quant, SetAdd,
                     SetRemove, Size, StrVal, Subtask, UndesirableSequence, UndesirableState,
                     Value, Var, WastedTime)
-from .options import PlanOptions
-from .plan import Compound, HugeNumber, Link, NonFinite, PlanResult, Primitive, Question
+from ..options import PlanOptions
+from ..plan import Compound, HugeNumber, Link, NonFinite, PlanResult, Primitive, Question
 
 COMM_KINDS = ("information", "contradiction", "question")
 SEARCH_BUDGET = 50000   # nodes of the branch search that checks QUESTION and NO_PLAN results

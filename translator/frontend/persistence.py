@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Optional
 
-from .model import (Action, And, Assign, AttrRef, Compare, Cond, ForallEff, IfEff, Lit, Member,
+from ..model import (Action, And, Assign, AttrRef, Compare, Cond, ForallEff, IfEff, Lit, Member,
                     ObjRef, SetAdd, SetRemove, Subtask, Var)
 
 @dataclass

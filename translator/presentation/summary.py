@@ -3,10 +3,10 @@ belief of another agent that differs from myself's (what communication will be a
 
 from __future__ import annotations
 
-from .checks import COMM_KINDS, initial_beliefs
-from .model import (AGENT, Domain, EffortBalancing, IntricateLinks, UndesirableSequence,
+from ..frontend.checks import COMM_KINDS, initial_beliefs
+from ..model import (AGENT, Domain, EffortBalancing, IntricateLinks, UndesirableSequence,
                     UndesirableState)
-from .printer import number, subtask, value
+from ..frontend.printer import number, subtask, value
 
 
 def summary(domain: Domain) -> str:

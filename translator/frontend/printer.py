@@ -10,7 +10,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Iterable, Union
 
-from .model import (KNOWN, UNKNOWN, Action, And, Assign, AttrRef, Attribute, BeliefLit, BinOp,
+from ..model import (KNOWN, UNKNOWN, Action, And, Assign, AttrRef, Attribute, BeliefLit, BinOp,
                     Call, Compare, Decomposition, Domain, EffortBalancing, ForallEff, IfEff,
                     InitialValue, IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef, Or,
                     Param, Quant, SetAdd, SetRemove, Size, StrVal, Subtask, UndesirableSequence,

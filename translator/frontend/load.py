@@ -10,8 +10,8 @@ import stat
 from typing import Optional
 
 from .checks import check_domain
-from .errors import HatpError, HatpWarning
-from .model import Domain, Pos, Problem
+from ..errors import HatpError, HatpWarning
+from ..model import Domain, Pos, Problem
 from .parse_cache import parsed
 
 TASK_FILE = "<--task>"

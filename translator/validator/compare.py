@@ -1,8 +1,8 @@
 """Both planners on one scenario, side by side (`python cli.py compare`).
 
 `compare_planners(domain, options) -> (text, agree)` runs the ASP planner
-(translator.asp.solve.solve) and the procedural one (translator.procedural.solve), validates
-both results with translator.validate, and prints for each: the sequential plan, the objective,
+(translator.asp.solve.solve) and the procedural one (translator.procedural.search.solve), validates
+both results with translator.validator.validate, and prints for each: the sequential plan, the objective,
 the time and the validation result; then whether they agree.
 
 `agree` is True when both planners ran, gave the same report and the same objective vector
@@ -17,10 +17,10 @@ import time
 from fractions import Fraction
 from typing import Any, Optional
 
-from .model import Domain
-from .options import PlanOptions
-from .output import action_label, num
-from .plan import PlanResult
+from ..model import Domain
+from ..options import PlanOptions
+from ..presentation.output import action_label, num
+from ..plan import PlanResult
 from .validate import validate
 
 
@@ -32,9 +32,9 @@ def _run(name: str, domain: Domain, options: PlanOptions):
     started = time.perf_counter()
     try:
         if name == "asp":
-            from .asp.solve import solve
+            from ..asp.solve import solve
         else:
-            from .procedural import solve
+            from ..procedural.search import solve
     except ImportError as exc:
         return None, 0.0, f"planner not available: {exc}"
     try:

@@ -15,10 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable, Optional, Union
 
-from .errors import HatpError, HatpWarning
+from ..errors import HatpError, HatpWarning
 from fractions import Fraction
 
-from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
+from ..model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
                     Assign, AttrRef, Attribute, BeliefLit, BinOp, Call, Compare, Domain,
                     EffortBalancing, ForallEff, IfEff, InitialValue, Lit, Member, Method, Myself,
                     Not, ObjRef, Or, Param, Pos, Quant, SetAdd, SetRemove, Size, StrVal, Subtask,
@@ -496,7 +496,7 @@ class _Checker:
         if isinstance(t, (Lit, ObjRef, Myself)):
             self.term_type(t, env)
             if isinstance(t, Lit):
-                from .costs import MAX_NUMBER, number_phrase
+                from ..costs import MAX_NUMBER, number_phrase
                 v = t.value
                 if isinstance(v, (int, Fraction)) and not isinstance(v, bool) and abs(v) > MAX_NUMBER:
                     raise self.fail(t, f"{what}: {number_phrase(v)} is outside the "
@@ -532,7 +532,7 @@ class _Checker:
             self.warn(calls[0], f"cost function(s) {', '.join(names)} used but no --costs "
                                 f"module is given: planning will fail when it needs them")
             return
-        from .costs import load_costs_module
+        from ..costs import load_costs_module
         module = load_costs_module(self.d.costs_module)
         for c in calls:
             if not callable(getattr(module, c.name, None)):
@@ -566,7 +566,7 @@ class _Checker:
         """A penalty or weight is at most MAX_NUMBER with at most 6 decimals (what the ASP
         planner scales exactly), a priority at most MAX_NUMBER - 2 (the objective's question
         levels lie above the highest priority): docs/language.md, "Numbers and their range"."""
-        from .costs import MAX_NUMBER, show_number
+        from ..costs import MAX_NUMBER, show_number
         value = getattr(rule, "penalty", getattr(rule, "weight", None))
         what = "penalty" if hasattr(rule, "penalty") else "weight"
         if value is not None:

@@ -53,7 +53,7 @@ import itertools
 from dataclasses import dataclass
 from typing import Any, Optional
 
-from .model import (AGENT, ENTITY, KNOWN, UNKNOWN, And, Assign, AttrName, AttrRef, BeliefLit,
+from ..model import (AGENT, ENTITY, KNOWN, UNKNOWN, And, Assign, AttrName, AttrRef, BeliefLit,
                     BinOp, Call, Compare, EffortBalancing, ForallEff, IfEff, IntricateLinks,
                     Lit, Member, Myself, Not, ObjRef, Or, Quant, SetAdd, SetRemove, Size,
                     UndesirableSequence, UndesirableState, Var, WastedTime)
@@ -397,7 +397,7 @@ class CommuteAnalysis:
 
     def _action_once(self, action, args: tuple, d: _Direct) -> set:
         w = self.w
-        from .procedural import _implicit_comm_effect
+        from .search import _implicit_comm_effect
         env = {p.name: frozenset((v,)) for p, v in zip(action.params, args)}
         participants = w.participants(action, args)
         d.acts.add((action.name, args))
@@ -441,7 +441,7 @@ class CommuteAnalysis:
                 return False
             if init.get(w.self_key, e, a) is UNKNOWN:
                 return False
-        from .procedural import Evaluation
+        from .search import Evaluation
         concrete = {k: next(iter(v)) for k, v in env.items()}
         try:
             return not Evaluation(w, init).cond(cond, concrete)
@@ -450,13 +450,13 @@ class CommuteAnalysis:
 
     def _initial(self):
         if self._init is None:
-            from .procedural import initial_state
+            from .search import initial_state
             self._init = initial_state(self.w)
         return self._init
 
     def _statics_stable(self) -> bool:
         """Can no action change myself's value of a static attribute? Effects cannot name a
-        static attribute (translator/checks.py); only an Attribute variable can reach one,
+        static attribute (translator/frontend/checks.py); only an Attribute variable can reach one,
         so: no communication action is used as a task (the planner inserts them with myself
         as the first agent and another as the second), and every effect whose target's
         attribute is a variable is `E(X).T = E(A).T` in a communication action whose first
@@ -658,7 +658,7 @@ class CommuteAnalysis:
         of this set), to a fixpoint. A network that cannot be analysed: every variable."""
         if self._maybe_unknown is not None:
             return self._maybe_unknown
-        from .procedural import initial_state
+        from .search import initial_state
         w = self.w
         state = initial_state(w)
         unknown = {v for v, x in state.maps[w.self_key].items() if x is UNKNOWN}
@@ -714,7 +714,7 @@ class CommuteAnalysis:
         return out
 
     def _copies_of(self, action, args, out: list) -> None:
-        from .procedural import _implicit_comm_effect
+        from .search import _implicit_comm_effect
         env = {p.name: frozenset((v,)) for p, v in zip(action.params, args)}
         effects = tuple(action.effects)
         if action.is_comm:

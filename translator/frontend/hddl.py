@@ -25,12 +25,12 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Optional, Union
 
-from .errors import HatpError
+from ..errors import HatpError
 from .lark_import import (Lark, Token, Transformer, UnexpectedEOF, UnexpectedInput,
                           UnexpectedToken)
 from .persistence import MethodInfo, persistent_preconditions
 from .symmetry import with_classes
-from .model import (AGENT, ATTRIBUTE, ENTITY, PRIMITIVE_TYPES, TRUE, Action, And, Assign,
+from ..model import (AGENT, ATTRIBUTE, ENTITY, PRIMITIVE_TYPES, TRUE, Action, And, Assign,
                     AttrRef, Attribute, Binding, Compare, Cond, Decomposition, Domain, Effect,
                     EntityType, ForallEff, IfEff, InitialValue, Lit, Member, Method, Not, Obj,
                     ObjRef, Or, Param, Pos, Problem, Quant, SetAdd, SetRemove, Subtask, Term,

@@ -20,8 +20,8 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from .model import Domain, EffortBalancing, IntricateLinks, UndesirableSequence, UndesirableState, WastedTime
-from .plan import PlanResult, Primitive, value_to_json
+from ..model import Domain, EffortBalancing, IntricateLinks, UndesirableSequence, UndesirableState, WastedTime
+from ..plan import PlanResult, Primitive, value_to_json
 
 RULE_KINDS = {UndesirableState: "undesirableState", UndesirableSequence: "undesirableSequence",
               EffortBalancing: "effortBalancing", WastedTime: "wastedTime", IntricateLinks: "intricateLinks"}
@@ -134,9 +134,9 @@ def objective_lines(domain: Domain, result: PlanResult, options=None) -> list[st
                + (f" ({n_comm} communication action(s): {num(comm_cost)})" if n_comm else ""))
     if result.penalties:
         # The explanations replay the plan with the validator: only when there is a penalty
-        # to explain (translator/validate.py is the largest module to import).
-        from .options import PlanOptions
-        from .validate import objective_explanation
+        # to explain (translator/validator/validate.py is the largest module to import).
+        from ..options import PlanOptions
+        from ..validator.validate import objective_explanation
         explained = {name: text for name, _, _, text
                      in objective_explanation(domain, result, options or PlanOptions())}
         out.append("penalties:")

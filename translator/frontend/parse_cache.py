@@ -26,13 +26,14 @@ import sys
 from pathlib import Path
 from typing import Any, Callable
 
-from . import cache_files, private_dir
-from .model import Domain
+from ..cache import files as cache_files, private_dir
+from ..model import Domain
 
 _HERE = Path(__file__).resolve().parent
-# what the pickled model depends on: the parser and its grammar, the model's classes
-_SOURCES = ("parser.py", "grammar.lark", "model.py", "errors.py", "lark_import.py",
-            "parse_cache.py", "cache_files.py")
+# what the pickled model depends on: the parser and its grammar, the model's classes (paths
+# relative to the translator package)
+_SOURCES = ("frontend/parser.py", "frontend/grammar.lark", "model.py", "errors.py",
+            "frontend/lark_import.py", "frontend/parse_cache.py", "cache/files.py")
 
 
 def _enabled() -> bool:
@@ -47,7 +48,7 @@ def parsed(text: str, path: str, parse: Callable[[str, str], Domain]) -> Domain:
     with directory:
         digest = hashlib.sha256()
         for name in _SOURCES:
-            digest.update((_HERE / name).read_bytes())
+            digest.update((_HERE.parent / name).read_bytes())
         digest.update(os.fsencode(path) + b"\0" + text.encode())
         name = f"model-{digest.hexdigest()[:32]}.pickle"
         data = directory.read(name)

@@ -38,7 +38,7 @@ Readings chosen where docs/semantics.md leaves room (each is marked in the code)
 
 Of the linearizations of unordered siblings (and root tasks) the search follows only those
 with no adjacent pair of commuting subtasks out of the order written (options.reduction;
-translator/procedural_commute.py decides which ground tasks commute, docs/semantics.md): each
+translator/procedural/commute.py decides which ground tasks commute, docs/semantics.md): each
 class of orders equal up to such swaps keeps its lexicographically least member, and every
 member of a class gives the same plans up to the order of independent actions, so the
 optimum is kept (a subtask that may ask a question goes before the ones it commutes with
@@ -69,17 +69,17 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Iterator, Optional, Union
 
-from .costs import CostEvaluator
-from .errors import HatpError
-from .model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
+from ..costs import CostEvaluator
+from ..errors import HatpError
+from ..model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName, AttrRef,
                     BeliefLit, BinOp, Call, Compare, Domain, EffortBalancing,
                     ForallEff, IfEff, IntricateLinks, Lit, Member, Method, Myself, Not, ObjRef,
                     Or, Quant, SetAdd, SetRemove, Size, Subtask, UndesirableSequence,
                     UndesirableState, Value, Var, WastedTime)
-from .options import PlanOptions
-from .output import num as show_number, objective_text
-from .progress import Progress
-from .plan import Compound, Link, PlanResult, Primitive, Question
+from ..options import PlanOptions
+from ..presentation.output import num as show_number, objective_text
+from ..progress import Progress
+from ..plan import Compound, Link, PlanResult, Primitive, Question
 
 Number = Union[int, Fraction]
 
@@ -1375,7 +1375,7 @@ class Planner:
         out: Optional[tuple] = None
         if pairs:
             if self.commute is None:
-                from .procedural_commute import CommuteAnalysis
+                from .commute import CommuteAnalysis
                 self.commute = CommuteAnalysis(self.w, self.scorer.rules, self.questions_possible,
                                                self.members)
             free = [set() for _ in range(n)]

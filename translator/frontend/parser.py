@@ -1,7 +1,7 @@
 """HATP text -> the typed model (translator/model.py).
 
 `parse_hatp(text, filename)` parses a whole scenario; `parse_task_call(text, filename, domain)`
-parses the one task call of `--task`. The grammar is translator/grammar.lark (lark, LALR); this
+parses the one task call of `--task`. The grammar is translator/frontend/grammar.lark (lark, LALR); this
 module walks the parse tree top-down, carrying the names in scope, so that every identifier in a
 term becomes a `Var` (a parameter, a binding, a FORALL/EXIST variable, a pattern variable) or an
 `ObjRef` (a declared object), and anything else is a positioned "unknown name" error.
@@ -9,7 +9,7 @@ term becomes a `Var` (a parameter, a binding, a FORALL/EXIST variable, a pattern
 The builder only does what needs the parse tree: scoping, the shape of terms (which postfix
 forms are attribute reads, belief reads or calls), and the things the model cannot even hold
 (two `myself`, two cost blocks in one action). Everything that can be checked on the model is
-left to translator/checks.py, which also serves the HDDL front end.
+left to translator/frontend/checks.py, which also serves the HDDL front end.
 """
 
 from __future__ import annotations
@@ -19,11 +19,11 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Iterable, Optional, Union
 
-from .errors import HatpError
+from ..errors import HatpError
 from .parse_cache import lark_parser
 from .lark_import import (PatternStr, Token, Tree, UnexpectedCharacters,
                           UnexpectedInput, UnexpectedToken)
-from .model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
+from ..model import (AGENT, ATTRIBUTE, ENTITY, KNOWN, PRIMITIVE_TYPES, UNKNOWN, Action, And,
                     Assign, BmEntry, AttrRef, Attribute, BeliefLit, BinOp, Binding, Call, Compare,
                     Decomposition, Domain, EffortBalancing, EntityType, ForallEff, IfEff,
                     InitialValue, IntricateLinks, Lit, Member, Method, Myself, Not, Obj, ObjRef,

@@ -11,7 +11,7 @@ are coloured by type (information, contradiction, question, see the legend). Eve
 whose source and target actors differ is an arrow between lanes (`<path class="link"
 data-from=... data-to=...>`). Hovering a box (its <title>) shows the parameters with their
 names, cost, duration and times, and for a communication action why it was inserted (from the
-beliefs replayed by translator.validate, e.g. "HERAKLES does not know BLACK_TAPE.isIn").
+beliefs replayed by translator.validator.validate, e.g. "HERAKLES does not know BLACK_TAPE.isIn").
 """
 
 from __future__ import annotations
@@ -23,10 +23,10 @@ from fractions import Fraction
 from typing import Any, Optional
 from xml.sax.saxutils import escape, quoteattr
 
-from .errors import HatpError
-from .model import Domain, Pos
+from ..errors import HatpError
+from ..model import Domain, Pos
 from .output import action_label, call, lane_agents, num, objective_lines, param, report_line
-from .plan import PlanResult, Primitive
+from ..plan import PlanResult, Primitive
 
 COMM_COLOURS = {"information": "#2ca02c", "contradiction": "#d62728", "question": "#9467bd"}
 AGENT_COLOURS = ["#f2c14e", "#5b9bd5", "#ed7d31", "#70ad47", "#a5a5a5", "#4bacc6", "#c55a9e"]
@@ -86,7 +86,7 @@ def tooltip(domain: Domain, result: PlanResult, p: Primitive, reasons: dict) -> 
 
 
 def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
-    from .validate import communication_reasons
+    from ..validator.validate import communication_reasons
     reasons = communication_reasons(domain, result)
     agents = lane_agents(domain, result)
     colours = agent_colours(domain, agents)
@@ -209,7 +209,7 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
 
 def tree_html(domain: Domain, result: PlanResult) -> str:
     """The decomposition tree as nested <details> (open), primitives as leaves."""
-    from .validate import communication_reasons
+    from ..validator.validate import communication_reasons
     reasons = communication_reasons(domain, result)
     prims = {p.id: p for p in result.primitives}
     comps = {c.id: c for c in result.compounds}
