@@ -26,6 +26,34 @@ from .model import KNOWN, UNKNOWN, AttrName, Pos, StrVal, Value
 Number = Union[int, Fraction]
 
 
+@dataclass(frozen=True)
+class Reason:
+    """Why a communication action is in the plan (docs/output.md, "reason"; Table 1 of the
+    paper): the action whose preconditions read the variable, the variable, myself's value and
+    what the other agent believes of it.
+
+    case: "information" (myself knows a value, the agent's is unknown), "contradiction" (the
+    agent believes another value) or "question" (myself does not know, the agent does).
+    action: the id of the action that reads the variable; None when that action is not in the
+    result (a QUESTION result holds only the question action). action_name and
+    action_parameters name it in either case.
+    agent: the other agent (told, or asked). entity, attribute: the variable read.
+    robot_value: myself's value (UNKNOWN for a question). belief: the agent's value (UNKNOWN,
+    KNOWN for a question, or another value). whole_entity: the agent knows nothing of the
+    entity, so the communication is about every attribute (its attribute parameter is NULL).
+    """
+    case: str
+    action: Optional[int]
+    action_name: str
+    action_parameters: tuple[Value, ...]
+    agent: str
+    entity: str
+    attribute: str
+    robot_value: Value
+    belief: Value
+    whole_entity: bool = False
+
+
 @dataclass
 class Primitive:
     id: int
@@ -38,6 +66,7 @@ class Primitive:
     step: int                             # 1-based position in the sequential plan
     begin: Number = 0
     end: Number = 0
+    reason: Optional[Reason] = None       # for a communication action: why it is there
 
 
 @dataclass
@@ -86,6 +115,22 @@ class PlanResult:
     def steps(self) -> list[tuple[str, tuple[Value, ...]]]:
         """The sequential plan as (action name, parameters) pairs."""
         return [(p.name, p.parameters) for p in self.primitives]
+
+
+@dataclass
+class Branch:
+    """One answer to a contingent plan's question and what follows it: a plan (OK or NO_PLAN)
+    or, where the planner must ask again, the subtree."""
+    answer: Value
+    result: Union[PlanResult, "Contingent"]
+
+
+@dataclass
+class Contingent:
+    """A plan for every answer (`--contingent`, docs/output.md): the QUESTION result whose one
+    task is the question action, and one branch per answer the asked agent can give."""
+    question: PlanResult
+    branches: list[Branch] = field(default_factory=list)
 
 
 # --------------------------------------------------------------------------- JSON
