@@ -204,6 +204,7 @@ class _ProceduralSession:
 
     def __init__(self, domain: Domain, options: PlanOptions):
         self.domain = domain
+        self.original = domain
         self.options = options
 
     def solve(self) -> PlanResult:
@@ -212,6 +213,10 @@ class _ProceduralSession:
 
     def answer(self, entity: str, attr: str, value: Value, agent: str) -> None:
         self.domain = with_answer(self.domain, entity, attr, value, agent)
+
+    def forget_answers(self) -> None:
+        """Take back every answer: the next solve plans on the original model."""
+        self.domain = self.original
 
 
 def with_answer(domain: Domain, entity: str, attr: str, value: Value, agent: str) -> Domain:

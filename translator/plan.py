@@ -120,17 +120,29 @@ class PlanResult:
 @dataclass
 class Branch:
     """One answer to a contingent plan's question and what follows it: a plan (OK or NO_PLAN)
-    or, where the planner must ask again, the subtree."""
+    or, where the planner must ask again, the subtree.
+
+    stopped: why a QUESTION result is a leaf rather than a subtree: "max_questions" (the
+    tree's depth bound) or "asked_again" (S12: a variable answered above is asked again);
+    None otherwise."""
     answer: Value
     result: Union[PlanResult, "Contingent"]
+    stopped: Optional[str] = None
 
 
 @dataclass
 class Contingent:
     """A plan for every answer (`--contingent`, docs/output.md): the QUESTION result whose one
-    task is the question action, and one branch per answer the asked agent can give."""
+    task is the question action, and one branch per answer the asked agent can give.
+
+    prefix: the shared prefix (docs/semantics.md, S26): the (name, parameters) of the first
+    actions of every planned leaf below, which can be executed before the question.
+    worst, best: the leaves of greatest and least rank (S26), as (answers on the way, leaf)."""
     question: PlanResult
     branches: list[Branch] = field(default_factory=list)
+    prefix: list[tuple[str, tuple[Value, ...]]] = field(default_factory=list)
+    worst: Optional[tuple[tuple[Value, ...], PlanResult]] = None
+    best: Optional[tuple[tuple[Value, ...], PlanResult]] = None
 
 
 # --------------------------------------------------------------------------- JSON

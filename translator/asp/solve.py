@@ -409,6 +409,22 @@ class AspSession:
         self.ctl.assign_external(ext, True)
         self.answers.append(ext)
 
+    def forget_answers(self) -> None:
+        """Take back every answer given (S12), so that the next solve plans from the initial
+        values again (translator/contingent.py plans each answer of a question in turn): each
+        answer external is set false, in the same ground program. A program rebuilt for an
+        answer that could not be an external (answer()) is built once more from the domain
+        without the answers."""
+        if self.__dict__.get("_built") and self.domain is not self.original and not self.variants:
+            self.__init__(self.original, self.options)
+            self.rebuilt = True
+            return
+        for ext in self.__dict__.get("answers", ()):
+            self.ctl.assign_external(ext, False)
+        if "answers" in self.__dict__:
+            self.answers = []
+            self.told = []
+
     def _rebuild(self) -> None:
         import dataclasses
         from ..model import InitialValue
