@@ -220,15 +220,65 @@ def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, fir
 @_with(scenario_args + plan_args + progress_args)
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
+@click.option("--contingent", is_flag=True,
+              help="Where the optimal result is a question, plan every answer (a tree, "
+                   "docs/output.md); exit 1 if no branch has a plan.")
+@click.option("--max-questions", type=click.IntRange(1, 10), default=None,
+              help="With --contingent: questions on the way from the root, at most "
+                   "(1..10, default 3); a branch that would ask more is a QUESTION leaf.")
 @_fail_on_input_errors
 def solve(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress,
-          planner, fmt):
+          planner, fmt, contingent, max_questions):
     """Plan once. Exit 0 with a plan or a question, 1 with no plan."""
+    if contingent:
+        _check_contingent(first, fmt)
+    elif max_questions is not None:
+        raise click.BadParameter("needs --contingent.", param_hint="'--max-questions'")
     domain = _load(paths, costs, task)
+    if contingent:
+        _solve_contingent(domain, planner, _options(max_steps, max_depth, time_limit, threads, first,
+                                                    no_rule, no_symmetry, progress,
+                                                    no_reduction=no_reduction),
+                          max_questions, fmt)
     result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
                                                 no_symmetry, progress, no_reduction=no_reduction))
     _print(domain, result, fmt)
     sys.exit(0 if result.report in ("OK", "QUESTION") else 1)
+
+
+def _check_contingent(first: bool, fmt: str) -> None:
+    """--contingent plans where the optimal result is a question: --first proves no optimum,
+    and a tree is no IPC plan."""
+    if first:
+        raise click.UsageError("--contingent plans where the optimal result is a question; "
+                               "--first gives a first result, not the optimal one: use one of them.")
+    if fmt == "hddl":
+        raise click.BadParameter("a contingent tree has no HDDL form: use text or json.",
+                                 param_hint="'--format'")
+
+
+def _solve_contingent(domain, planner: str, options, max_questions, fmt: str) -> None:
+    from translator.contingent import MAX_QUESTIONS_DEFAULT, has_plan, plan_tree, tree_json
+    from translator.driver import _session
+    from translator.plan import PlanResult
+    if planner == "asp":
+        from translator.asp.solve import AspSession
+        session = AspSession(domain, options, started=_STARTED)
+        _RETAINED.append(session)
+    else:
+        session = _session(domain, planner, options)
+    tree = plan_tree(domain, planner, options,
+                     MAX_QUESTIONS_DEFAULT if max_questions is None else max_questions,
+                     session=session)
+    if isinstance(tree, PlanResult):
+        _print(domain, tree, fmt)
+    elif fmt == "json":
+        import json
+        click.echo(json.dumps(tree_json(tree), indent=2))
+    else:
+        from translator.presentation.output import contingent_text
+        click.echo(contingent_text(domain, tree))
+    sys.exit(0 if has_plan(tree) else 1)
 
 
 @main.command()

@@ -232,3 +232,57 @@ def hddl_plan(domain: Domain, result: PlanResult) -> str:
                    + "".join(f" {i}" for i in c.children))
     out.append("<==")
     return "\n".join(out)
+
+
+# --------------------------------------------------------------------------- contingent trees
+
+def _answer_text(entity: str, attribute: str, value: Any) -> str:
+    return f"{entity}.{attribute} = {param(value)}"
+
+
+def _leaf_text(way, result: PlanResult) -> str:
+    where = ", ".join(_answer_text(*t) for t in way)
+    what = objective_text(result.objective) if result.report == "OK" else result.report
+    return f"{what} ({where})"
+
+
+def contingent_text(domain: Domain, tree, indent: str = "") -> str:
+    """A contingent tree (translator/contingent.py, docs/output.md): its summary line, the
+    shared prefix as a table, the question, then each branch under its answer, indented: the
+    plan as `text` prints it, or the subtree."""
+    from ..contingent import leaves, questions
+    from ..plan import Contingent
+    q = tree.question
+    ask = q.primitives[0]
+    lines = [f"contingent plan: {questions(tree)} question(s), {len(list(leaves(tree)))} "
+             f"leaves; worst {_leaf_text(*tree.worst)}, best {_leaf_text(*tree.best)}"]
+    if tree.prefix:
+        lines.append("shared prefix (every branch begins with it; it can start before the question):")
+        lines += _table(["step", "action"], [[str(i + 1), call(n, ps)]
+                                             for i, (n, ps) in enumerate(tree.prefix)])
+    else:
+        lines.append("shared prefix: none (the question comes first)")
+    lines.append(f"question: {call(ask.name, ask.parameters)}: ask {q.question.agent} about "
+                 f"{q.question.entity}.{q.question.attribute} (cost {num(ask.cost)})")
+    for b in tree.branches:
+        head = f"answer {_answer_text(q.question.entity, q.question.attribute, b.answer)}: "
+        if isinstance(b.result, Contingent):
+            lines.append(head + "asks again")
+            body = contingent_text(domain, b.result)
+        else:
+            r = b.result
+            if r.report == "OK":
+                after = [str(p.id) for p in r.primitives if p.step > len(tree.prefix)]
+                lines.append(head + f"OK, objective {objective_text(r.objective)}; after the "
+                             f"question: {', '.join(after) if after else 'nothing'}")
+            elif r.report == "QUESTION":
+                why = {"max_questions": "not planned further: --max-questions reached",
+                       "asked_again": "not planned further: a variable answered above is asked "
+                                      "again (S12)"}.get(b.stopped or "", "")
+                lines.append(head + f"QUESTION to {r.question.agent} about "
+                             f"{r.question.entity}.{r.question.attribute}, {why}")
+            else:
+                lines.append(head + "NO_PLAN")
+            body = text(domain, r)
+        lines += ["    " + l if l else "" for l in body.split("\n")]
+    return "\n".join(indent + l if l else l for l in lines)
