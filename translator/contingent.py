@@ -73,17 +73,31 @@ def answers(domain: Domain, q: Question) -> list[Value]:
 # --------------------------------------------------------------------------- the tree
 
 class _Builder:
-    def __init__(self, domain: Domain, session, max_questions: int):
+    def __init__(self, domain: Domain, planner: str, options: PlanOptions, session,
+                 max_questions: int):
         self.domain = domain
+        self.planner = planner
+        self.options = options
         self.session = session
         self.max_questions = max_questions
         self.solves = 0
 
     def solve(self, told: list[tuple[str, str, Value, str]]) -> PlanResult:
+        """The result after the answers `told` (S12). Atom answers are given to the one
+        session (for the ASP planner: externals of its ground program, taken back by
+        forget_answers); a set answer cannot be an external (the driver rebuilds the program
+        for one), so a branch with one is planned by a session of its own, on the model with
+        the answers as initial values, and the shared session is left as it is."""
+        self.solves += 1
+        if any(isinstance(v, frozenset) for _, _, v, _ in told):
+            from .driver import _session, with_answer
+            domain = self.domain
+            for e, a, v, agent in told:
+                domain = with_answer(domain, e, a, v, agent)
+            return _session(domain, self.planner, self.options).solve()
         self.session.forget_answers()
         for e, a, v, agent in told:
             self.session.answer(e, a, v, agent)
-        self.solves += 1
         return self.session.solve()
 
     def node(self, question: PlanResult, told: list[tuple[str, str, Value, str]]) -> Contingent:
@@ -118,7 +132,7 @@ def plan_tree(domain: Domain, planner: str, options: PlanOptions,
     first = session.solve()
     if first.report != "QUESTION":
         return first
-    return _Builder(domain, session, max_questions).node(first, [])
+    return _Builder(domain, planner, options, session, max_questions).node(first, [])
 
 
 def way_values(told) -> list[Told]:
