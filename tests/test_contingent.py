@@ -171,6 +171,11 @@ _SETTINGS = settings(max_examples=max(3, settings.default.max_examples // 12), d
 @_SETTINGS
 @given(belief_configurations(max_tapes=2))
 def test_run_with_the_world_gives_the_branch_of_its_answer(config):
+    # myself does not know where the first tape is, and the human does: a question at least
+    import dataclasses
+    key = ("HERAKLES_HUMAN", "BLACK_TAPE", "isIn")
+    config = dataclasses.replace(config, beliefs=((key, "known"),) + tuple(
+        (k, kind) for k, kind in config.beliefs if k != key))
     text = config.hatp()
     domain = load(text)
     options = _options(config)

@@ -512,3 +512,60 @@ def test_the_connections_are_without_nagle_s_delay():
             conn, _ = sock.accept()
             with conn:
                 assert conn.proto == socket.IPPROTO_TCP
+
+
+# --------------------------------------------------------------------------- contingent trees
+
+def _no_stats(data):
+    """A JSON value less every plan's `stats` (timings), at any depth."""
+    if isinstance(data, dict):
+        return {k: _no_stats(v) for k, v in data.items() if k != "stats"}
+    if isinstance(data, list):
+        return [_no_stats(v) for v in data]
+    return data
+
+
+@pytest.mark.parametrize("planner", ["asp", "procedural"])
+def test_contingent_plans_as_the_command_line_in_process(planner):
+    """POST /plan with contingent: the JSON of `solve --contingent --format json`, in the
+    warm program, which serves a plain request afterwards as before."""
+    from translator.service.worker import Planner
+    path = SCENARIOS / "clean_table_6_2.hatp"
+    planning = Planner({"clean_table_6_2": ((str(path),), None)}, 60.0)
+    expected = _no_stats(_cli("solve", path, "--contingent", "--planner", planner))
+    for _ in range(2):          # the second in the warm program
+        status, text, context = planning.plan(json.dumps(
+            {"domain": "clean_table_6_2", "planner": planner, "contingent": True}).encode())
+        assert status == 200 and context is None
+        assert _no_stats(json.loads(text)) == expected
+    status, text, _ = planning.plan(json.dumps({"domain": "clean_table_6_2", "planner": planner}).encode())
+    assert json.loads(text)["report"] == "QUESTION"
+    status, text, _ = planning.plan(json.dumps(
+        {"domain": "clean_table_6_2", "planner": planner, "contingent": True,
+         "max_questions": 1}).encode())
+    assert _no_stats(json.loads(text)) == expected
+
+
+@pytest.mark.parametrize("body, line, col, words", [
+    ('{"domain": "clean_table_6_2", "contingent": true, "max_questions": 0}', 1, 68, "max_questions"),
+    ('{"domain": "clean_table_6_2", "max_questions": 2}', 1, 48, "max_questions needs contingent"),
+    ('{"domain": "clean_table_6_2", "contingent": true,\n "first": true}', 2, 11, "first gives a first result"),
+])
+def test_bad_contingent_requests_are_positioned(body, line, col, words):
+    from translator.service.worker import Planner
+    planning = Planner({"clean_table_6_2": ((str(SCENARIOS / "clean_table_6_2.hatp"),), None)}, 60.0)
+    status, text, _ = planning.plan(body.encode())
+    assert status == 422
+    error = json.loads(text)["error"]
+    assert error.startswith(f"<request>:{line}:{col}: error: ") and words in error, error
+
+
+def test_contingent_over_http(one_worker):
+    r = one_worker.plan(domain="clean_table_6_2", contingent=True)
+    assert r.status_code == 200, r.text
+    data = r.json()
+    assert data["contingent"] is True
+    assert [b["answer"] for b in data["branches"]] == ["NULL", "PINK_TRASHBIN", "BLUE_TRASHBIN"]
+    # a tree leaves no question open: /answer does not know its id
+    again = one_worker.client.post("/answer", json={"id": r.headers["Plan-Id"]})
+    assert again.status_code == 404, again.text

@@ -74,6 +74,11 @@ class PlanRequest(Options):
                     "syntax (a string may hold several) or in their JSON form")
     replace: bool = Field(default=False, description="drop the domain's initial statements "
                           "about dynamic attributes first: `initial` is the whole state")
+    contingent: bool = Field(default=False, description="where the optimal result is a "
+                             "question, plan every answer: the tree of `hatp solve --contingent`")
+    max_questions: Optional[int] = Field(default=None, ge=1, le=10, description="with "
+                                         "contingent: questions on the way from the root, at "
+                                         "most (default 3)")
 
 
 class AnswerRequest(BaseModel):

@@ -80,6 +80,8 @@ class Planner:
         try:
             request, located = read(body, PlanRequest)
             program, options = self._program(request, located)
+            if request.contingent or request.max_questions is not None:
+                return self._contingent(program, request, located, options)
             started = time.perf_counter()
             result = self._solve(program, request, options, [])
         except RequestError as err:
@@ -108,6 +110,40 @@ class Planner:
         rounds[-1]["answer"] = value_to_json(value)
         rounds.append(_round_entry(len(rounds) + 1, result, time.perf_counter() - started))
         return self._reply(result, context["request"], told, rounds, with_rounds=True)
+
+    def _contingent(self, program: _Program, request: PlanRequest, located,
+                    options: PlanOptions) -> tuple[int, str, Optional[dict]]:
+        """POST /plan with `contingent`: the JSON of `hatp solve --contingent --format json`,
+        planned in the request's warm program (its answers taken back afterwards); a tree has
+        no question left for /answer."""
+        from ..contingent import MAX_QUESTIONS_DEFAULT, plan_tree, tree_json
+        if not request.contingent:
+            raise RequestError(422, *located.places[("max_questions",)],
+                               "max_questions needs contingent: true")
+        if request.first:
+            raise RequestError(422, *located.places[("first",)],
+                               "contingent plans where the optimal result is a question; "
+                               "first gives a first result, not the optimal one")
+        limit = MAX_QUESTIONS_DEFAULT if request.max_questions is None else request.max_questions
+        with contextlib.redirect_stderr(_DEVNULL):
+            session = None
+            if request.planner == "asp":
+                from ..asp.solve import AspSession
+                session = program.session
+                if session is None:
+                    session = program.session = AspSession(program.domain, options)
+                else:
+                    _reset(session)
+                session.options = options
+            try:
+                tree = plan_tree(program.domain, request.planner, options, limit, session=session)
+            except HatpError as err:
+                raise RequestError(422, *located.places[()], err.message) from None
+            finally:
+                if session is not None:
+                    session.forget_answers()
+                    session.rounds = 0
+        return 200, json.dumps(tree_json(tree)), None
 
     @staticmethod
     def _reply(result, request_body: bytes, told: list, rounds: list,
