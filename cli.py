@@ -222,7 +222,7 @@ def translate(paths, task, costs, max_steps, max_depth, time_limit, threads, fir
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "hddl"]), default="text", show_default=True)
 @click.option("--contingent", is_flag=True,
               help="Where the optimal result is a question, plan every answer (a tree, "
-                   "docs/output.md); exit 1 if no branch has a plan.")
+                   "docs/output.md); exit 1 if every leaf is NO_PLAN.")
 @click.option("--max-questions", type=click.IntRange(1, 10), default=None,
               help="With --contingent: questions on the way from the root, at most "
                    "(1..10, default 3); a branch that would ask more is a QUESTION leaf.")

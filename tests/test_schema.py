@@ -180,6 +180,78 @@ MUTATIONS = {
 }
 
 
+# --------------------------------------------------------------------------- contingent trees
+
+def _tree(path: str = os.path.join(ROOT, "scenarios", "clean_table_6_2.hatp"),
+          planner: str = "asp", *extra: str) -> dict:
+    key = ("tree", path, planner, extra)
+    if key not in _OUTPUTS:
+        res = CliRunner().invoke(main, ["solve", path, "--contingent", "--planner", planner,
+                                        "--format", "json", *extra])
+        assert res.exit_code == 0, res.output
+        _OUTPUTS[key] = json.loads(res.stdout)
+    return copy.deepcopy(_OUTPUTS[key])
+
+
+def _nested_path(tmp_dir=[]) -> str:
+    """A clean-table scenario with two questions in sequence (myself does not know where
+    either tape is; the human does)."""
+    if not tmp_dir:
+        import tempfile
+        from bench.generate import clean_table
+        beliefs = {("HERAKLES_HUMAN", t, "isIn"): "known" for t in ("BLACK_TAPE", "GREY_TAPE")}
+        d = tempfile.mkdtemp(prefix="hatp-schema-")
+        path = os.path.join(d, "two_questions.hatp")
+        with open(path, "w", encoding="utf-8") as fh:
+            fh.write(clean_table(2, 2, seed=1, beliefs=beliefs))
+        tmp_dir.append(path)
+    return tmp_dir[0]
+
+
+def _nested() -> dict:
+    return _tree(_nested_path(), "procedural")
+
+
+def _cut() -> dict:
+    return _tree(_nested_path(), "procedural", "--max-questions", "1")
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_contingent_json_matches_the_schema(planner):
+    for data in (_tree(planner=planner), _tree(_nested_path(), planner),
+                 _tree(_nested_path(), planner, "--max-questions", "1")):
+        assert data["contingent"] is True
+        assert errors(data) == []
+    nested = _tree(_nested_path(), planner)
+    assert all(b["tree"] is not None for b in nested["branches"])
+    cut = _tree(_nested_path(), planner, "--max-questions", "1")
+    assert {b["stopped"] for b in cut["branches"]} == {"max_questions"}
+
+
+MUTATIONS.update({
+    "a tree without its branches": (_tree, lambda d: d.pop("branches")),
+    "a tree with no branch": (_tree, lambda d: d.update(branches=[])),
+    "a tree that is not contingent": (_tree, lambda d: d.update(contingent=False)),
+    "a tree with a plan's field": (_tree, lambda d: d.update(report="OK")),
+    "a tree whose question is a complete plan": (_tree, lambda d: d["question"].update(
+        plan=cli_json("solve", [os.path.join(ROOT, "scenarios", "clean_table_6_1.hatp")], "asp"))),
+    "a prefix step 0": (_tree, lambda d: d["prefix"].append({"step": 0, "name": "A", "parameters": []})),
+    "a branch without its answer": (_tree, lambda d: d["branches"][1].pop("answer")),
+    "an OK branch without its objective": (_tree, lambda d: d["branches"][1].update(objective=None)),
+    "a NO_PLAN branch with an objective": (_tree, lambda d: d["branches"][0].update(objective=[[1, 6]])),
+    "a branch with neither plan nor tree": (_tree, lambda d: d["branches"][1].update(plan=None)),
+    "a branch with a plan and a tree": (_nested, lambda d: d["branches"][0].update(
+        plan=d["branches"][0]["tree"]["branches"][0]["plan"])),
+    "an OK branch whose plan is NO_PLAN": (_tree, lambda d: d["branches"][1].update(
+        plan=d["branches"][0]["plan"])),
+    "an unknown reason to stop": (_cut, lambda d: d["branches"][0].update(stopped="tired")),
+    "a stopped branch that is OK": (_nested, lambda d: d["branches"][0]["tree"]["branches"][1].update(
+        stopped="max_questions")),
+    "a worst leaf without answers": (_tree, lambda d: d["worst"].update(answers=[])),
+    "a best leaf of an unknown report": (_tree, lambda d: d["best"].update(report="MAYBE")),
+})
+
+
 @pytest.mark.parametrize("name", sorted(MUTATIONS))
 def test_a_broken_output_is_rejected(name):
     make, mutate = MUTATIONS[name]
@@ -205,7 +277,10 @@ def test_output_md_names_every_command_option_and_json_field():
                 if opt.startswith("-") and opt not in ("-h", "--help") and f"`{opt}" not in doc:
                     missing.append(f"{name} {opt}")
     schema = _schema()
-    fields = list(schema["properties"])
+    fields = list(schema["$defs"]["plan"]["properties"])
+    for kind in ("contingent", "branch", "leaf"):
+        fields += list(schema["$defs"][kind]["properties"])
+    fields += list(schema["$defs"]["contingent"]["properties"]["question"]["properties"])
     for kind in ("primitive", "compound", "round"):
         fields += list(schema["$defs"][kind]["properties"])
     for kind in ("asp_stats", "procedural_stats"):

@@ -319,7 +319,6 @@ def tree_json(tree: Tree) -> dict[str, Any]:
 
 
 def has_plan(tree: Tree) -> bool:
-    """Whether some leaf is a complete plan (the exit code: 0, else 1)."""
-    if isinstance(tree, PlanResult):
-        return tree.report in ("OK", "QUESTION")
-    return any(r.report == "OK" for _, r in leaves(tree))
+    """Whether some leaf is a plan or a question (the exit code 0, as `solve`'s), not every
+    one NO_PLAN (exit 1)."""
+    return any(r.report in ("OK", "QUESTION") for _, r in leaves(tree))
