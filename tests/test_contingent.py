@@ -239,6 +239,39 @@ def test_a_cut_branch_is_a_question_leaf_in_the_json():
     assert data["worst"]["report"] == "QUESTION"
 
 
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_the_shared_prefix_is_what_every_branch_begins_with_before_the_question(planner):
+    # the black tape goes first (the root tasks are ordered) and myself knows where it is;
+    # the question is about the grey tape, so every branch begins with the black tape's actions
+    from bench.generate import clean_table
+    text = clean_table(2, 2, seed=1, beliefs={("HERAKLES_HUMAN", "GREY_TAPE", "isIn"): "known"})
+    tree = plan_tree(load(text), planner, PlanOptions())
+    black = [("PickObject", ("JIDO_ROBOT", "BLACK_TAPE")),
+             ("ThrowObject", ("JIDO_ROBOT", "BLACK_TAPE", "PINK_TRASHBIN"))]
+    assert tree.prefix == black
+    for b in tree.branches:
+        assert b.result.report == "OK" and b.result.steps()[:2] == black
+    data = tree_json(tree)
+    assert [(p["step"], p["name"]) for p in data["prefix"]] == [(1, "PickObject"), (2, "ThrowObject")]
+    for b in data["branches"]:
+        steps = {t["id"]: t["step"] for t in b["plan"]["tasks"] if t["primitive"]}
+        assert sorted(steps[i] for i in b["follows"]) == list(range(3, len(steps) + 1))
+    from translator.presentation.output import contingent_text
+    lines = contingent_text(load(text), tree).splitlines()
+    assert lines[1].startswith("shared prefix (every branch begins with it")
+    assert lines[4] == "1    | PickObject(JIDO_ROBOT, BLACK_TAPE)"
+
+
+def test_a_common_beginning_that_reads_the_asked_variable_is_no_prefix():
+    # 6.2 with the ASP planner: the plans of both answers with a plan begin alike (the human
+    # picks the black tape and throws it), but PickObject reads the position asked about
+    domain = load(SCENARIO_6_2.read_text())
+    tree = plan_tree(domain, "asp", PlanOptions())
+    ok = [b.result.steps() for b in tree.branches if b.result.report == "OK"]
+    assert len(ok) == 2 and ok[0][:2] == ok[1][:2]
+    assert tree.prefix == []
+
+
 def test_a_variable_nobody_knows_gives_no_branch():
     # myself does not know where the tape is and neither does the human: S10 asks nobody,
     # so there is no question and no tree, only NO_PLAN
