@@ -50,8 +50,11 @@ def answers(domain: Domain, q: Question) -> list[Value]:
     from .driver import answer_choices
     obj = domain.object(q.entity)
     attribute = domain.attribute(obj.type, q.attribute) if obj is not None else None
-    if attribute is None:           # a question names a declared variable (S11)
-        raise ValueError(f"no attribute {q.entity}.{q.attribute}")
+    if attribute is None:           # a question about every attribute of an entity
+        from .model import Pos
+        raise HatpError(obj.pos if obj is not None else Pos(domain.source, 1, 1),
+                        f"--contingent cannot plan every answer about {q.entity}: the "
+                        f"question is about every attribute of it")
     what = f"{q.entity}.{q.attribute}"
     if attribute.is_set:
         members = [o.name for o in domain.objects_of(AGENT if attribute.value_type == AGENT
