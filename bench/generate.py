@@ -26,7 +26,7 @@ item with one belief divergence of a human (Table 1's kinds); no social rule, or
 (--rule). The family the partial-order reduction (docs/semantics.md, S25) is measured on.
 
 The functions `clean_table(...)`, `fetch_deliver(...)` and `fetch(...)` return the text; the tests
-(tests/strategies.py, tests/test_beliefs_property.py) and bench/belief_sweep.py use them.
+(tests/strategies.py, tests/properties/test_beliefs_property.py) and bench/belief_sweep.py use them.
 """
 
 from __future__ import annotations

@@ -5,6 +5,13 @@ Profiles (select with the HYPOTHESIS_PROFILE environment variable):
   long     2000 random examples per property, no deadline (`HYPOTHESIS_PROFILE=long pytest ...`)
 Tests override with `@settings(...)` only when they must, and scale with
 `settings.default.max_examples` when they need more or fewer examples.
+
+The folders group the tests by what they check: frontend/, asp/, procedural/, validator/,
+properties/ (random domains against both planners and the validator), regressions/ (the
+scenarios, the paper's experiments, fixed bugs, the recorded facts and plans), cli/ (the
+command line and what it prints), service/ and sweep/. Every test of properties/ is marked
+`slow`: they are the long property runs under the long profile, and
+`python3 -m pytest -q -m "not slow"` leaves them out of a quick run.
 """
 
 from __future__ import annotations
@@ -12,7 +19,16 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, settings
+
+PROPERTIES = Path(__file__).resolve().parent / "properties"
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if PROPERTIES in Path(str(item.path)).parents:
+            item.add_marker(pytest.mark.slow)
 
 # The vendored inputs (tests/data/README.md: their source and licence). Every test that reads
 # an IPC file names it through these, relative to this folder, so a fresh clone runs the same

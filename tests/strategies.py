@@ -17,7 +17,7 @@ and priorities). `plan_options()` draws the small bounds the tests use (the exha
 procedural planner must finish in well under a second).
 
 `belief_configurations()` draws belief configurations of the clean-the-table family of the
-paper (bench/generate.py writes the scenario; tests/test_beliefs_property.py uses them).
+paper (bench/generate.py writes the scenario; tests/properties/test_beliefs_property.py uses them).
 
 Every domain is well-formed per docs/language.md: every name is declared, arities and types agree
 (a comparison relates values of one type, `<` only numbers, `in` an element of the set's

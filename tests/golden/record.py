@@ -6,7 +6,7 @@ facts the ASP translator emits (as a sorted set of lines) and the JSON plan of e
 
 The inputs are every scenario, the test cases of tests/cases, three IPC 2020 instances and a few
 generated scenarios (bench/generate.py, fixed seeds). A plan is compared without its `stats`
-(times vary). tests/test_behaviour_preserved.py runs the comparison; a change that alters any
+(times vary). tests/regressions/test_behaviour_preserved.py runs the comparison; a change that alters any
 fact or plan fails it until the new figures are recorded with --write, on purpose.
 """
 

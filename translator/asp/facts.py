@@ -72,7 +72,7 @@ from .commute import commute_facts
 
 def num_text(v) -> str:
     """An exact decimal for a range error's message; the printer is imported only then, so
-    that planning never loads it (tests/test_startup.py)."""
+    that planning never loads it (tests/cli/test_startup.py)."""
     from ..frontend.printer import number
     return number(v)
 
@@ -333,7 +333,7 @@ class Reifier:
     # rests on (reach -> qctx -> ctx -> need -> tval -> ctrue -> passed -> pass -> reach,
     # docs/architecture.md "Positive loops"), so clasp checked unfounded sets over those atoms
     # at every propagation. Nodes of one stage never support a context of the same or an earlier
-    # stage, so the program is tight (tests/test_bench_tightness.py).
+    # stage, so the program is tight (tests/asp/test_bench_tightness.py).
     def node(self, key, facts) -> int:
         skey = (self.stage, key)
         n = self.nodes.get(skey)

@@ -129,7 +129,7 @@ def split_encodings(facts: Facts, encodings: Optional[str] = None) -> SplitProgr
             lambda d: SplitProgram(d["step"], {(n, a): i for n, a, i in d["split"]},
                                    d["low"], d["high"]))
         _SPLIT_CACHE[text] = sp
-    # the facts define no tick predicate (tests/test_ticks.py checks it on every scenario)
+    # the facts define no tick predicate (tests/asp/test_ticks.py checks it on every scenario)
     return sp
 
 

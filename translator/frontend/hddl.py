@@ -136,7 +136,7 @@ def _lark() -> Lark:
 # what reads its lists (this module, the checks, both planners, the validator) recurses;
 # refusing deeper text here, once, keeps every later walk within Python's recursion limit.
 # The IPC 2020 files nest at most 5 levels; the whole pipeline is tested at this depth
-# (tests/test_no_traceback.py).
+# (tests/cli/test_no_traceback.py).
 MAX_NESTING = 64
 
 

@@ -76,7 +76,7 @@ def parse_task_call(text: str, filename: str, domain: Domain) -> Subtask:
 # builder, the checks, both planners and the validator walk these structures recursively;
 # refusing deeper text here, once, keeps every later walk within Python's recursion limit.
 # Real domains nest a few levels; the whole pipeline is tested at this depth
-# (tests/test_no_traceback.py).
+# (tests/cli/test_no_traceback.py).
 MAX_NESTING = 64
 
 # tree nodes that are one level of nesting each: condition and effect blocks, parentheses,

@@ -1,6 +1,6 @@
 """The model back to HATP text: `print_hatp(domain)` parses back to an equal model.
 
-Used by the round-trip tests (tests/test_roundtrip.py) and handy to see what the parser
+Used by the round-trip tests (tests/frontend/test_roundtrip.py) and handy to see what the parser
 understood. Positions are not printed (they are excluded from model equality). Things the HATP
 language cannot express (HDDL supertypes, a problem goal, HDDL method names) are left out.
 """
