@@ -10,7 +10,7 @@ error is click's usage error (`Error: Invalid value for ...`), also exit 2.
 from __future__ import annotations
 
 # Each command imports what it needs when it runs (translator.validator.validate, render, procedural,
-# hddl... are large): every process pays for its imports (issue 6, bench/startup.py).
+# hddl... are large): every process pays for its imports (bench/startup.py).
 import functools
 import math
 import os

@@ -1,4 +1,4 @@
-"""The clean-table belief sweep, planned by `hatp sweep` (issue 4, issue 36).
+"""The clean-table belief sweep, planned by `hatp sweep`.
 
     python bench/belief_sweep.py [--tapes 3] [--seed 7] [--dir DIR] [--write]
                                  [-- SWEEP OPTIONS...]

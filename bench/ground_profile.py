@@ -1,4 +1,4 @@
-"""Where the ASP planner's grounding time goes, for one scenario (issue 6: "profile: grounding
+"""Where the ASP planner's grounding time goes, for one scenario ("profile: grounding
 or search, which rule groups").
 
     python bench/ground_profile.py SCENARIO... [--horizon H] [--top N]

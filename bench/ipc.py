@@ -51,6 +51,10 @@ from typing import Optional
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import results  # noqa: E402
+
+HEADING = "IPC 2020 total-order domains through the HDDL front end: bench/ipc.py"
 
 VENDORED = os.path.join(ROOT, "tests", "data", "ipc2020-total-order")
 DOMAINS = ["Transport", "Blocksworld-GTOHP", "Childsnack", "Satellite-GTOHP", "Rover-GTOHP",
@@ -325,7 +329,9 @@ def main(argv: Optional[list[str]] = None) -> int:
                     help="the IPC 2020 total-order folder (DOMAIN/domain.hddl, problems); "
                          "default: the few problems vendored in tests/data")
     ap.add_argument("--csv", help="write one row per run to this file")
+    ap.add_argument("--write", action="store_true", help="write the tables into bench/RESULTS.md")
     a = ap.parse_args(argv)
+    machine = results.machine()
     domains = [d.strip() for d in a.domains.split(",") if d.strip()]
     data = a.data if a.data is not None else VENDORED
     missing = check_data(data, domains, a.instances)
@@ -366,6 +372,14 @@ def main(argv: Optional[list[str]] = None) -> int:
                           f"opt={int(r.optimal)} {r.wall_s:6.1f}s {r.peak_mb:7.0f}MB steps={r.steps} "
                           f"h={r.horizons} {r.message}", file=sys.stderr, flush=True)
     print(table(runs, a.instances))
+    if a.write:
+        where = ("the problems vendored in tests/data/ipc2020-total-order" if a.data is None
+                 else "the IPC 2020 total-order folder given as DATA")
+        note = (f"The first {a.instances} problems of each domain, from {where}; one process per "
+                f"run, {a.limit:g} s per instance for all the horizons tried, every plan replayed "
+                "by the validator. The Aries column is the number of the first five instances "
+                "Aries solves in 30 s on this machine, the goal to compare against.")
+        results.write_section(HEADING, [note] + table(runs, a.instances).split("\n"), machine)
     if a.csv:
         with open(a.csv, "w", newline="") as f:
             w = csv.writer(f)

@@ -1,4 +1,4 @@
-"""Fixed per-process cost of the command line (issue 6): wall time of fresh processes.
+"""Fixed per-process cost of the command line: wall time of fresh processes.
 
     python bench/startup.py [-n 7] [--against REV [--paths FILE...]] [--bytecode]
 

@@ -1,4 +1,4 @@
-"""Positive loops of the ground program (issue 6): is the program tight, and where is it not?
+"""Positive loops of the ground program: is the program tight, and where is it not?
 
     python bench/tightness.py SCENARIO... [--horizon H] [--encodings DIR] [--show N]
 

@@ -10,7 +10,7 @@ run stays quiet, and everything before then is summed up in the first line's tim
 The planners write numbers and objectives as the text output does (translator/presentation/output.py).
 
 `always` lines are printed whatever the setting: --time-limit reports every improved plan
-on stderr as it is found (issue 6), as the ASP planner has done since then.
+on stderr as it is found, as the ASP planner does.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ EVERY = 5.0        # seconds without a line before a "still searching" one
 class Progress:
     """The progress lines of one planner call. A plain class, not a dataclass: it is made
     in every process that plans, and a dataclass costs about 1.3 ms to create at import
-    (the whole process of clean_table_7 takes 0.25-0.45 s, issue 6)."""
+    (the whole process of clean_table_7 takes 0.25-0.45 s)."""
 
     def __init__(self, prefix: str, after: Optional[float], every: Optional[float] = None,
                  stream: Optional[TextIO] = None, start: Optional[float] = None):

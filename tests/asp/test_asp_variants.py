@@ -1,4 +1,4 @@
-"""One ground program for many belief configurations (issue 4's sweep, bench/belief_sweep.py).
+"""One ground program for many belief configurations (the belief sweep, bench/belief_sweep.py).
 
 AspSession(base, options, variants) reifies the initial values the variants disagree on as
 externals; select(i) switches them to variant i. Each variant's result must be the one a

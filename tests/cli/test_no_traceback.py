@@ -1,4 +1,4 @@
-"""Bad input never ends in a traceback (issue 31): each case runs `python3 cli.py ...` as its own
+"""Bad input never ends in a traceback: each case runs `python3 cli.py ...` as its own
 process from the repository root and must exit 2 with exactly one line on stderr, the
 positioned `FILE:LINE:COL: error: MESSAGE`, and no "Traceback".
 

@@ -1,4 +1,4 @@
-"""The per-process shortcut of issue 6 (lazy imports) changes nothing that can be seen:
+"""The per-process shortcut (lazy imports) changes nothing that can be seen:
 `cli.py solve` with the ASP planner imports none of the modules it does not need.
 """
 

@@ -1,4 +1,4 @@
-"""Belief management on random belief configurations of the clean-the-table family (issue 4).
+"""Belief management on random belief configurations of the clean-the-table family.
 
 The scenario is bench/generate.py's clean-table (the domain of scenarios/clean_table_7.hatp,
 2..3 tapes, 2 or 3 agents, reachability split between them, all five social rules). Each

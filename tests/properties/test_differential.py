@@ -44,7 +44,7 @@ import translator.asp.solve as asp_solve  # noqa: E402
 import translator.procedural.search as procedural  # noqa: E402
 import translator.validator.validate as validate_mod  # noqa: E402
 
-# 200 examples in CI (issue 3), the long profile's 2000 with HYPOTHESIS_PROFILE=long.
+# 200 examples in CI, the long profile's 2000 with HYPOTHESIS_PROFILE=long.
 _SETTINGS = settings(max_examples=max(200, settings.default.max_examples), deadline=None,
                      suppress_health_check=list(HealthCheck))
 

@@ -1,5 +1,5 @@
 """Mutated HDDL files and mutated plan files load or fail with a positioned HatpError, never
-another exception (issue 31, the fuzz corpus).
+another exception (the fuzz corpus of tests/corpus/).
 
 HDDL: the pair under tests/corpus/hddl/ (domain and problem), mutated on the tokens of the HDDL
 reader's lexer with test_mutation.py's mutations; the result is parsed and checked.

@@ -1,4 +1,4 @@
-"""`hatp sweep` (issue 36, docs/sweep.md): the --vary file, the shared program, the executions,
+"""`hatp sweep` (docs/sweep.md): the --vary file, the shared program, the executions,
 the rows, the summary and the plots.
 
 The small sweeps are divergences of scenarios/clean_table_7.hatp, whose plan (docs/scenarios.md)
