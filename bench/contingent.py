@@ -36,9 +36,9 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, ROOT)
 
 import generate  # noqa: E402
-from reduction import commit, machine  # noqa: E402
+import results  # noqa: E402
 
-HEADING = "## Contingent plans: bench/contingent.py"
+HEADING = "Contingent plans: bench/contingent.py"
 SCENARIO_6_2 = os.path.join(ROOT, "scenarios", "clean_table_6_2.hatp")
 PLANNERS = ("asp", "procedural")
 
@@ -141,7 +141,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     p.add_argument("--seed", type=int, default=1, help="seed of the generated scenario")
     p.add_argument("--write", action="store_true", help="write the table into bench/RESULTS.md")
     args = p.parse_args(argv)
-    command = "python3 bench/contingent.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    machine_text = results.machine()        # the load average before the run
     tmp = tempfile.mkdtemp(prefix="hatp-contingent-")
     lines = ["| scenario | planner | questions (depth) | leaves | leaves equal to `run` | "
              "`run`: s | `solve --contingent`: s | ratio | target |",
@@ -174,28 +174,13 @@ def main(argv: Optional[list[str]] = None) -> int:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     if args.write:
-        load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-        section = "\n".join([HEADING, "", f"Command: `{command}`  ", f"Commit: {commit()}  ",
-                             f"Machine: {machine()}, load average {load:.1f} when written "
-                             "(shared with other work)", "",
-                             "Times are the median wall time of `--repeat` `cli.py` processes "
-                             "(Python's start included): `run --format json` on the scenario "
-                             "as it is, and `solve --contingent --format json`. A leaf equals "
-                             "`run` when `cli.py run` on the scenario with the leaf's answers "
-                             "in its world block gives the same report, objective and actions "
-                             "(an empty-set answer has no world-block statement and is not "
-                             "compared).", ""] + lines) + "\n"
-        path = os.path.join(HERE, "RESULTS.md")
-        old = open(path).read() if os.path.exists(path) else "# Benchmark results\n"
-        if HEADING in old:
-            start = old.index(HEADING)
-            nxt = old.find("\n## ", start + len(HEADING))
-            old = old[:start] + section + ("" if nxt < 0 else old[nxt:])
-        else:
-            old = old.rstrip("\n") + "\n\n" + section
-        with open(path, "w") as fh:
-            fh.write(old)
-        print(f"wrote {path}")
+        results.write_section(HEADING, [
+            "Times are the median wall time of `--repeat` `cli.py` processes (Python's start "
+            "included), on a machine shared with other work: `run --format json` on the "
+            "scenario as it is, and `solve --contingent --format json`. A leaf equals `run` "
+            "when `cli.py run` on the scenario with the leaf's answers in its world block "
+            "gives the same report, objective and actions (an empty-set answer has no "
+            "world-block statement and is not compared).", ""] + lines, machine_text)
     return 0
 
 
