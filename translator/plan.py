@@ -137,12 +137,13 @@ class Contingent:
 
     prefix: the shared prefix (docs/semantics.md, S26): the (name, parameters) of the first
     actions of every planned leaf below, which can be executed before the question.
-    worst, best: the leaves of greatest and least rank (S26), as (answers on the way, leaf)."""
+    worst, best: the leaves of greatest and least rank (S26), each as (the answers on the way
+    to it as (entity, attribute, value) triples, the leaf's result)."""
     question: PlanResult
     branches: list[Branch] = field(default_factory=list)
     prefix: list[tuple[str, tuple[Value, ...]]] = field(default_factory=list)
-    worst: Optional[tuple[tuple[Value, ...], PlanResult]] = None
-    best: Optional[tuple[tuple[Value, ...], PlanResult]] = None
+    worst: Optional[tuple[tuple[tuple[str, str, Value], ...], PlanResult]] = None
+    best: Optional[tuple[tuple[tuple[str, str, Value], ...], PlanResult]] = None
 
 
 # --------------------------------------------------------------------------- JSON
