@@ -1,6 +1,6 @@
 """The procedural reference planner: HATP's `Tree_develop`, searched exhaustively.
 
-This is docs/semantics.md (S1..S24) written as a program. The search is the paper's depth-first
+This is docs/semantics.md (S1..S26) written as a program. The search is the paper's depth-first
 decomposition of a task list (section 4.3.3), explored over *every* branch (alternatives,
 binding candidates, linearizations of unordered siblings) with branch and bound on the
 lexicographic objective, so that the plan returned is the true optimum within the bounds.

@@ -1,4 +1,4 @@
-"""Replaying a plan: the third, independent implementation of docs/semantics.md (S1..S24).
+"""Replaying a plan: the third, independent implementation of docs/semantics.md (S1..S26).
 
 The validator imports neither planner. It rebuilds the states from the model, walks the
 decomposition tree of a PlanResult exactly as `Tree_develop` would have produced it, and checks
