@@ -260,7 +260,7 @@ class Commute:
 
     def recursive(self) -> set[str]:
         if self._recursive is None:
-            from .facts import strongly_connected
+            from .translate.graphs import strongly_connected
             graph = {t: {c for kids in self.r.task_children.get(t, ()) for c in kids}
                      for t in self.r.tasks}
             comp = strongly_connected(graph)
@@ -324,7 +324,7 @@ class Commute:
 
     def unordered_pairs(self, n: int, after: dict[int, list[int]]):
         """Pairs i < j (0-based) of n siblings that no ordering relates, even transitively."""
-        from .facts import predecessors
+        from .translate.graphs import predecessors
         before = {i: predecessors(after, i) for i in range(n)}
         for i in range(n):
             for j in range(i + 1, n):

@@ -1,0 +1,1 @@
+"""The ASP translator as a pipeline (see the stages' modules)."""
