@@ -69,24 +69,9 @@ from .knowledge import may_become_unknown
 from . import projection
 from .commute import commute_facts
 from .translate.values import NOMYSELF, Values, decimals, name_literal, num_text, q
+from .translate.domain_index import DomainIndex
+from .translate.static import UNDECIDED, StaticEvaluator
 from .translate.graphs import interchangeable, predecessors, same_orderings, strongly_connected, written_order_forced
-
-
-_UNDECIDED = object()    # static_term: the value depends on the state
-
-
-def _and3(vals) -> Optional[bool]:
-    """Three-valued AND of decided (True/False) and undecided (None) values."""
-    return False if False in vals else (True if all(v is True for v in vals) else None)
-
-
-def _or3(vals) -> Optional[bool]:
-    return True if True in vals else (False if all(v is False for v in vals) else None)
-
-
-def _plain(x) -> bool:
-    """NULL, a boolean or an object name: the values static_value compares (structurally)."""
-    return x is None or type(x) is bool or type(x) is str
 
 
 @dataclass
@@ -146,15 +131,12 @@ class Reifier:
         self.sreads_memo: dict[int, Optional[frozenset]] = {}
         self.next_id = 1
         self.ns = self._number_scale()
-        self.set_attrs = {a.name for a in domain.attributes if a.is_set}
-        self.obj_index = {o.name: i for i, o in enumerate(domain.objects)}
-        self._objects_of: dict[str, tuple] = {}
-        self._attributes_of: dict[str, tuple] = {}
-        self._object: dict[str, Any] = {}
+        self.ix = DomainIndex(domain, self.me)
+        self.set_attrs = self.ix.set_attrs
+        self.objects_of, self.object = self.ix.objects_of, self.ix.object
+        self.action_of, self.attributes_of = self.ix.action_of, self.ix.attributes_of
+        self.ground_args, self.term_value = self.ix.ground_args, self.ix.term_value
         self._orderings: dict[int, tuple] = {}    # id(decomposition) -> orderings()
-        self._actions: dict[str, Any] = {}         # action_of()
-        for o in domain.objects:
-            self._object.setdefault(o.name, o)
         self.tasks: dict[str, GroundTask] = {}
         self.sread_terms: dict[str, tuple[str, ...]] = {}   # sym -> sread terms (decode)
         self.task_ids: dict[str, str] = {}      # term t(name, args...) -> its number
@@ -175,15 +157,16 @@ class Reifier:
         self.eff_idx = 0      # global: effect ids are unique, increasing in written order
         self.if_idx = 0
         self.asking = False
-        self.static_values = self.static_state()   # for static_value (None: not usable)
+        self.st = StaticEvaluator(self.ix, self.me, self.bm, self.variants)
+        self.static_values = self.st.values
+        self.static_value, self.static_term, self.reified_value = self.st.value, self.st.term, self.st.reified
+        self.dead_decomposition = self.st.dead_decomposition
         self._divergent: Any = False                  # divergence(), once computed
         self._prim_bits: Optional[dict] = None
         self._gen: dict[str, frozenset] = {}          # divergence(): what each action sets apart
         self._kill: dict[str, frozenset] = {}         # ... and what it makes agree
         self._before: Optional[dict] = None           # divergent_before(), once computed
         self._may_precede: Optional[dict] = None
-        self._static_memo: dict = {}
-        self._dead: dict[tuple, bool] = {}
         # interchangeable objects (symmetry.py): each class member -> the one before it
         self.pred = domain.predecessors() if options.symmetry else {}
         self.named_first = set(self.pred.values())
@@ -194,29 +177,6 @@ class Reifier:
         self._gives: dict[str, dict[str, float]] = {}   # type -> gives()
         self._root_bounds: dict[str, list[tuple[float, float]]] = {}   # type -> root_bounds()
         self._root_order: Optional[tuple[dict, dict]] = None   # root_order()
-
-    # ------------------------------------------------------------------ the model, memoised
-    # (the model's lookups scan its lists; a binding tree asks them once per candidate)
-    def objects_of(self, type_name: str) -> tuple:
-        r = self._objects_of.get(type_name)
-        if r is None:
-            r = self._objects_of[type_name] = self.d.objects_of(type_name)
-        return r
-
-    def object(self, name: str):
-        return self._object.get(name)
-
-    def action_of(self, name: str):
-        """The action named `name`, or None (a method, or no such task)."""
-        if name not in self._actions:
-            self._actions[name] = self.d.action(name)
-        return self._actions[name]
-
-    def attributes_of(self, type_name: str) -> tuple:
-        r = self._attributes_of.get(type_name)
-        if r is None:
-            r = self._attributes_of[type_name] = self.d.attributes_of(type_name)
-        return r
 
     # ------------------------------------------------------------------ values
     def _number_scale(self) -> int:
@@ -610,23 +570,6 @@ class Reifier:
             self.task_terms[sym] = term
         return sym
 
-    def ground_args(self, st: Subtask, env) -> tuple:
-        out = []
-        for t in st.args:
-            if isinstance(t, Var):
-                if t.name not in env:
-                    raise HatpError(t.pos, f"unbound variable {t.name}")
-                out.append(env[t.name])
-            elif isinstance(t, ObjRef):
-                out.append(t.name)
-            elif isinstance(t, Myself):
-                out.append(self.me)
-            elif isinstance(t, Lit):
-                out.append(t.value)
-            else:
-                raise HatpError(getattr(t, "pos", NOPOS), "a subtask argument must be a name, variable or literal")
-        return tuple(out)
-
     def use_task(self, name: str, args: tuple, pos=NOPOS) -> str:
         # a ground task named by object names only (every HDDL subtask) is looked up by its
         # name and arguments before its term is written: Childsnack p04 asks for 230 k
@@ -713,206 +656,11 @@ class Reifier:
         self.task_children[gt.sym] = kids_all
 
     # ------------------------------------------------------------------ static filters
-    def static_state(self) -> Optional[dict]:
-        """(E, a) -> myself's value, for every attribute no effect can change for myself, as
-        the initial statements fix it (no belief-sweep variants). Atoms default to NULL
-        (None), sets to the empty set (S1). A (E, a) missing from the map (unknown to myself,
-        an unusual statement) is not decided here. Without belief management myself's state
-        is the one shared state. With it, conditions are still evaluated in myself's beliefs
-        (S8), which change only by effects: a communication action's effects that pass on its
-        actor's own belief (`E(X).T = E(A).T`, the actor A being myself) leave them as they
-        are, and a question ends the plan (S11), so neither counts as a write."""
-        if self.variants:
-            return None
-        written: set[str] = set()
-
-        def passes_on(e, actor) -> bool:
-            v, t = e.value, e.target
-            return (isinstance(e, Assign) and isinstance(v, AttrRef) and isinstance(v.agent, Var)
-                    and v.agent.name == actor and v.attr == t.attr and v.base == t.base)
-
-        def walk(effs, actor=None):
-            for e in effs:
-                if isinstance(e, (Assign, SetAdd, SetRemove)):
-                    if actor is not None and passes_on(e, actor):
-                        continue
-                    # an attribute variable (E(X).T = ...) may write any attribute: "*"
-                    written.add(e.target.attr if isinstance(e.target.attr, str) else "*")
-                elif isinstance(e, IfEff):
-                    walk(e.then, actor)
-                    walk(e.otherwise, actor)
-                elif isinstance(e, ForallEff):
-                    walk(e.body, actor)
-        questions = {v for k, v in self.d.belief_management if k == "question"}
-        # a communication action a method names as a subtask may have any actor: its
-        # effects count like any action's
-        named = {st.task for m in self.d.methods for dec in m.alternatives for st in dec.subtasks}
-        for a in self.d.actions:
-            if self.bm and a.is_comm and a.name not in named:
-                if a.name not in questions:
-                    walk(a.effects, a.params[0].name if a.params else None)
-            else:
-                walk(a.effects)
-        if "*" in written:
-            return None
-        static = {a.name for a in self.d.attributes if a.name not in written}
-        values: dict = {}
-        undecided: set = set()
-        for o in self.d.objects:
-            for a in self.attributes_of(o.type):
-                if a.name in static:
-                    values[(o.name, a.name)] = frozenset() if a.is_set else None
-        for iv in self.d.initial:
-            if iv.agent is not None and iv.agent != self.me:
-                continue            # another agent's belief: not what conditions read
-            if iv.attr is None:     # E(myself) = unknown: every attribute of E
-                undecided.update(k for k in values if k[0] == iv.entity)
-                continue
-            key = (iv.entity, iv.attr)
-            if key not in values:
-                continue
-            if iv.value in (UNKNOWN, KNOWN):
-                undecided.add(key)
-            elif iv.op == "<<=" and isinstance(values[key], frozenset):
-                values[key] = values[key] | {iv.value}
-            elif iv.op == "=":
-                values[key] = iv.value
-            else:
-                undecided.add(key)
-        for key in undecided:
-            values.pop(key, None)
-        return values or None
-
-    def reified_value(self, c, env) -> Optional[bool]:
-        """The truth cond() may write for c in place of its tree: static_value, strict; never
-        with belief management, where a precondition's reads decide the communication
-        actions for the other participants (S10) whatever myself's value is."""
-        return None if self.bm else self.static_value(c, env, strict=True)
-
-    def static_value(self, c, env, strict: bool = False, values: Optional[dict] = None) -> Optional[bool]:
-        """The truth of condition c in every state, when what decides it reads only static
-        attributes (static_state) and takes only the plain forms decided here; None when the
-        solver has to decide it. `==`/`!=` between NULL, booleans and object names
-        (structural, S5), `in` and `not in` a set of objects (S6), AND, OR, NOT, and
-        FORALL/EXIST expanded over the objects like cond() does (S7). A term that may be
-        undefined (a NULL base, an entity without the attribute) is left to the solver.
-        strict: decided only when every variable c reads is static (all branches, every
-        object of a FORALL/EXIST: S8), so that reifying c as its truth loses no read that a
-        causal link or the precedence of the schedule could rest on (S19-S20); otherwise a
-        false conjunct decides a conjunction whatever else it reads, which is what pruning
-        needs. Memoised on (c, env): a precondition is asked for under every binding.
-        values: decide c in these values instead of static_state's (projection.py gives the
-        static ones and one variable's value), not memoised."""
-        if values is not None:
-            return self._static_value(c, env, strict, values)
-        if self.static_values is None:
-            return None
-        if self.bm:
-            # with belief management a condition is decided only when all it reads is
-            # myself's static knowledge: a read of what myself does not know would end the
-            # branch with a question (S8), however a false conjunct decides the rest
-            strict = True
-        try:
-            key = (id(c), strict, frozenset(env.items()))
-        except TypeError:
-            key = None
-        hit = self._static_memo.get(key) if key is not None else None
-        if hit is not None:
-            return hit[1]
-        v = self._static_value(c, env, strict)
-        if key is not None:
-            self._static_memo[key] = (c, v)     # c kept alive, so that its id is not reused
-        return v
-
-    def _static_value(self, c, env, strict: bool, values: Optional[dict] = None) -> Optional[bool]:
-        if isinstance(c, (And, Or, Not)):
-            vals = [self.static_value(x, env, strict, values)
-                    for x in (c.items if not isinstance(c, Not) else (c.item,))]
-            if strict and None in vals:
-                return None
-            if isinstance(c, Not):
-                return None if vals[0] is None else not vals[0]
-            return _and3(vals) if isinstance(c, And) else _or3(vals)
-        if isinstance(c, Compare):
-            if c.op not in ("==", "!="):
-                return None
-            l, r = self.static_term(c.left, env, values), self.static_term(c.right, env, values)
-            if not (_plain(l) and _plain(r)):
-                return None
-            eq = type(l) is type(r) and l == r
-            return eq if c.op == "==" else not eq
-        if isinstance(c, Member):
-            x, st = self.static_term(c.elem, env, values), self.static_term(c.set_ref, env, values)
-            if type(x) is not str or not isinstance(st, frozenset):
-                return None
-            return (x in st) != c.negated
-        if isinstance(c, Quant):
-            # FORALL: every object's filter -> body; EXIST: some object's filter and body
-            parts = []
-            for o in self.objects_of(c.type):
-                e2 = dict(env)
-                e2[c.var] = o.name
-                f = self.static_value(c.filter, e2, strict, values)
-                # a false filter decides the object's part, except where its body's reads count
-                b = None if f is False and not strict else self.static_value(c.body, e2, strict, values)
-                if strict and (f is None or b is None):
-                    return None
-                if c.kind == "forall":
-                    part = _or3([None if f is None else not f, b])
-                else:
-                    part = _and3([f, b])
-                decisive = c.kind != "forall"     # a false part decides FORALL, a true one EXIST
-                if not strict and part is decisive:
-                    return part
-                parts.append(part)
-            return _and3(parts) if c.kind == "forall" else _or3(parts)
-        return None
-
-    def static_term(self, t, env, values: Optional[dict] = None):
-        """A term's value in every state (see static_value), or _UNDECIDED."""
-        if values is None:
-            values = self.static_values
-        if isinstance(t, Lit):
-            return t.value
-        if isinstance(t, ObjRef):
-            return t.name
-        if isinstance(t, Var):
-            return env.get(t.name, _UNDECIDED)
-        if isinstance(t, AttrRef) and t.agent is None and isinstance(t.attr, str):
-            e = self.static_term(t.base, env, values)
-            if type(e) is not str or self.object(e) is None or values is None:
-                return _UNDECIDED
-            return values.get((e, t.attr), _UNDECIDED)
-        return _UNDECIDED
-
     def truth(self, v: bool) -> int:
         """The node of a condition decided by static_value: an empty AND (true) or OR (false)."""
         if v:
             return self.node(("and", ()), lambda n: [f"cand({n})."])
         return self.node(("or", ()), lambda n: [f"cor({n})."])
-
-    def dead_action(self, name: str, args: tuple) -> bool:
-        """A primitive task whose preconditions are false in every state (static_value): a
-        decomposition holding it never completes, since only a question ends a branch before
-        its list is done, and there are none without belief management."""
-        key = (name, args)
-        r = self._dead.get(key)
-        if r is None:
-            a = self.action_of(name)
-            r = False
-            if a is not None and not a.is_comm and len(a.params) == len(args):
-                r = self.static_value(a.preconditions, {p.name: v for p, v in zip(a.params, args)}) is False
-            self._dead[key] = r
-        return r
-
-    def dead_decomposition(self, dec, env) -> bool:
-        """Whether the decomposition, bound by env, holds a dead action (dead_action)."""
-        if self.static_values is None:
-            return False
-        for st in dec.subtasks:
-            if self.action_of(st.task) is not None and self.dead_action(st.task, self.ground_args(st, env)):
-                return True
-        return False
 
     def new_partial(self) -> int:
         self.partial_id += 1
@@ -1361,7 +1109,7 @@ class Reifier:
         def const(v):
             if isinstance(v, (Var, ObjRef, Lit)):
                 x = self.static_term(v, env)
-                return None if x is _UNDECIDED else ("v", x)
+                return None if x is UNDECIDED else ("v", x)
             return None
 
         def agent_of(t, bound=None):
@@ -1725,15 +1473,6 @@ class Reifier:
         facts += [f"sread({sym},{v})." for v in sorted(reads)]
         self.sread_terms[sym] = tuple(sorted(reads))
         return facts
-
-    def term_value(self, t, env):
-        if isinstance(t, Var):
-            return env[t.name]
-        if isinstance(t, ObjRef):
-            return t.name
-        if isinstance(t, Myself):
-            return self.me
-        raise HatpError(getattr(t, "pos", NOPOS), "an agent of a belief write must be a name or a variable")
 
     # ------------------------------------------------------------------ communication
     def communication(self) -> None:
