@@ -72,6 +72,8 @@ from .translate.values import NOMYSELF, Values, decimals, name_literal, num_text
 from .translate.domain_index import DomainIndex
 from .translate.static import UNDECIDED, StaticEvaluator
 from .translate.conditions import ConditionWriter
+from .translate.reads import Reads
+from .translate.effects import EffectWriter
 from .translate.graphs import interchangeable, predecessors, same_orderings, strongly_connected, written_order_forced
 
 
@@ -149,9 +151,6 @@ class Reifier:
         self.dec_children: dict[str, list] = {}
         self.free_decs: dict[str, list] = {}     # dec_children whose conditions are static truths
         self.prim_comm_bound: dict[str, int] = {}
-        self.eff_idx = 0      # global: effect ids are unique, increasing in written order
-        self.if_idx = 0
-        self.asking = False
         self.st = StaticEvaluator(self.ix, self.me, self.bm, self.variants)
         self.static_values = self.st.values
         self.static_value, self.static_term, self.reified_value = self.st.value, self.st.term, self.st.reified
@@ -159,6 +158,9 @@ class Reifier:
         self.cw = ConditionWriter(Values(self.ns), self.st, self.ix, self.me, self.out)
         self.cond, self.term, self.in_stage = self.cw.cond, self.cw.term, self.cw.in_stage
         self.static_reads, self.attr_name = self.cw.static_reads, self.cw.attr_name
+        self.rd = Reads(self.ix, self.st)
+        self._reads_of, self._read_key = self.rd.reads_of, self.rd.read_key
+        self.ew = EffectWriter(self.cw, self.st, self.ix, self.rd, Values(self.ns), self.bm, self.out)
         self._divergent: Any = False                  # divergence(), once computed
         self._prim_bits: Optional[dict] = None
         self._gen: dict[str, frozenset] = {}          # divergence(): what each action sets apart
@@ -719,19 +721,9 @@ class Reifier:
             pa, pb, pe, pt = a.params
             effs = [Assign(AttrRef(Var(pe.name), Var(pt.name), Var(pb.name)),
                            AttrRef(Var(pe.name), Var(pt.name), Var(pa.name)))] + effs
-        self.asking = not a.is_comm
-        static = None
-        if not a.is_comm:
-            static = (self.static_belief_effects(sym, effs, env, parts) if self.bm
-                      else self.static_effects(sym, effs, env))
-        elif self.bm:
-            static = self.static_copies(sym, effs, env)
-        if static is None:
-            with self.in_stage("e"):
-                self.effects(sym, effs, env, ())
-        else:
-            for f in static:
-                self.emit(f)
+        copied = self.ew.write(sym, a, effs, env, parts)
+        if copied is not None:
+            self.sread_terms[sym] = copied
 
     def comm_bounds(self) -> None:
         """prim_comm_bound: the communication actions that can come before each action, for
@@ -920,7 +912,7 @@ class Reifier:
         """divergence()'s triples for one ground action's effects (env: its parameters) into
         out, and into kills those it makes agree (a constant given to myself and to P)."""
         def key(t):
-            ent, an = self._read_key(t, env, {})
+            ent, an = self.rd.read_key(t, env, {})
             return (ent if isinstance(ent, str) else None), an
 
         def const(v):
@@ -1026,14 +1018,14 @@ class Reifier:
                     continue
                 if a is not None and an is not None and a != an:
                     continue
-                if e is None or self._may_name(ent, e):
+                if e is None or self.rd.may_name(ent, e):
                     return True
             return False
 
         def walk(x, env):
             nonlocal n
             if isinstance(x, AttrRef):
-                if may_differ(*self._read_key(x, env, {})):
+                if may_differ(*self.rd.read_key(x, env, {})):
                     n += 1
                 walk(x.base, env)
                 walk(x.agent, env)
@@ -1051,245 +1043,6 @@ class Reifier:
                         walk(getattr(x, f), env)
         walk(c, env)
         return n
-
-    def effects(self, sym, effs, env, guards) -> None:
-        for e in effs:
-            if isinstance(e, IfEff):
-                r = self.cond(e.cond, env)
-                if self.asking:
-                    # S10: myself evaluates the IF when executing the action; ifcond/3 in walk
-                    # order, with the guards that make it active (encodings/questions.lp)
-                    self.if_idx += 1
-                    self.emit(f"ifcond({sym},{self.if_idx},{r}).")
-                    for (gr, pol) in guards:
-                        self.emit(f"ifguard({sym},{self.if_idx},{gr},{pol}).")
-                self.effects(sym, e.then, env, guards + ((r, "pos"),))
-                self.effects(sym, e.otherwise, env, guards + ((r, "neg"),))
-            elif isinstance(e, ForallEff):
-                for o in self.objects_of(e.type):
-                    e2 = dict(env)
-                    e2[e.var] = o.name
-                    r = self.cond(e.filter, e2)
-                    self.effects(sym, e.body, e2, guards + ((r, "pos"),))
-            else:
-                op = "set" if isinstance(e, Assign) else ("add" if isinstance(e, SetAdd) else "rem")
-                t = e.target
-                tb = self.term(t.base, env)
-                tag = "plain"
-                if t.agent is not None:
-                    ag = self.term_value(t.agent, env)
-                    if ag != self.me:
-                        tag = q(ag)
-                attr = self.attr_name(t.attr, env)
-                names = [attr] if attr is not None else None
-                if names is None:   # T bound to NULL: once per attribute of E, attribute order
-                    ev = self.term_value(t.base, env)
-                    ob = self.object(ev)
-                    names = [a.name for a in self.attributes_of(ob.type)] if ob else []
-                for an in names:
-                    vt = e.value
-                    if isinstance(vt, AttrRef) and attr is None:
-                        vt = AttrRef(vt.base, an, vt.agent)
-                    vn = self.term(vt, env)
-                    self.eff_idx += 1
-                    i = self.eff_idx
-                    self.emit(f"eff({sym},{i},{op},{tb},{tag},{q(an)},{vn}).")
-                    for (r, pol) in guards:
-                        self.emit(f"eguard({sym},{i},{r},{pol}).")
-
-    def static_effects(self, sym, effs, env) -> Optional[list[str]]:
-        """The effects of an action as their net result, when that is the same at every tick:
-        without belief management (only myself is written), every leaf unguarded (no IF, no
-        FORALL), its target a named entity and its value a constant, no whole-set assignment.
-        The last write per atom variable and per set element wins (S16) here, at translation,
-        so that encodings/state.lp grounds nothing per effect leaf for such an action (swrite,
-        satom, sset, sin, stouch facts; None: the general eff/eguard path)."""
-        writes: dict[str, tuple] = {}        # var -> ("atom", value or None) | ("set", {x: in?})
-        order: list[str] = []
-        for e in effs:
-            if not isinstance(e, (Assign, SetAdd, SetRemove)):
-                return None
-            t = e.target
-            if t.agent is not None:
-                continue                       # a belief target writes nothing without bm
-            if not isinstance(t.base, (Var, ObjRef, Myself)):
-                return None
-            ent = self.term_value(t.base, env)
-            ob = self.object(ent) if isinstance(ent, str) else None
-            if ob is None:
-                continue                       # an undefined base writes nothing
-            attrs = {x.name: x for x in self.attributes_of(ob.type)}
-            attr = self.attr_name(t.attr, env)
-            names = [attr] if attr is not None else list(attrs)
-            for an in names:
-                if an not in attrs:
-                    continue
-                x = self._constant(e.value, env)
-                if x is None:
-                    return None
-                v = self.var(ent, an)
-                if v not in writes:
-                    order.append(v)
-                if attrs[an].is_set:
-                    if isinstance(e, Assign):
-                        return None
-                    ops = writes.setdefault(v, ("set", {}))[1]
-                    ops[x] = isinstance(e, SetAdd)          # the last operation per element
-                else:
-                    writes[v] = ("atom", x if isinstance(e, Assign) else None)
-        facts = []
-        for v in order:
-            kind, w = writes[v]
-            facts.append(f"swrite({sym},{v}).")
-            if kind == "atom":
-                if w is not None:
-                    facts.append(f"satom({sym},{v},{w}).")
-            else:
-                facts.append(f"sset({sym},{v}).")
-                for x, isin in w.items():
-                    facts.append(f"stouch({sym},{v},{x}).")
-                    if isin:
-                        facts.append(f"sin({sym},{v},{x}).")
-        return facts
-
-    def static_belief_effects(self, sym, effs, env, parts) -> Optional[list[str]]:
-        """With belief management, the net writes of an action per agent (bwrite/batom facts,
-        encodings/state.lp), when they are the same at every tick: atom attributes only,
-        every leaf an assignment of a constant to a named target, outside any IF, under
-        FORALL filters the translator decides (strict: reading only what is static and known
-        to myself). A plain target (or one of myself's beliefs, as effects() has it) writes
-        myself and every other participant, a belief target E(X).a writes X; the last write
-        per agent and variable wins (S16). None: the general eff/eguard path. The
-        clean-table's PickObject, ThrowObject and GiveObject are such actions: their effect
-        leaves were 40 % of clean_table_7's atoms."""
-        writes: dict[tuple, str] = {}
-        order: list[tuple] = []
-        others = [p for p in parts if p != self.me]
-
-        def leaf(e, env) -> bool:
-            if not isinstance(e, Assign):
-                return False
-            t = e.target
-            if not isinstance(t.base, (Var, ObjRef, Myself)):
-                return False
-            ent = self.term_value(t.base, env)
-            ob = self.object(ent) if isinstance(ent, str) else None
-            if ob is None:
-                return True                    # an undefined base writes nothing
-            if not isinstance(t.attr, str) and not isinstance(env.get(t.attr.name), AttrName):
-                return False                   # every attribute of E (T bound to NULL)
-            an = self.attr_name(t.attr, env)
-            at = {x.name: x for x in self.attributes_of(ob.type)}.get(an)
-            if at is None:
-                return True
-            if at.is_set:
-                return False
-            x = self._constant(e.value, env)
-            if x is None:
-                return False
-            if t.agent is None:
-                targets = [self.me] + others
-            else:
-                if not isinstance(t.agent, (Var, ObjRef, Myself)):
-                    return False
-                ag = self.term_value(t.agent, env)
-                targets = [self.me] + others if ag == self.me else [ag]
-            v = self.var(ent, an)
-            for g in targets:
-                if (g, v) not in writes:
-                    order.append((g, v))
-                writes[(g, v)] = x
-            return True
-
-        if not self._static_leaves(effs, env, leaf):
-            return None
-        facts = []
-        for g, v in order:
-            facts.append(f"bwrite({sym},{q(g)},{v}).")
-            facts.append(f"batom({sym},{q(g)},{v},{writes[(g, v)]}).")
-        return facts
-
-    def _constant(self, vt, env) -> Optional[str]:
-        """An effect's right-hand side as a constant term (a literal, a parameter, a name,
-        myself), or None when it reads the state."""
-        if isinstance(vt, (Lit, BeliefLit)):
-            return self.val(vt.value)
-        if isinstance(vt, (Var, ObjRef, Myself)):
-            return self.val(self.term_value(vt, env))
-        return None
-
-    def _static_leaves(self, effs, env, leaf, on_filter=None) -> bool:
-        """Walk effects for static_belief_effects and static_copies: leaf(e, env) for each
-        leaf that applies, FORALL filters decided here (strict; on_filter(filter, env) sees
-        each one), False as soon as something is not static (an IF, an undecided filter, a
-        leaf or filter refused)."""
-        for e in effs:
-            if isinstance(e, IfEff):
-                return False
-            if isinstance(e, ForallEff):
-                for o in self.objects_of(e.type):
-                    e2 = dict(env)
-                    e2[e.var] = o.name
-                    passes = self.static_value(e.filter, e2, strict=True)
-                    if passes is None or (on_filter is not None and not on_filter(e.filter, e2)):
-                        return False
-                    if passes and not self._static_leaves(e.body, e2, leaf, on_filter):
-                        return False
-            elif not leaf(e, env):
-                return False
-        return True
-
-    def static_copies(self, sym, effs, env) -> Optional[list[str]]:
-        """A communication action whose every effect copies myself's current belief of a
-        named variable to a named agent (`E(B).T = E(A).T` with A myself, the co-presence
-        FORALL under a filter the translator decides): scopy(G,X,V) facts, which
-        encodings/state.lp applies from myself's state at the tick, instead of eff/eguard
-        leaves resolved there (the 16-tape clean-table: most of etgt, later, copyafter,
-        lastw). The variables copied and the filters' reads are the action's reads, as the
-        leaves' would be (sread, for the schedule and the plan's links). None: the general
-        path."""
-        copies: list[tuple[str, str]] = []
-        reads: set[str] = set()
-
-        def leaf(e, env) -> bool:
-            if not isinstance(e, Assign) or e.target.agent is None:
-                return False
-            t, v = e.target, e.value
-            if not (isinstance(v, AttrRef) and v.base == t.base and v.attr == t.attr
-                    and v.agent is not None and isinstance(t.base, (Var, ObjRef, Myself))
-                    and isinstance(v.agent, (Var, ObjRef, Myself))
-                    and isinstance(t.agent, (Var, ObjRef, Myself))):
-                return False
-            if self.term_value(v.agent, env) != self.me:
-                return False
-            g = self.term_value(t.agent, env)
-            if g == self.me:
-                return False
-            ent = self.term_value(t.base, env)
-            ob = self.object(ent) if isinstance(ent, str) else None
-            if ob is None:
-                return True
-            an = self.attr_name(t.attr, env)
-            names = [x.name for x in self.attributes_of(ob.type)]
-            for n in ([an] if an is not None else names):
-                if n in names:
-                    copies.append((g, self.var(ent, n)))
-                    reads.add(self.var(ent, n))
-            return True
-
-        def filter_reads(c, env) -> bool:
-            found: set = set()
-            self._reads_of(c, env, {}, found)
-            if any(not isinstance(en, str) or an is None for en, an in found):
-                return False
-            reads.update(self.var(en, an) for en, an in found)
-            return True
-        if not self._static_leaves(effs, env, leaf, filter_reads):
-            return None
-        facts = [f"scopy({sym},{q(g)},{v})." for g, v in dict.fromkeys(copies)]
-        facts += [f"sread({sym},{v})." for v in sorted(reads)]
-        self.sread_terms[sym] = tuple(sorted(reads))
-        return facts
 
     # ------------------------------------------------------------------ communication
     def communication(self) -> None:
@@ -1925,7 +1678,7 @@ class Reifier:
         later = []
         for sym, gt, a, env in self._ground_actions():
             reads: set = set()
-            self._reads_of((a.preconditions, a.effects), env, {}, reads)
+            self.rd.reads_of((a.preconditions, a.effects), env, {}, reads)
             if a.is_comm:
                 pe, pt = a.params[2], a.params[3]
                 t = env.get(pt.name)
@@ -1938,64 +1691,15 @@ class Reifier:
         top = max(last.values(), default=0)
         of_entity: dict[str, int] = {}
         for o in self.d.objects:
-            of_entity[o.name] = max([lt for (e, _), lt in bound.items() if self._may_name(e, o.name)], default=0)
+            of_entity[o.name] = max([lt for (e, _), lt in bound.items() if self.rd.may_name(e, o.name)], default=0)
         for reads, about in later:
             note(reads, top if about is None else of_entity.get(about.name, 0))
         for o in self.d.objects:
             for at in self.attributes_of(o.type):
                 lt = max([v for (e, an), v in bound.items()
-                          if an in (None, at.name) and self._may_name(e, o.name)], default=0)
+                          if an in (None, at.name) and self.rd.may_name(e, o.name)], default=0)
                 if lt:
                     self.emit(f"rdend({self.var(o.name, at.name)},{lt}).")
-
-    def _read_key(self, x: AttrRef, env, typed: dict) -> tuple:
-        """(entity, attribute) of one read: the entity's name, or ("*", its type or None)
-        where the translator cannot name it; the attribute's name, or None."""
-        e = self.me if isinstance(x.base, Myself) else self.static_term(x.base, env)
-        if isinstance(e, str) and self.object(e) is not None:
-            ent = e
-        elif isinstance(x.base, Var) and x.base.name in typed:
-            ent = ("*", typed[x.base.name])
-        elif isinstance(x.base, AttrRef) and isinstance(x.base.attr, str):
-            kinds = {at.value_type for at in self.d.attributes if at.name == x.base.attr}
-            kind = kinds.pop() if len(kinds) == 1 else None
-            ent = ("*", kind if kind is not None and self.objects_of(kind) else None)
-        else:
-            ent = ("*", None)
-        if isinstance(x.attr, str):
-            an = x.attr
-        else:
-            v = env.get(x.attr.name)
-            an = v.name if isinstance(v, AttrName) else None
-        return ent, an
-
-    def _may_name(self, ent, name: str) -> bool:
-        """Whether a read's entity (_read_key: a name, or ("*", a type or None)) may be the
-        object `name`."""
-        if isinstance(ent, str):
-            return ent == name
-        return ent[1] is None or self.object(name) in self.objects_of(ent[1])
-
-    def _reads_of(self, x, env, typed: dict, out: set) -> None:
-        """The (entity, attribute) pairs x may read (read_ends); an effect's target counts as
-        read too (an over-approximation is sound there). `typed`: quantified variables and
-        their types."""
-        if isinstance(x, AttrRef):
-            out.add(self._read_key(x, env, typed))
-            self._reads_of(x.base, env, typed, out)
-            self._reads_of(x.agent, env, typed, out)
-        elif isinstance(x, (Quant, ForallEff)):
-            inner = {k: v for k, v in env.items() if k != x.var}
-            kinds = dict(typed, **{x.var: x.type})
-            self._reads_of(x.filter, inner, kinds, out)
-            self._reads_of(x.body, inner, kinds, out)
-        elif isinstance(x, (tuple, list)):
-            for y in x:
-                self._reads_of(y, env, typed, out)
-        elif hasattr(x, "__dataclass_fields__"):
-            for f in x.__dataclass_fields__:
-                if f != "pos":
-                    self._reads_of(getattr(x, f), env, typed, out)
 
     def max_tree_depth(self) -> int:
         """The deepest compound task of any tree (10**6 if the task graph has a cycle)."""
