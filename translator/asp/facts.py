@@ -65,7 +65,6 @@ from ..model import (AGENT, KNOWN, UNKNOWN, And, AttrName, AttrRef, BeliefLit, B
                      StrVal, Subtask, UndesirableSequence, UndesirableState, Var, WastedTime,
                      NOPOS)
 from ..options import PlanOptions
-from .knowledge import may_become_unknown
 from . import projection
 from .commute import commute_facts
 from .translate.values import NOMYSELF, Values, decimals, name_literal, num_text, q
@@ -74,16 +73,9 @@ from .translate.static import UNDECIDED, StaticEvaluator
 from .translate.conditions import ConditionWriter
 from .translate.reads import Reads
 from .translate.effects import EffectWriter
+from .translate.divergence import Divergence, may_become_unknown
+from .translate.network import GroundTask, Network
 from .translate.graphs import interchangeable, predecessors, same_orderings, strongly_connected, written_order_forced
-
-
-@dataclass
-class GroundTask:
-    name: str
-    args: tuple
-    sym: str
-    primitive: bool
-    comm: Optional[str] = None        # communication type of a commAction mapped in beliefManagement
 
 
 @dataclass
@@ -150,7 +142,6 @@ class Reifier:
         self.questions = 0    # qact facts: question actions that can be inserted
         self.dec_children: dict[str, list] = {}
         self.free_decs: dict[str, list] = {}     # dec_children whose conditions are static truths
-        self.prim_comm_bound: dict[str, int] = {}
         self.st = StaticEvaluator(self.ix, self.me, self.bm, self.variants)
         self.static_values = self.st.values
         self.static_value, self.static_term, self.reified_value = self.st.value, self.st.term, self.st.reified
@@ -161,12 +152,6 @@ class Reifier:
         self.rd = Reads(self.ix, self.st)
         self._reads_of, self._read_key = self.rd.reads_of, self.rd.read_key
         self.ew = EffectWriter(self.cw, self.st, self.ix, self.rd, Values(self.ns), self.bm, self.out)
-        self._divergent: Any = False                  # divergence(), once computed
-        self._prim_bits: Optional[dict] = None
-        self._gen: dict[str, frozenset] = {}          # divergence(): what each action sets apart
-        self._kill: dict[str, frozenset] = {}         # ... and what it makes agree
-        self._before: Optional[dict] = None           # divergent_before(), once computed
-        self._may_precede: Optional[dict] = None
         # interchangeable objects (symmetry.py): each class member -> the one before it
         self.pred = domain.predecessors() if options.symmetry else {}
         self.named_first = set(self.pred.values())
@@ -725,17 +710,11 @@ class Reifier:
         if copied is not None:
             self.sread_terms[sym] = copied
 
-    def comm_bounds(self) -> None:
-        """prim_comm_bound: the communication actions that can come before each action, for
-        the windows and the horizon (none without belief management): one per participant P
-        other than myself and per read of its preconditions on which P may then believe
-        otherwise than myself (S10, `divergence`)."""
-        if not self.bm:
-            return
-        for sym, gt, a, env in self._ground_actions():
-            others = dict.fromkeys(gt.args[i] for i in a.participant_indexes
-                                   if isinstance(gt.args[i], str) and gt.args[i] != self.me)
-            self.prim_comm_bound[sym] = sum(self.count_reads(a.preconditions, env, p, sym) for p in others)
+    def network(self) -> Network:
+        return Network(self.d, self.tasks, self.task_terms, self.plain_tasks, tuple(self.root_syms),
+                       self.root_after, self.dls, self.dec_task, self.full_decs, self.task_children,
+                       self.dec_children, self.free_decs, self.costs, self.durs, self.sread_terms,
+                       self.questions, frozenset(self.named_first))
 
     def _ground_actions(self):
         """(sym, ground task, action, parameter environment) of every ground primitive."""
@@ -743,306 +722,6 @@ class Reifier:
             if gt.primitive:
                 a = self.d.action(gt.name)
                 yield sym, gt, a, {p.name: v for p, v in zip(a.params, gt.args)}
-
-    def divergence(self) -> Optional[dict]:
-        """(E, a, P) -> the actions (a bit set over the ground primitives, -1: from the
-        start) after which agent P's belief of E.a may differ from myself's (None in a
-        place: any), or None when anything may (a belief sweep). Only a read of such a
-        variable can insert a communication action for P before an action (S10).
-        - From the start: a statement sets P's belief apart (`E(P).a = ...`, `E(P) =
-          unknown`), or myself's own value alone (`E(myself).a`, unknown/known).
-        - After an action W: W writes myself's E.a and P does not take part in it (S15:
-          effects apply to myself and the participants), unless W gives P the same constant
-          (`FORALL(Agent X, {X != A;}, {A(X).h = O;})` beside `A.h = O`); or W writes P's
-          belief otherwise.
-        A communication action's effects that pass on its actor's belief (the actor being
-        myself) keep P's belief myself's; its other effects count from the start; a question
-        ends the plan (as in static_state). Computed once, on the ground actions of the task
-        trees."""
-        if self._divergent is not False:
-            return self._divergent
-        if self.variants:
-            self._divergent = None
-            return None
-        me = self.me
-        others = tuple(a for a in self.d.agents if a != me)
-        out: dict = {}
-
-        def add(triples, bits):
-            for t in triples:
-                out[t] = out.get(t, 0) | bits
-        start = set()
-        for iv in self.d.initial:
-            if iv.agent is not None and iv.agent != me:
-                start.add((iv.entity, iv.attr, iv.agent))
-            elif iv.agent == me or iv.value in (UNKNOWN, KNOWN):
-                start.add((iv.entity, iv.attr, None))
-        add(start, -1)
-        questions = {v for k, v in self.d.belief_management if k == "question"}
-        named = {st.task for m in self.d.methods for dec in m.alternatives for st in dec.subtasks}
-        bit = self.primitive_bits()
-        for sym, gt, a, env in self._ground_actions():
-            found: set = set()
-            kills: set = set()
-            if self.bm and a.is_comm and a.name not in named:
-                if a.name not in questions and a.params:
-                    self._diverging(a.effects, env, {me}, a.params[0].name, others, found, kills)
-                add(found, -1)
-                continue
-            parts = {gt.args[i] for i in a.participant_indexes if isinstance(gt.args[i], str)}
-            self._diverging(a.effects, env, parts, None, others, found, kills)
-            add(found, bit[sym])
-            self._gen[sym], self._kill[sym] = frozenset(found), frozenset(kills)
-        self._divergent = out
-        return out
-
-    def divergent_before(self, sym: str) -> Optional[frozenset]:
-        """The (E, a, P) of divergence that may hold when action `sym` comes, or None (any).
-        Where `sym` directly follows a primitive sibling W in a decomposition in written
-        order, what holds then is what held before W, less what W makes agree (it gives
-        myself and P the same constant: P takes part, or is told), plus what W sets apart;
-        elsewhere, whatever may have happened before it (may_precede). A fixpoint over the
-        ground decompositions (clean-table: GiveObject(A, O, B) right after PickObject(A, O),
-        which shows everyone what A holds, reads no hand anyone may believe otherwise)."""
-        if self.divergence() is None:
-            return None
-        if self._before is None:
-            self._before = self._divergence_fixpoint()
-        return self._before.get(sym, frozenset())
-
-    def _divergence_fixpoint(self) -> dict[str, frozenset]:
-        div = self.divergence()
-        pre = self.may_precede()
-        prims = [sym for sym, gt in self.tasks.items() if gt.primitive]
-        base = {}
-        for sym in prims:
-            before = pre.get(sym, 0)
-            base[sym] = frozenset(t for t, bits in div.items() if bits == -1 or bits & before)
-        follows: dict[str, list[str]] = {}
-        loose: set[str] = set(self.root_syms)
-        for syms, after in (d for decs in self.dec_children.values() for d in decs):
-            for i, c in enumerate(syms):
-                if not self.tasks[c].primitive:
-                    continue
-                w = syms[i - 1] if i > 0 and after is None else None
-                if w is not None and w in self._gen:
-                    follows.setdefault(c, []).append(w)
-                else:
-                    loose.add(c)
-        out = {sym: (base[sym] if sym in loose or sym not in follows else frozenset()) for sym in prims}
-        changed = True
-        while changed:
-            changed = False
-            for sym, ws in follows.items():
-                v = set(out[sym])
-                for w in ws:
-                    v |= (out[w] - self._kill[w]) | self._gen[w]
-                if len(v) != len(out[sym]):
-                    out[sym] = frozenset(v)
-                    changed = True
-        return out
-
-    def primitive_bits(self) -> dict[str, int]:
-        """A bit per ground primitive of the task trees (the sets of may_precede)."""
-        if self._prim_bits is None:
-            self._prim_bits = {sym: 1 << i for i, sym in
-                               enumerate(s for s, gt in self.tasks.items() if gt.primitive)}
-        return self._prim_bits
-
-    def may_precede(self) -> dict[str, int]:
-        """Task -> the ground primitives (bits) that may come before it starts in some plan:
-        those of every root task that is not ordered after its root, and of every sibling
-        not ordered after it or after an ancestor, in any decomposition. A fixpoint over the
-        task graph (recursive tasks)."""
-        if self._may_precede is not None:
-            return self._may_precede
-        bit = self.primitive_bits()
-        inside: dict[str, int] = {sym: bit.get(sym, 0) for sym in self.tasks}
-        changed = True
-        while changed:
-            changed = False
-            for sym, decs in self.dec_children.items():
-                v = inside[sym]
-                for syms, _ in decs:
-                    for c in syms:
-                        v |= inside.get(c, 0)
-                if v != inside[sym]:
-                    inside[sym] = v
-                    changed = True
-
-        def earlier(syms, after):
-            """Per sibling: the siblings that may come before it (not ordered after it)."""
-            n = len(syms)
-            if after is None:
-                return [range(i) for i in range(n)]
-            succ = {i: set() for i in range(n)}
-            for i, js in after.items():
-                for j in js:
-                    succ[j].add(i)
-            out = []
-            for i in range(n):
-                later = predecessors(succ, i)     # the closure of "ordered after i"
-                out.append([j for j in range(n) if j != i and j not in later])
-            return out
-        pre: dict[str, int] = {}
-        work = []
-
-        def offer(sym, v):
-            if v & ~pre.get(sym, 0) or sym not in pre:
-                pre[sym] = pre.get(sym, 0) | v
-                work.append(sym)
-        roots = self.root_syms
-        for i, js in enumerate(earlier(roots, self.root_after)):
-            v = 0
-            for j in js:
-                v |= inside.get(roots[j], 0)
-            offer(roots[i], v)
-        while work:
-            sym = work.pop()
-            for syms, after in self.dec_children.get(sym, []):
-                for i, js in enumerate(earlier(syms, after)):
-                    v = pre[sym]
-                    for j in js:
-                        v |= inside.get(syms[j], 0)
-                    offer(syms[i], v)
-        self._may_precede = pre
-        return pre
-
-    def _diverging(self, effs, env, parts, actor, others, out: set, kills: Optional[set] = None) -> None:
-        """divergence()'s triples for one ground action's effects (env: its parameters) into
-        out, and into kills those it makes agree (a constant given to myself and to P)."""
-        def key(t):
-            ent, an = self.rd.read_key(t, env, {})
-            return (ent if isinstance(ent, str) else None), an
-
-        def const(v):
-            if isinstance(v, (Var, ObjRef, Lit)):
-                x = self.static_term(v, env)
-                return None if x is UNDECIDED else ("v", x)
-            return None
-
-        def agent_of(t, bound=None):
-            if isinstance(t, Myself):
-                return self.me
-            if isinstance(t, Var):
-                if t.name == bound:
-                    return "*bound"
-                x = env.get(t.name)
-                return x if isinstance(x, str) else None
-            if isinstance(t, ObjRef):
-                return t.name
-            return None
-
-        # myself's unconditional assignments of a constant, and who else gets it
-        plain = {}
-        for e in effs:
-            if isinstance(e, Assign) and e.target.agent is None:
-                k, c = key(e.target), const(e.value)
-                if None not in k and c is not None:
-                    plain[k] = c
-        covered: dict = {}
-        matched: set = set()
-        for e in effs:
-            if isinstance(e, Assign) and e.target.agent is not None:
-                k = key(e.target)
-                x = agent_of(e.target.agent)
-                if k in plain and const(e.value) == plain[k] and x is not None:
-                    covered.setdefault(k, set()).add(x)
-                    matched.add(id(e))
-            elif isinstance(e, ForallEff) and e.type == AGENT:
-                conds = e.filter.items if isinstance(e.filter, And) else ()
-                excl = set()
-                ok = True
-                for c in conds:
-                    if isinstance(c, Compare) and c.op == "!=" and c.left == Var(e.var):
-                        x = agent_of(c.right)
-                        if x is None:
-                            ok = False
-                        excl.add(x)
-                    else:
-                        ok = False
-                if not ok:
-                    continue
-                for b in e.body:
-                    if isinstance(b, Assign) and agent_of(b.target.agent, e.var) == "*bound":
-                        k = key(b.target)
-                        if k in plain and const(b.value) == plain[k]:
-                            covered.setdefault(k, set()).update(set(others) - excl)
-                            matched.add(id(b))
-
-        def passes_on(e) -> bool:
-            v, t = e.value, e.target
-            return (isinstance(e, Assign) and isinstance(v, AttrRef) and isinstance(v.agent, Var)
-                    and v.agent.name == actor and v.attr == t.attr and v.base == t.base)
-
-        def walk(items, top, bound):
-            for e in items:
-                if isinstance(e, (Assign, SetAdd, SetRemove)):
-                    if id(e) in matched or (actor is not None and passes_on(e)):
-                        continue
-                    ent, an = key(e.target)
-                    if e.target.agent is None:
-                        safe = parts | (covered.get((ent, an), set())
-                                        if top and isinstance(e, Assign) and (ent, an) in plain else set())
-                        for p in others:
-                            if p not in safe:
-                                out.add((ent, an, p))
-                    else:
-                        x = agent_of(e.target.agent)
-                        out.add((ent, an, None if x is None or x == self.me or
-                                 (isinstance(e.target.agent, Var) and e.target.agent.name in bound) else x))
-                elif isinstance(e, IfEff):
-                    walk(e.then, False, bound)
-                    walk(e.otherwise, False, bound)
-                elif isinstance(e, ForallEff):
-                    walk(e.body, False, bound | {e.var})
-        walk(effs, True, frozenset())
-        if kills is not None:
-            for k in plain:
-                for p in (parts | covered.get(k, set())) & set(others):
-                    kills.add((k[0], k[1], p))
-
-    def count_reads(self, c, env, agent: str, sym: str) -> int:
-        """The reads of c (S8: every link of a chain; a quantifier's body once per object)
-        on which `agent` may believe otherwise than myself when action `sym` comes
-        (divergence, may_precede): the communication actions for it that can come before
-        the action."""
-        div = None if self.divergence() is None else self.divergent_before(sym)
-        n = 0
-
-        def may_differ(ent, an) -> bool:
-            if div is None:
-                return True
-            for (e, a, p) in div:
-                if p is not None and p != agent:
-                    continue
-                if a is not None and an is not None and a != an:
-                    continue
-                if e is None or self.rd.may_name(ent, e):
-                    return True
-            return False
-
-        def walk(x, env):
-            nonlocal n
-            if isinstance(x, AttrRef):
-                if may_differ(*self.rd.read_key(x, env, {})):
-                    n += 1
-                walk(x.base, env)
-                walk(x.agent, env)
-            elif isinstance(x, Quant):
-                for o in self.objects_of(x.type):
-                    inner = dict(env, **{x.var: o.name})
-                    walk(x.filter, inner)
-                    walk(x.body, inner)
-            elif isinstance(x, (tuple, list)):
-                for y in x:
-                    walk(y, env)
-            elif hasattr(x, "__dataclass_fields__"):
-                for f in x.__dataclass_fields__:
-                    if f != "pos":
-                        walk(getattr(x, f), env)
-        walk(c, env)
-        return n
 
     # ------------------------------------------------------------------ communication
     def communication(self) -> None:
@@ -1085,7 +764,7 @@ class Reifier:
             # the variables a question can be about: those myself does not know initially
             # (answerable: the answer is an external) and those an effect may make unknown
             # to myself (an answer about one of these rebuilds the program)
-            ground = [(a, gt.args, env) for _, gt, a, env in self._ground_actions()]
+            ground = [(a, gt.args, env) for _, gt, a, env in self.network().ground_actions()]
             variables = [(e, a.name) for e, a in self.vars]
             lost = may_become_unknown(self.me, ground, self.answerable, variables)
             askable = dict(self.answerable)
@@ -1781,7 +1460,9 @@ class Reifier:
         self.expand_all()
         self.communication()
         self.expand_all()
-        self.comm_bounds()
+        self.dv = Divergence(self.network(), self.ix, self.st, self.rd, self.bm, self.variants)
+        self.divergence = self.dv.divergence
+        self.prim_comm_bound = self.dv.comm_bounds()
         if not self.questions:
             # no question action: a read of a variable myself does not know ends its branch
             # without a plan, so a branch ends well only by executing its whole list
