@@ -762,7 +762,7 @@ def fits_asp(domain: Domain) -> bool:
     """Whether the ASP planner accepts the domain's numbers at the largest bounds of
     plan_options() (its range check grows with max_steps and with the horizon, which grows
     with max_steps; max_depth is fixed)."""
-    from translator.asp.facts import reify
+    from translator.asp.translate import reify
     from translator.errors import HatpError
     try:
         reify(domain, PlanOptions(max_steps=10, max_depth=6))

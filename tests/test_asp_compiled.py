@@ -19,8 +19,10 @@ import re
 
 import pytest
 
-from translator.asp import facts as asp_facts
-from translator.asp.facts import domain_facts, written_order_forced
+from translator.asp import translate as asp_translate
+from translator.asp.translate import domain_facts, graphs, written_order_forced
+from translator.asp.translate.conditions import ConditionWriter
+from translator.asp.translate.effects import EffectWriter
 from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.parser import parse_hatp
@@ -151,9 +153,9 @@ def test_forced_orders_have_no_linearization_facts():
 
 def solve_both(agent_line: str, switched_off: bool, monkeypatch):
     if switched_off:
-        monkeypatch.setattr(asp_facts.Reifier, "static_effects", lambda self, sym, effs, env: None)
-        monkeypatch.setattr(asp_facts, "written_order_forced", lambda after: False)
-        monkeypatch.setattr(asp_facts.Reifier, "static_reads", lambda self, n: None)
+        monkeypatch.setattr(EffectWriter, "static_effects", lambda self, sym, effs, env: None)
+        monkeypatch.setattr(graphs, "written_order_forced", lambda after: False)
+        monkeypatch.setattr(ConditionWriter, "static_reads", lambda self, n: None)
     domain = parse_hatp(TEXT % agent_line, "compiled.hatp")
     opts = PlanOptions(max_steps=8)
     return asp_solve(domain, opts), procedural_solve(domain, opts)
@@ -248,7 +250,7 @@ problem { tasks { 1: Go(R, S2); }; }
 ])
 def test_a_plan_at_the_cost_floor_is_optimal_without_a_proof(hop_pre, cost, first_proven):
     domain = parse_hatp(FLOOR % hop_pre, "floor.hatp")
-    floor = asp_facts.reify(domain, PlanOptions(max_steps=4)).cost_floor
+    floor = asp_translate.reify(domain, PlanOptions(max_steps=4)).cost_floor
     assert floor is not None and floor > 0
     first = asp_solve(domain, PlanOptions(max_steps=4, first=True))
     assert first.report == "OK" and first.cost == cost
@@ -260,4 +262,4 @@ def test_a_plan_at_the_cost_floor_is_optimal_without_a_proof(hop_pre, cost, firs
 def test_no_cost_floor_with_a_social_rule():
     text = FLOOR % "" + "socialrules { undesirableState Far { R.at == S2; } penalty 1 priority 2; }"
     domain = parse_hatp(text, "floor.hatp")
-    assert asp_facts.reify(domain, PlanOptions(max_steps=4)).cost_floor is None
+    assert asp_translate.reify(domain, PlanOptions(max_steps=4)).cost_floor is None

@@ -19,7 +19,7 @@ from translator.model import (AGENT, And, Action, Assign, AttrRef, Attribute, Co
                               Param, Problem, Subtask, Var, UNKNOWN, KNOWN)
 from translator.options import PlanOptions
 from translator.parser import parse_hatp
-from translator.asp.facts import reify
+from translator.asp.translate import reify
 from translator.asp.solve import AspSession, solve, program_text
 
 OPTS = PlanOptions(max_steps=12)

@@ -14,7 +14,7 @@ import re
 
 import pytest
 
-from translator.asp.facts import domain_facts
+from translator.asp.translate import domain_facts
 from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.parser import parse_hatp
@@ -228,12 +228,12 @@ def clean_table_bin_unknown() -> str:
 
 
 def test_with_belief_management_what_myself_knows_prunes_but_is_still_communicated(monkeypatch):
-    from translator.asp.facts import Reifier
+    from translator.asp.translate import static as static_mod
     text = clean_table_bin_unknown()
     domain = parse_hatp(text, "ct.hatp")
     pruned = domain_facts(domain, PlanOptions())
     asp, proc = asp_solve(domain, PlanOptions()), procedural_solve(domain, PlanOptions())
-    monkeypatch.setattr(Reifier, "static_state", lambda self: None)
+    monkeypatch.setattr(static_mod, "static_state", lambda *a: None)
     whole = domain_facts(domain, PlanOptions())
     asp_whole = asp_solve(domain, PlanOptions())
     assert asp.report == asp_whole.report == proc.report == "OK"
@@ -256,13 +256,14 @@ def test_reads_everyone_agrees_on_add_no_communication_ticks(monkeypatch):
     # ticks (horizon, windows) does not count them. Without belief management no
     # communication action exists at all. The plans stay those of the procedural planner.
     from pathlib import Path
-    from translator.asp.facts import Reifier, reify
+    from translator.asp.translate import reify
+    from translator.asp.translate.divergence import Divergence
     root = Path(__file__).resolve().parent.parent / "scenarios"
     bm = parse_hatp((root / "clean_table_6_1.hatp").read_text(), "6_1.hatp")
     plain = parse_hatp((root / "wasted_time.hatp").read_text(), "wasted_time.hatp")
     tight = {name: reify(d, PlanOptions()).horizon for name, d in (("bm", bm), ("plain", plain))}
     results = {name: asp_solve(d, PlanOptions()) for name, d in (("bm", bm), ("plain", plain))}
-    monkeypatch.setattr(Reifier, "divergence", lambda self: None)
+    monkeypatch.setattr(Divergence, "divergence", lambda self: None)
     loose_bm = reify(bm, PlanOptions()).horizon
     assert tight["bm"] < loose_bm
     for name, d in (("bm", bm), ("plain", plain)):

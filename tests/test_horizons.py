@@ -10,7 +10,7 @@ import clingo
 import pytest
 
 import translator.asp.solve as S
-from translator.asp.facts import reify
+from translator.asp.translate import reify
 from translator.asp.measure import clean_table
 from translator.frontend import load_scenario
 from translator.options import PlanOptions

@@ -1,4 +1,4 @@
-"""Nested repeats (encodings/nesting.lp, facts.py `Reifier.nests`): a compound task done
+"""Nested repeats (encodings/nesting.lp, translator/asp/translate/nesting.py): a compound task done
 again inside itself, from the same state, whose inner run ends in the state the outer one
 ends in, is cut. The tests enumerate every plan of a small Transport problem within a fixed
 horizon, with the cut and without it, and check that the cut removes plans, keeps the
@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import os
 
-from translator.asp import facts as F
+from translator.asp import translate as F
+from translator.asp.translate import nesting
 from translator.asp.solve import AspSession
 from translator.frontend import load_scenario
 from translator.hddl import parse_hddl
@@ -112,7 +113,7 @@ def is_subsequence(short: tuple, long: tuple) -> bool:
 
 def test_the_cut_removes_only_plans_a_kept_plan_shortens(monkeypatch):
     kept = all_plans(transport(LOOP), 16)
-    monkeypatch.setattr(F.Reifier, "nests", lambda self: None)
+    monkeypatch.setattr(nesting, "nests", lambda *a: [])
     every = all_plans(transport(LOOP), 16)
     assert kept < every, "the cut should remove the plans that repeat get_to inside itself"
     shortest = min(map(len, every))
@@ -137,7 +138,7 @@ def test_the_cut_compares_atom_variables(monkeypatch, tmp_path):
     path = tmp_path / "wander.hatp"
     path.write_text(WANDER)
     kept = all_plans(load_scenario([str(path)])[0], 12, max_steps=4)
-    monkeypatch.setattr(F.Reifier, "nests", lambda self: None)
+    monkeypatch.setattr(nesting, "nests", lambda *a: [])
     every = all_plans(load_scenario([str(path)])[0], 12, max_steps=4)
     assert kept < every
     assert ("Move JIDO A B", "Arrive JIDO B") in kept
@@ -148,7 +149,7 @@ def test_the_cut_compares_atom_variables(monkeypatch, tmp_path):
 
 
 def test_no_cut_for_a_first_plan():
-    # --first: no proof, and the cut slowed the first plan down (facts.py, nests)
+    # --first: no proof, and the cut slowed the first plan down (nesting.py, nests)
     d, _ = load_scenario([TRANSPORT_DOMAIN, TRANSPORT_PFILE01])
     assert "\nnestable(" in "\n" + F.reify(d, PlanOptions()).text
     assert "\nnestable(" not in "\n" + F.reify(d, PlanOptions(first=True)).text
@@ -160,7 +161,7 @@ def test_no_cut_with_belief_management():
     d, _ = load_scenario([os.path.join(ROOT, "scenarios", "clean_table_7.hatp")])
     f = F.reify(d, PlanOptions())
     assert "\nnestable(" not in "\n" + f.text
-    assert f"#const nestwin={F.Reifier.NEST_WINDOW}." in f.text
+    assert f"#const nestwin={nesting.NEST_WINDOW}." in f.text
 
 
 def test_strongly_connected_components():

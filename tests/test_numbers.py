@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT))
 
 from translator import procedural  # noqa: E402
 from translator.asp import solve as asp_solve  # noqa: E402
-from translator.asp.facts import Reifier, reify  # noqa: E402
+from translator.asp.translate import costs as asp_costs, reify  # noqa: E402
 from translator.costs import MAX_NUMBER  # noqa: E402
 from translator.errors import HatpError  # noqa: E402
 from translator.frontend import load_scenario  # noqa: E402
@@ -295,8 +295,8 @@ def test_the_longest_duration_the_schedule_accepts(tmp_path, monkeypatch):
     # durations 1 and D, D = SCHEDULE_LIMIT // 3 is the longest accepted. The limit is
     # lowered here so that the case at the limit grounds in a moment (at 65536 it takes
     # some 450 MB: docs/language.md); the boundary is computed the same way.
-    monkeypatch.setattr(Reifier, "SCHEDULE_LIMIT", 300)
-    d = Reifier.SCHEDULE_LIMIT // 3
+    monkeypatch.setattr(asp_costs, "SCHEDULE_LIMIT", 300)
+    d = asp_costs.SCHEDULE_LIMIT // 3
     options = PlanOptions(max_steps=3)
     rules = "socialrules { wastedTime { agents R, H; weight 1; } }"
     domain = load(tmp_path, domain_text(cost="1", tidy="1", cheap=False, duration=str(d),

@@ -1,4 +1,4 @@
-"""translator/asp/projection.py: the task network projected onto one state variable, the
+"""translator/asp/translate/projection.py: the task network projected onto one state variable, the
 fewest ticks it gives each task from each value, and the decompositions preferred from them
 (hpref/hprefm facts, tried first by encodings/heuristic.lp)."""
 from __future__ import annotations
@@ -8,8 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from translator.asp import facts as F
-from translator.asp import projection
+from translator.asp.translate import projection, translate
 from translator.frontend import load_scenario
 from translator.options import PlanOptions
 from translator.procedural import solve as procedural_plan
@@ -21,9 +20,12 @@ TRANSPORT = IPC / "Transport"
 
 def reifier(paths, costs=None, **opts):
     domain, _ = load_scenario([str(p) for p in paths], costs=costs)
-    r = F.Reifier(domain, PlanOptions(**opts))
-    r.run()
-    return domain, r
+    return domain, translate(domain, PlanOptions(**opts))
+
+
+def stages(t):
+    """What a projection reads, from a translation's stages."""
+    return t.network, t.static, t.bounds.fewest_ticks()
 
 
 def road_distances(problem_text: str) -> dict[tuple[str, str], int]:
@@ -52,9 +54,9 @@ def test_get_to_takes_two_ticks_a_drive_from_wherever_the_truck_is(problem):
     text = (TRANSPORT / f"{problem}.hddl").read_text()
     dist = road_distances(text)
     _, r = reifier([TRANSPORT / "domain.hddl", TRANSPORT / f"{problem}.hddl"])
-    tables = projection.fewest_ticks_from(r, ("truck_0", "at"))
+    tables = projection.fewest_ticks_from(*stages(r), ("truck_0", "at"))
     assert tables is not None
-    get_tos = [(s, gt) for s, gt in r.tasks.items() if gt.name == "get_to"]
+    get_tos = [(s, gt) for s, gt in r.network.tasks.items() if gt.name == "get_to"]
     assert get_tos
     locations = {a for a, _ in dist}
     for sym, gt in get_tos:
@@ -71,15 +73,15 @@ def test_the_preferred_ways_of_get_to_are_shortest():
     text = (TRANSPORT / "pfile05.hddl").read_text()
     dist = road_distances(text)
     _, r = reifier([TRANSPORT / "domain.hddl", TRANSPORT / "pfile05.hddl"])
-    prefs = projection.preferences(r)
+    prefs = projection.preferences(*stages(r))
     seen = set()
     for p, var, x in prefs:
-        g, subs, _, _ = r.full_decs[p]
-        gt = r.tasks[g]
+        g, subs, _, _ = r.network.full_decs[p]
+        gt = r.network.tasks[g]
         if gt.name != "get_to":
             continue
         assert var == ("truck_0", "at")
-        goal, first = gt.args[1], r.tasks[subs[0]]
+        goal, first = gt.args[1], r.network.tasks[subs[0]]
         if first.name == "noop":
             assert x == goal
         elif first.name == "drive":
@@ -91,7 +93,7 @@ def test_the_preferred_ways_of_get_to_are_shortest():
     # every start from which the ways possible differ in length has a preferred way:
     # i_am_there (2 ticks), a drive from x (2), or get_to(l2) and a drive from l2
     locations = {a for a, _ in dist}
-    goals = {gt.args[1] for gt in r.tasks.values() if gt.name == "get_to"}
+    goals = {gt.args[1] for gt in r.network.tasks.values() if gt.name == "get_to"}
     roads = set(re.findall(r"\(road (\S+) (\S+)\)", text))
     expected = set()
     for goal in goals:
@@ -102,7 +104,7 @@ def test_the_preferred_ways_of_get_to_are_shortest():
                 expected.add((goal, x))
     assert expected and seen == expected
     # and the facts carry them to the heuristic, as set members of truck_0.at
-    facts = r.out
+    facts = r.lines
     assert sum(1 for f in facts if f.startswith("hprefm(")) == len(prefs)
 
 
@@ -131,14 +133,14 @@ def test_projected_ticks_never_exceed_a_plans_ticks(domain_dir, problem):
     assert result.report == "OK"
     ticks = plan_ticks(result)
     by_id = {c.id: c for c in result.compounds}
-    roots = [r.plain_tasks[(by_id[i].name, tuple(by_id[i].parameters))] for i in result.root]
-    fewest = r.fewest_ticks()
+    roots = [r.network.plain_tasks[(by_id[i].name, tuple(by_id[i].parameters))] for i in result.root]
+    fewest = r.bounds.fewest_ticks()
     checked = 0
-    for var in projection.read_variables(r):
-        tables = projection.fewest_ticks_from(r, var)
+    for var in projection.read_variables(*stages(r)):
+        tables = projection.fewest_ticks_from(*stages(r), var)
         if tables is None:
             continue
-        start = _initial(domain, var, var[1] in r.set_attrs)
+        start = _initial(domain, var, var[1] in r.static.ix.set_attrs)
         runs = {start: 0}
         for sym in roots:
             table = tables.get(sym)

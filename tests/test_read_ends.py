@@ -8,7 +8,7 @@ import re
 import clingo
 
 import translator.asp.solve as S
-from translator.asp.facts import reify
+from translator.asp.translate import reify
 from translator.asp.measure import clean_table
 from translator.frontend import load_scenario
 from translator.options import PlanOptions

@@ -33,10 +33,10 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from strategies import commuting_domains, plan_options, to_hatp  # noqa: E402
 
-import translator.asp.commute as commute_mod  # noqa: E402
+import translator.asp.translate.commute as commute_mod  # noqa: E402
 import translator.asp.solve as asp_solve  # noqa: E402
 import translator.validate as validate_mod  # noqa: E402
-from translator.asp.facts import reify  # noqa: E402
+from translator.asp.translate import reify  # noqa: E402
 from translator.frontend import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 

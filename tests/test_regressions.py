@@ -144,7 +144,7 @@ def test_equal_subtasks_under_different_orderings_are_not_kept_in_written_order(
 
 
 def test_interchangeable_needs_the_same_task_and_the_same_orderings():
-    from translator.asp.facts import interchangeable
+    from translator.asp.translate import interchangeable
     # subtasks 0..3; 1 comes after 0; 2 and 3 are free; 1, 2 and 3 are the same task
     assert interchangeable({0: [], 1: [0], 2: [], 3: []}, ["a", "b", "b", "b"]) == [(2, 3)]
     # the same ordering on both: interchangeable; one after the other: still (order forced)

@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 
 import translator.asp.solve as S
-from translator.asp.facts import Reifier, reify
+from translator.asp.translate import reify, translate
+from translator.asp.translate.effects import EffectWriter
 from translator.frontend import load_scenario
 from translator.options import PlanOptions
 from translator.procedural import solve as procedural_solve
@@ -29,9 +30,9 @@ def _facts_of(text, pred, sym):
 
 def test_the_clean_table_actions_write_constants_to_named_agents():
     domain = _load("clean_table_7.hatp")
-    r = Reifier(domain, PlanOptions())
-    facts = r.run()
-    sym = {(gt.name, gt.args): s for s, gt in r.tasks.items()}
+    t = translate(domain, PlanOptions())
+    facts = t.facts
+    sym = {(gt.name, gt.args): s for s, gt in t.network.tasks.items()}
     pick = sym[("PickObject", ("HERAKLES_HUMAN", "BLACK_TAPE"))]
     got = set(_facts_of(facts.text, "batom", pick))
     # A.hasInRightHand = O for myself and the participant; the FORALL tells every other agent
@@ -54,8 +55,8 @@ def test_the_clean_table_actions_write_constants_to_named_agents():
 def test_the_same_plans_with_fewer_atoms(name, monkeypatch):
     domain = _load(name)
     static = S.solve(domain, PlanOptions())
-    monkeypatch.setattr(Reifier, "static_belief_effects", lambda self, *a: None)
-    monkeypatch.setattr(Reifier, "static_copies", lambda self, *a: None)
+    monkeypatch.setattr(EffectWriter, "static_belief_effects", lambda self, *a: None)
+    monkeypatch.setattr(EffectWriter, "static_copies", lambda self, *a: None)
     leaves = S.solve(domain, PlanOptions())
     proc = procedural_solve(domain, PlanOptions())
     assert static.report == leaves.report == proc.report

@@ -4,7 +4,7 @@ and that this never changes the optimum (checked against --no-symmetry)."""
 
 from __future__ import annotations
 
-from translator.asp.facts import reify
+from translator.asp.translate import reify
 from translator.hddl import parse_hddl
 from translator.options import PlanOptions
 from translator.validate import validate

@@ -22,7 +22,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from conftest import ipc_files  # noqa: E402
 from strategies import domains_with_rules, plan_options  # noqa: E402
 from translator.asp import solve as asp_solve  # noqa: E402
-from translator.asp.facts import reify  # noqa: E402
+from translator.asp.translate import reify  # noqa: E402
 from translator.asp.ticks import split_program  # noqa: E402
 from translator.frontend import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402

@@ -54,7 +54,7 @@ def generated() -> list[tuple[str, str]]:
 
 
 def record_one(domain, planners) -> dict:
-    from translator.asp.facts import domain_facts
+    from translator.asp.translate import domain_facts
     from translator.asp.solve import AspSession
     from translator.options import PlanOptions
     from translator.plan import to_json

@@ -32,7 +32,7 @@ from ..options import PlanOptions
 from ..plan import Compound, Link, PlanResult, Primitive, Question
 from ..output import num, objective_text
 from ..progress import Progress
-from .facts import Facts, reify, q
+from .translate import Facts, reify, q
 from . import disk_cache, prune
 from .ticks import SplitProgram, split_program
 
@@ -399,7 +399,7 @@ class AspSession:
         f = self.facts
         vs = None
         if key in f.answerable and not isinstance(value, frozenset):
-            from .facts import Reifier
+            from .translate import Values as Reifier
             vs = Reifier.val(_ValProxy(f.ns), value)
         if vs is None or vs not in f.ansvals.get(key, {}):
             self._rebuild()

@@ -116,11 +116,11 @@ class Divergence:
             kills: set = set()
             if self.bm and a.is_comm and a.name not in named:
                 if a.name not in questions and a.params:
-                    self._diverging(a.effects, env, {me}, a.params[0].name, others, found, kills)
+                    self.diverging(a.effects, env, {me}, a.params[0].name, others, found, kills)
                 add(found, -1)
                 continue
             parts = {gt.args[i] for i in a.participant_indexes if isinstance(gt.args[i], str)}
-            self._diverging(a.effects, env, parts, None, others, found, kills)
+            self.diverging(a.effects, env, parts, None, others, found, kills)
             add(found, bit[sym])
             self._gen[sym], self._kill[sym] = frozenset(found), frozenset(kills)
         self._divergent = out
@@ -238,7 +238,7 @@ class Divergence:
         self._may_precede = pre
         return pre
 
-    def _diverging(self, effs, env, parts, actor, others, out: set, kills: Optional[set] = None) -> None:
+    def diverging(self, effs, env, parts, actor, others, out: set, kills: Optional[set] = None) -> None:
         """divergence()'s triples for one ground action's effects (env: its parameters) into
         out, and into kills those it makes agree (a constant given to myself and to P)."""
         def key(t):

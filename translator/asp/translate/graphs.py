@@ -5,6 +5,16 @@ node -> successors. Pure functions; every stage that needs them imports them fro
 from __future__ import annotations
 
 
+def orderings(dec) -> tuple[dict[int, list[int]], bool, list[tuple[int, int]]]:
+    """A decomposition's orderings (subtask index -> the indexes it comes after), whether
+    they force the written order, and the pairs of subtasks under the same orderings
+    (same_orderings); the same for every binding of its variables."""
+    ids = [s.id for s in dec.subtasks]
+    after = {j: [ids.index(a) for a in st.after if a in ids] for j, st in enumerate(dec.subtasks)}
+    total = written_order_forced(after)
+    return after, total, [] if total else same_orderings(after, len(ids))
+
+
 def strongly_connected(graph: dict[str, set[str]]) -> dict[str, int]:
     """Node -> the number of its strongly connected component (Tarjan's, iterative). Not
     networkx's: importing it takes 0.15 s on this machine, in every process that plans."""

@@ -46,6 +46,7 @@ class Network:
     sread_terms: dict[str, tuple[str, ...]] = field(default_factory=dict)  # sym -> static reads
     questions: int = 0                                  # question actions that can be inserted
     named_first: frozenset = frozenset()                # objects a class successor waits for
+    pred: dict[str, str] = field(default_factory=dict)  # class member -> the one before it
 
     def ground_actions(self):
         """(sym, ground task, action, parameter environment) of every ground primitive."""

@@ -23,7 +23,12 @@ from __future__ import annotations
 
 from typing import Optional
 
-from ..model import (AttrRef, And, Assign, Compare, ForallEff, IfEff, Member, Not, Or, Quant,
+from .domain_index import DomainIndex
+from .network import Network
+from .static import StaticEvaluator
+from .values import Values, var
+
+from ...model import (AttrRef, And, Assign, Compare, ForallEff, IfEff, Member, Not, Or, Quant,
                      SetAdd, SetRemove, KNOWN, UNKNOWN)
 
 MAX_VALUES = 12         # a variable with more values reachable in the projection is not used
@@ -33,15 +38,24 @@ ANY = ("*", "*")        # a read or write the translator cannot name: another ag
                         # or an attribute variable (E.T)
 
 
+class _Source:
+    """What a projection reads: the ground network, static evaluation and the fewest ticks."""
+    __slots__ = ("net", "st", "ix", "fewest")
+
+    def __init__(self, net: Network, static: StaticEvaluator, fewest):
+        self.net, self.st, self.ix, self.fewest = net, static, static.ix, fewest
+
+
 class _GiveUp(Exception):
     """The projection cannot follow this variable (a write it cannot resolve)."""
 
 
-def preferences(r) -> list[tuple[int, tuple[str, str], object]]:
+def preferences(net: Network, static: StaticEvaluator, fewest) -> list[tuple[int, tuple[str, str], object]]:
     """(full partial decomposition, (entity, attribute), value) for every preferred
-    decomposition (module docstring); r is a facts.Reifier after expand_all()."""
-    if r.bm or r.questions or r.variants or r.kept_rules:
-        return []
+    decomposition (module docstring) of the ground network; fewest: the fewest ticks of a
+    ground task (bounds.Bounds.fewest_ticks()). For a network without belief management,
+    question actions, belief-sweep variants or social rules (the caller checks)."""
+    r = _Source(net, static, fewest)
     by_task = _by_task(r)
     # a task with a great many decompositions (Childsnack's serve binds a sandwich, a bread,
     # a content and a tray: thousands) would cost the translation seconds, where its
@@ -71,9 +85,10 @@ def preferences(r) -> list[tuple[int, tuple[str, str], object]]:
     return [pref for g in sorted(best) for pref in best[g][1]]
 
 
-def read_variables(r) -> list[tuple[str, str]]:
+def read_variables(net: Network, static: StaticEvaluator, fewest) -> list[tuple[str, str]]:
     """The variables, outside the static ones, that some decomposition's conditions read:
     those a projection may prefer by."""
+    r = _Source(net, static, fewest)
     net = _Network(r, _by_task(r))
     out: dict = {}
     for g, reads in net.cond_reads.items():
@@ -81,10 +96,11 @@ def read_variables(r) -> list[tuple[str, str]]:
     return list(out)
 
 
-def fewest_ticks_from(r, var: tuple[str, str]) -> Optional[dict]:
+def fewest_ticks_from(net: Network, static: StaticEvaluator, fewest, var: tuple[str, str]) -> Optional[dict]:
     """Ground task -> V's value at its start -> {V's value at its end: the fewest ticks},
     in the projection onto var, for the tasks whose subtrees read or write var (None where
     the projection cannot follow var)."""
+    r = _Source(net, static, fewest)
     try:
         return _Projection(_Network(r, _by_task(r)), var).tables()
     except _GiveUp:
@@ -94,12 +110,12 @@ def fewest_ticks_from(r, var: tuple[str, str]) -> Optional[dict]:
 def _subtrees(r, by_task, tops) -> set[str]:
     """The tasks of the subtrees of tops (None: every task)."""
     if tops is None:
-        return set(r.tasks)
+        return set(r.net.tasks)
     out = set(tops)
     todo = list(tops)
     while todo:
         for p in by_task.get(todo.pop(), ()):
-            for s in r.full_decs[p][1]:
+            for s in r.net.full_decs[p][1]:
                 if s not in out:
                     out.add(s)
                     todo.append(s)
@@ -109,7 +125,7 @@ def _subtrees(r, by_task, tops) -> set[str]:
 def _by_task(r) -> dict[str, list[int]]:
     """Compound task -> its full decompositions."""
     by_task: dict[str, list[int]] = {}
-    for p, (g, _, _, _) in r.full_decs.items():
+    for p, (g, _, _, _) in r.net.full_decs.items():
         by_task.setdefault(g, []).append(p)
     return by_task
 
@@ -123,18 +139,18 @@ class _Network:
 
     def __init__(self, r, by_task, tops=None):
         self.r = r
-        self.base = dict(r.static_values or {})
+        self.base = dict(r.st.values or {})
         self.by_task = by_task
         inside = _subtrees(r, by_task, tops)
         # ordered containers throughout: the work budget must run out at the same place in
         # every process (str hashes differ between processes)
-        within = [g for g in r.tasks if g in inside]
+        within = [g for g in r.net.tasks if g in inside]
         self.parents: dict[str, dict[str, None]] = {}
         for g in within:
             for p in by_task.get(g, ()):
-                for s in r.full_decs[p][1]:
+                for s in r.net.full_decs[p][1]:
                     self.parents.setdefault(s, {})[g] = None
-        self.prims = {sym: (a, env) for sym, _, a, env in r._ground_actions() if sym in inside}
+        self.prims = {sym: (a, env) for sym, _, a, env in r.net.ground_actions() if sym in inside}
         self.prim_reads: dict[str, set] = {}
         self.prim_writes: dict[str, set] = {}
         for sym, (a, env) in self.prims.items():
@@ -145,19 +161,19 @@ class _Network:
         self.cond_reads: dict[str, set] = {}
         self.dec_conds: dict[int, list] = {}    # full partial -> its conditions that read
         for g in within:
-            gt = r.tasks[g]
+            gt = r.net.tasks[g]
             if gt.primitive:
                 continue
             reads: set = set()
             for p in self.by_task.get(g, ()):
                 self.dec_conds[p] = []
-                for c, env in r.full_decs[p][3]:
+                for c, env in r.net.full_decs[p][3]:
                     rs: set = set()
                     self._cond(c, env, rs)
                     if rs:
                         self.dec_conds[p].append((c, env, rs))
                     reads |= rs
-            m = r.d.method(gt.name)
+            m = r.net.domain.method(gt.name)
             if m.goal is not None:
                 self._cond(m.goal, {q.name: v for q, v in zip(m.params, gt.args)}, reads)
             self.cond_reads[g] = reads
@@ -200,7 +216,7 @@ class _Network:
             self._term(c.elem, env, out)
             self._term(c.set_ref, env, out)
         elif isinstance(c, Quant):
-            for o in self.r.objects_of(c.type):
+            for o in self.r.ix.objects_of(c.type):
                 e2 = dict(env)
                 e2[c.var] = o.name
                 self._cond(c.filter, e2, out)
@@ -222,7 +238,7 @@ class _Network:
     def _var(self, t, env) -> tuple[str, str]:
         if t.agent is not None or not isinstance(t.attr, str):
             return ANY
-        e = self.r.static_term(t.base, env, self.base)
+        e = self.r.st.term(t.base, env, self.base)
         return (e, t.attr) if type(e) is str else ("*", t.attr)
 
     def _effects(self, effs, env, reads: set, writes: set) -> None:
@@ -236,7 +252,7 @@ class _Network:
                 self._effects(e.then, env, reads, writes)
                 self._effects(e.otherwise, env, reads, writes)
             elif isinstance(e, ForallEff):
-                for o in self.r.objects_of(e.type):
+                for o in self.r.ix.objects_of(e.type):
                     e2 = dict(env)
                     e2[e.var] = o.name
                     self._cond(e.filter, e2, reads)
@@ -246,13 +262,13 @@ class _Network:
 class _Projection:
     """The task network projected onto one variable (module docstring). Only the tasks
     whose subtrees read or write it are followed; every other task takes its fewest ticks
-    (facts.py's fewest_ticks, which no state decides) and leaves the value as it is."""
+    (bounds.py's fewest_ticks, which no state decides) and leaves the value as it is."""
 
     def __init__(self, net: _Network, var, tops=None):
         self.net, self.r, self.var = net, net.r, var
         if net.any_write:
             raise _GiveUp           # an attribute variable or another agent's belief
-        self.is_set = var[1] in self.r.set_attrs
+        self.is_set = var[1] in self.r.ix.set_attrs
         self.followed = self._followed(tops)
         prims = [s for s in net.prims if s in self.followed]
         self.views: dict = {}       # value -> the static values and V's (_view)
@@ -283,7 +299,7 @@ class _Projection:
     def _after(self, a, env, x) -> Optional[frozenset]:
         """The values V can have after action a from value x; None: a cannot run from x."""
         view = self._view(x)
-        if self.r.static_value(a.preconditions, env, values=view) is False:
+        if self.r.st.value(a.preconditions, env, values=view) is False:
             return None
         return frozenset(self._effects(a.effects, env, view, {x}))
 
@@ -293,12 +309,12 @@ class _Projection:
                 t = e.target
                 if t.attr != self.var[1]:
                     continue
-                ent = self.r.static_term(t.base, env, view)
+                ent = self.r.st.term(t.base, env, view)
                 if type(ent) is not str:
                     raise _GiveUp           # it may write V
                 if ent != self.var[0]:
                     continue
-                v = self.r.static_term(e.value, env, view)
+                v = self.r.st.term(e.value, env, view)
                 if isinstance(e, Assign):
                     if self.is_set and not isinstance(v, frozenset) or v is UNKNOWN or v is KNOWN \
                             or not self.is_set and not (v is None or isinstance(v, (str, bool, int))):
@@ -309,7 +325,7 @@ class _Projection:
                         raise _GiveUp
                     curs = {c | {v} if isinstance(e, SetAdd) else c - {v} for c in curs}
             elif isinstance(e, IfEff):
-                c = self.r.static_value(e.cond, env, values=view)
+                c = self.r.st.value(e.cond, env, values=view)
                 out = set()
                 if c is not False:
                     out |= self._effects(e.then, env, view, set(curs))
@@ -335,7 +351,7 @@ class _Projection:
     def _initial(self):
         ent, attr = self.var
         v = frozenset() if self.is_set else None
-        for iv in self.r.d.initial:
+        for iv in self.r.net.domain.initial:
             if iv.agent is not None or iv.entity != ent or iv.attr != attr:
                 continue
             if iv.value in (UNKNOWN, KNOWN):
@@ -382,7 +398,7 @@ class _Projection:
         after it."""
         table = tables.get(s)
         if table is None:           # not followed: V stays, s takes its fewest ticks
-            f = self.r.fewest_ticks()(s)
+            f = self.r.fewest(s)
             self.net.work += len(runs)
             return {x: c + f for x, c in runs.items()}
         out: dict = {}
@@ -398,20 +414,20 @@ class _Projection:
     def _dec(self, p, x, tables) -> Optional[dict]:
         """Value -> fewest ticks after decomposition p from value x (its expansion's tick
         counted), or None where its conditions fail in x."""
-        g, subs, total, _ = self.r.full_decs[p]
+        g, subs, total, _ = self.r.net.full_decs[p]
         ok = self._possible.get((p, x))
         if ok is None:
             # a condition that does not read V is decided as in every state: the
             # translator kept the decomposition, so it may hold
             view, v, any_e = self._view(x), self.var, ("*", self.var[1])
             ok = self._possible[(p, x)] = not any(
-                self.r.static_value(c, env, values=view) is False
+                self.r.st.value(c, env, values=view) is False
                 for c, env, rs in self.net.dec_conds[p] if v in rs or any_e in rs or ANY in rs)
         if not ok:
             return None
         if not total:
             # a linearization is chosen by the solver: the static bound, any value after
-            fewest = self.r.fewest_ticks()
+            fewest = self.r.fewest
             return {y: 1 + sum(fewest(s) for s in subs) for y in self.values}
         runs = {x: 1}
         for s in subs:
@@ -421,13 +437,13 @@ class _Projection:
         return runs
 
     def _task(self, g, tables) -> dict:
-        gt = self.r.tasks[g]
-        m = self.r.d.method(gt.name)
+        gt = self.r.net.tasks[g]
+        m = self.r.net.domain.method(gt.name)
         env = {p.name: a for p, a in zip(m.params, gt.args)}
         out = {}
         for x in self.values:
             best: dict = {}
-            goal = None if m.goal is None else self.r.static_value(m.goal, env, values=self._view(x))
+            goal = None if m.goal is None else self.r.st.value(m.goal, env, values=self._view(x))
             if m.goal is not None and goal is not False:
                 best[x] = 1                 # the goal may hold: skipped in one tick
             if goal is not True:
@@ -444,7 +460,7 @@ class _Projection:
         compound tasks starting from no run at all (a recursion's run is found from its
         base case up)."""
         tables = dict(self.steps)
-        comps = [g for g in self.r.tasks if g in self.followed and not self.r.tasks[g].primitive]
+        comps = [g for g in self.r.net.tasks if g in self.followed and not self.r.net.tasks[g].primitive]
         for g in comps:
             tables[g] = {}
         todo = list(comps)
@@ -493,3 +509,12 @@ def _order(v) -> tuple:
     if isinstance(v, frozenset):
         return (1, tuple(sorted(map(str, v))))
     return (0, repr(v))
+
+
+def preference_facts(prefs, index: DomainIndex, values: Values) -> list[str]:
+    """hpref/3 (hprefm/3 for a set variable, by its one member) of preferences()."""
+    out = []
+    for p, (e, a), x in prefs:
+        kind = "hprefm" if a in index.set_attrs else "hpref"
+        out.append(f"{kind}({p},{var(e, a)},{values.val(x)}).")
+    return out

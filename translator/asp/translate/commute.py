@@ -6,7 +6,7 @@ siblings a and b commute when swapping their (contiguous, S14.3) blocks changes 
 states the rest of the plan sees nor any term of the objective; of the linearizations equal
 up to swaps of adjacent commuting siblings, encodings/reduction.lp keeps the least in written
 order. This module decides commutation on the ground task network the translator built
-(Reifier.task_children: every alternative and SELECT candidate of every ground task), with
+(Reifieself.net.task_children: every alternative and SELECT candidate of every ground task), with
 over-approximations only, so that a "no" is always the safe answer:
 
 - a variable is an (entity, attribute) pair whoever's belief it is (myself's state and every
@@ -18,7 +18,7 @@ over-approximations only, so that a "no" is always the safe answer:
 - W(t): the targets of the actions' effects (every IF branch, FORALL over its type) and of
   the communication actions that may be inserted (their implicit E(B).T = E(A).T included);
 - a communication action may be inserted before an action for a participant P and a
-  variable its preconditions read when Reifier.divergence() says P's belief of it may
+  variable its preconditions read when divergence.Divergence.divergence() says P's belief of it may
   differ from myself's (always when divergence() cannot tell).
 
 Emitted: commute(P,J,J2) for the subtasks J < J2 of full decomposition P that no ordering
@@ -27,13 +27,26 @@ relates (P not dtotal), rcommute(J,J2) for root tasks J < J2.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Optional
 
-from ..model import (Assign, ForallEff, IfEff, SetAdd, SetRemove, UndesirableSequence,
+from ...model import (Assign, ForallEff, IfEff, SetAdd, SetRemove, UndesirableSequence,
                      UndesirableState, WastedTime, AttrName)
 
-# an (entity, attribute) key as Reifier._read_key gives it, expanded to names
+from ...options import PlanOptions
+from .graphs import orderings, predecessors, strongly_connected
+from .network import Network, Orderings
+from .reads import Reads
+
+# an (entity, attribute) key as reads.Reads.read_key gives it, expanded to names
 Var2 = tuple[str, str]
+
+
+@dataclass(frozen=True)
+class Reduction:
+    facts: list[str]
+    root_after: dict[int, list[int]]                       # the root tasks' orderings, for windows
+    dec_children: dict[str, list[tuple[tuple[str, ...], Orderings]]]   # ... the decompositions'
 
 
 class Summary:
@@ -60,9 +73,13 @@ class Summary:
 
 
 class Commute:
-    def __init__(self, r):
-        self.r = r
-        d = r.d
+    def __init__(self, net: Network, reads: Reads, div: Optional[dict], kept_rules,
+                 options: PlanOptions, bm: bool):
+        self.net = net
+        self.ix = reads.ix
+        self.rd = reads
+        self.bm = bm
+        d = net.domain
         self.all_objects = tuple(o.name for o in d.objects)
         self._expand_memo: dict = {}
         self._local: dict[str, Summary] = {}
@@ -72,7 +89,7 @@ class Commute:
         # the variables a question may be about (the question actions' arguments)
         self.askable: set[Var2] = set()
         self.comm_of: dict[tuple[str, str], list[str]] = {}     # (P, E) -> inserted comm tasks
-        for sym, gt in r.tasks.items():
+        for sym, gt in net.tasks.items():
             if not gt.primitive or gt.comm is None or len(gt.args) != 4:
                 continue
             _, p, e, t = gt.args
@@ -81,14 +98,14 @@ class Commute:
                     self.askable.add((e, t.name))
                 else:
                     self.askable.update(self.expand((e, None)))
-            elif r.bm:
+            elif bm:
                 self.comm_of.setdefault((p, e), []).append(sym)
-        self.div = r.divergence() if r.bm else {}
+        self.div = div
         self.div_by_entity: dict = {}
         if self.div:
             for (e, a, p) in self.div:
                 self.div_by_entity.setdefault(e, []).append((a, p))
-        rules = r.kept_rules
+        rules = kept_rules
         self.ustate_reads: set[Var2] = set()
         for rule in rules:
             if isinstance(rule, UndesirableState):
@@ -96,11 +113,11 @@ class Commute:
         self.seq_names = {st.action for rule in rules if isinstance(rule, UndesirableSequence)
                           for st in rule.pattern}
         self.wasted = any(isinstance(rule, WastedTime) for rule in rules)
-        # encodings/nesting.lp cuts repeats of a task inside itself where Reifier.nests()
+        # encodings/nesting.lp cuts repeats of a task inside itself where nesting.nests()
         # emits nestable facts; how that cut and this reduction combine is not worked out,
         # so there a subtree holding a recursive task commutes with nothing
-        self.nesting = not (r.bm or r.kept_rules or r.questions or r.o.first
-                            or any(c < 0 for c in r.costs.values()))
+        self.nesting = not (bm or kept_rules or net.questions or options.first
+                            or any(c < 0 for c in net.costs.values()))
         self._recursive: Optional[set[str]] = None
 
     # ------------------------------------------------------------------ variables
@@ -112,29 +129,28 @@ class Commute:
         if hit is not None:
             return hit
         ent, an = key
-        r = self.r
         if isinstance(ent, str):
             ents = (ent,)
         elif ent is None or ent[1] is None:
             ents = self.all_objects
         else:
-            ents = tuple(o.name for o in r.objects_of(ent[1]))
+            ents = tuple(o.name for o in self.ix.objects_of(ent[1]))
         out = set()
         for e in ents:
             if an is not None:
                 out.add((e, an))
             else:
-                o = r.object(e)
+                o = self.ix.object(e)
                 if o is None:
                     out.add((e, "*"))
                 else:
-                    out.update((e, a.name) for a in r.attributes_of(o.type))
+                    out.update((e, a.name) for a in self.ix.attributes_of(o.type))
         res = self._expand_memo[key] = frozenset(out)
         return res
 
     def reads_of(self, x, env, typed: Optional[dict] = None) -> set[Var2]:
         keys: set = set()
-        self.r._reads_of(x, env, dict(typed or {}), keys)
+        self.rd.reads_of(x, env, dict(typed or {}), keys)
         out: set[Var2] = set()
         for k in keys:
             out |= self.expand(k)
@@ -147,7 +163,7 @@ class Commute:
         def walk(items, env, typed):
             for e in items:
                 if isinstance(e, (Assign, SetAdd, SetRemove)):
-                    out.update(self.expand(self.r._read_key(e.target, env, typed)))
+                    out.update(self.expand(self.rd.read_key(e.target, env, typed)))
                 elif isinstance(e, IfEff):
                     walk(e.then, env, typed)
                     walk(e.otherwise, env, typed)
@@ -171,14 +187,13 @@ class Commute:
         s = self._local.get(sym)
         if s is not None:
             return s
-        r = self.r
-        gt = r.tasks[sym]
+        gt = self.net.tasks[sym]
         s = Summary()
-        s.named = {a for a in gt.args if type(a) is str and a in r.named_first}
+        s.named = {a for a in gt.args if type(a) is str and a in self.net.named_first}
         if gt.primitive:
             self.action(gt, s)
         else:
-            m = r.d.method(gt.name)
+            m = self.net.domain.method(gt.name)
             env = {p.name: a for p, a in zip(m.params, gt.args)}
             conds = set()
             if m.goal is not None:
@@ -189,7 +204,7 @@ class Commute:
                 for b in dec.bindings:
                     typed[b.var] = b.type
                     conds |= self.reads_of(b.filter, {k: v for k, v in env.items() if k not in typed}, typed)
-                    if b.mode == "select" and r.pred and any(o.name in r.pred for o in r.objects_of(b.type)):
+                    if b.mode == "select" and self.net.pred and any(o.name in self.net.pred for o in self.ix.objects_of(b.type)):
                         s.gated = True
             s.reads |= conds
             s.asks = bool(conds & self.askable)
@@ -197,8 +212,7 @@ class Commute:
         return s
 
     def action(self, gt, s: Summary) -> None:
-        r = self.r
-        a = r.action_of(gt.name)
+        a = self.ix.action_of(gt.name)
         env = {p.name: v for p, v in zip(a.params, gt.args)}
         s.names.add(gt.name)
         parts = [gt.args[i] for i in a.participant_indexes if isinstance(gt.args[i], str)]
@@ -215,19 +229,19 @@ class Commute:
                 s.asks = True
             return
         s.asks = bool(reads & self.askable)
-        if not r.bm:
+        if not self.bm:
             return
         # the communication actions the consistency check (S15) may insert for a participant
         pre = self.reads_of(a.preconditions, env)
         s.reads |= pre
         for p in parts:
-            if p == r.me:
+            if p == self.ix.me:
                 continue
             for (e, an) in pre:
                 if not self.may_diverge(e, an, p):
                     continue
                 for c in self.comm_of.get((p, e), ()):
-                    t = r.tasks[c].args[3]
+                    t = self.net.tasks[c].args[3]
                     if isinstance(t, AttrName) and t.name != an:
                         continue
                     cs = self.local(c)
@@ -248,7 +262,7 @@ class Commute:
         while stack:
             t = stack.pop()
             s.absorb(self.local(t))
-            for kids in self.r.task_children.get(t, ()):
+            for kids in self.net.task_children.get(t, ()):
                 for c in kids:
                     if c not in seen:
                         seen.add(c)
@@ -260,9 +274,8 @@ class Commute:
 
     def recursive(self) -> set[str]:
         if self._recursive is None:
-            from .translate.graphs import strongly_connected
-            graph = {t: {c for kids in self.r.task_children.get(t, ()) for c in kids}
-                     for t in self.r.tasks}
+            graph = {t: {c for kids in self.net.task_children.get(t, ()) for c in kids}
+                     for t in self.net.tasks}
             comp = strongly_connected(graph)
             size: dict[int, int] = {}
             for t, c in comp.items():
@@ -282,18 +295,17 @@ class Commute:
         out: set[Var2] = set()
         seen = {sym}
         stack = [sym]
-        r = self.r
         while stack:
             t = stack.pop()
-            gt = r.tasks[t]
+            gt = self.net.tasks[t]
             if gt.primitive:
                 w = self._action_writes.get(t)
                 if w is None:
-                    a = r.action_of(gt.name)
+                    a = self.ix.action_of(gt.name)
                     w = self._action_writes[t] = self.writes_of(
                         a.effects, {p.name: v for p, v in zip(a.params, gt.args)})
                 out |= w
-            for kids in r.task_children.get(t, ()):
+            for kids in self.net.task_children.get(t, ()):
                 for c in kids:
                     if c not in seen:
                         seen.add(c)
@@ -324,45 +336,52 @@ class Commute:
 
     def unordered_pairs(self, n: int, after: dict[int, list[int]]):
         """Pairs i < j (0-based) of n siblings that no ordering relates, even transitively."""
-        from .translate.graphs import predecessors
         before = {i: predecessors(after, i) for i in range(n)}
         for i in range(n):
             for j in range(i + 1, n):
                 if i not in before[j] and j not in before[i]:
                     yield i, j
 
-    def facts(self) -> list[str]:
+    def facts(self) -> Reduction:
         """The commute facts; where they leave only the written order (forced()), also the
-        facts that fix it, and the Reifier's orderings made total for windows()."""
+        facts that fix it, and the orderings made total for windows.windows()."""
         out: list[str] = []
-        r = self.r
-        roots = r.root_syms
+        net = self.net
+        roots = net.root_syms
+        root_after = net.root_after
+        dec_children = net.dec_children
+        copied: set[str] = set()        # the tasks whose dec_children list is a copy
         if len(roots) > 1:
-            pairs = list(self.unordered_pairs(len(roots), r.root_after))
+            pairs = list(self.unordered_pairs(len(roots), net.root_after))
             good = [(i, j) for i, j in pairs if self.commute(roots[i], roots[j])]
             out += [f"rcommute({i + 1},{j + 1})." for i, j in good]
-            if good and forced(r.root_after, pairs, good):
+            if good and forced(net.root_after, pairs, good):
                 # rlin(J,J): one position each (decomposition.lp); the ranges of rrange/3
                 # already emitted hold it
                 out += [f"rrange({j + 1},{j + 1},{j + 1})." for j in range(len(roots))]
-                r.root_after = {j: ([j - 1] if j else []) for j in range(len(roots))}
+                root_after = {j: ([j - 1] if j else []) for j in range(len(roots))}
         index: dict[str, int] = {}
-        for p, (g, subs, total, _conds) in r.full_decs.items():
+        for p, (g, subs, total, _conds) in net.full_decs.items():
             k = index[g] = index.get(g, -1) + 1     # its place in dec_children[g]
             if total or len(subs) < 2:
                 continue
-            # the orderings of the alternative P decomposes (Reifier.orderings)
-            m = r.d.method(r.tasks[g].name)
-            after = r.orderings(m.alternatives[r.dls[p][0]])[0]
+            # the orderings of the alternative P decomposes (graphs.orderings)
+            m = net.domain.method(net.tasks[g].name)
+            after = orderings(m.alternatives[net.dls[p][0]])[0]
             pairs = list(self.unordered_pairs(len(subs), after))
             good = [(i, j) for i, j in pairs if self.commute(subs[i], subs[j])]
             out += [f"commute({p},{i + 1},{j + 1})." for i, j in good]
             if good and forced(after, pairs, good):
                 out.append(f"dtotal({p}).")
-                decs = r.dec_children.get(g)
+                decs = dec_children.get(g)
                 if decs is not None and k < len(decs) and decs[k][0] == tuple(subs):
+                    if g not in copied:
+                        if not copied:
+                            dec_children = dict(dec_children)
+                        decs = dec_children[g] = list(decs)
+                        copied.add(g)
                     decs[k] = (decs[k][0], None)
-        return out
+        return Reduction(out, root_after, dec_children)
 
 
 def forced(after: dict[int, list[int]], pairs: list, good: list) -> bool:
@@ -374,8 +393,11 @@ def forced(after: dict[int, list[int]], pairs: list, good: list) -> bool:
     return len(pairs) == len(good) and all(i < j for j, js in after.items() for i in js)
 
 
-def commute_facts(reifier) -> list[str]:
-    """commute/3 and rcommute/2 facts (module docstring); none when the reduction is off."""
-    if not reifier.o.reduction:
-        return []
-    return Commute(reifier).facts()
+def reduce(net: Network, reads: Reads, div: Optional[dict], kept_rules, options: PlanOptions,
+           bm: bool) -> Reduction:
+    """commute/3 and rcommute/2 facts (module docstring) and the orderings they leave; none
+    and the network's own orderings when the reduction is off. div: divergence.Divergence's
+    divergence() with belief management, else {}."""
+    if not options.reduction:
+        return Reduction([], net.root_after, net.dec_children)
+    return Commute(net, reads, div, kept_rules, options, bm).facts()
