@@ -69,7 +69,6 @@ from __future__ import annotations
 import contextlib
 import sys
 from dataclasses import dataclass
-from typing import Optional
 
 from ...model import Domain
 from ...options import PlanOptions

@@ -122,7 +122,7 @@ class Commute:
 
     # ------------------------------------------------------------------ variables
     def expand(self, key) -> frozenset:
-        """The (entity, attribute) names of a _read_key key: a wildcard entity is every
+        """The (entity, attribute) names of a Reads.read_key key: a wildcard entity is every
         object of its type (every object), a missing attribute every attribute of the
         entity's type."""
         hit = self._expand_memo.get(key)

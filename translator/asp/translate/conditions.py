@@ -142,7 +142,7 @@ class ConditionWriter:
     def in_stage(self, stage):
         """Reify with the nodes of `stage` (node()). With belief management as well: there
         the communication actions' preconditions are a stage of their own
-        ("comm", action()), so the program is tight there too (docs/architecture.md,
+        ("comm", grounding.Grounder.action()), so the program is tight there too (docs/architecture.md,
         "Positive loops")."""
         old = self.stage
         self.stage = stage
@@ -212,7 +212,7 @@ class ConditionWriter:
         raise HatpError(getattr(c, "pos", NOPOS), f"unsupported condition {c!r}")
 
     def truth(self, v: bool) -> int:
-        """The node of a condition decided by static_value: an empty AND (true) or OR (false)."""
+        """The node of a condition decided by static evaluation (StaticEvaluator.value): an empty AND (true) or OR (false)."""
         if v:
             return self.node(("and", ()), lambda n: [f"cand({n})."])
         return self.node(("or", ()), lambda n: [f"cor({n})."])

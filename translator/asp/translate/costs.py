@@ -153,7 +153,7 @@ def objective_unit(domain: Domain, options: PlanOptions, unit_cost: int, unit_ti
 
 def least_cost_facts(net: Network, least_cost: Optional[dict]) -> tuple[list[str], int]:
     """leastcost(G,C): every decomposition of ground task G holds actions costing at least
-    C (least_cost_of). For the proof solve (objective.lp, "the work left"): the list of
+    C (Bounds.least_cost_of). For the proof solve (objective.lp, "the work left"): the list of
     a branch cut at the horizon still costs at least the sum. Not for --first, which has
     no proof of cost (the caller gives None then), nor with a negative cost. Returns the
     facts and the largest C."""
@@ -216,7 +216,7 @@ def prepaid_facts(net: Network, least_cost: Optional[dict], unit: int) -> tuple[
 
 def charge_bound(net: Network, least_cost: Optional[dict], depth: int) -> int:
     """The most the least costs charged along one branch can add up to, in the
-    objective's unit (check_ranges): the costs paid in advance (prepaid_costs), or the
+    objective's unit (check_ranges): the costs paid in advance (prepaid_facts), or the
     work left of a cut branch (objective.lp), both sums of least costs of entries of the
     task list. V(G) bounds what entering G charges, whatever G expands into: its least
     cost, or for a decomposition its charge max(least(G), the least costs of the

@@ -45,7 +45,7 @@ class Reads:
         return ent[1] is None or self.ix.object(name) in self.ix.objects_of(ent[1])
 
     def reads_of(self, x, env, typed: dict, out: set) -> None:
-        """The (entity, attribute) pairs x may read (bounds.read_ends); an effect's target counts as
+        """The (entity, attribute) pairs x may read (windows.read_ends); an effect's target counts as
         read too (an over-approximation is sound there). `typed`: quantified variables and
         their types."""
         if isinstance(x, AttrRef):

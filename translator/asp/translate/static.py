@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Optional
 
-from ...model import (KNOWN, UNKNOWN, And, Assign, AttrRef, Compare, Domain, ForallEff, IfEff,
+from ...model import (KNOWN, UNKNOWN, And, Assign, AttrRef, Compare, ForallEff, IfEff,
                       Lit, Member, Not, ObjRef, Or, Quant, SetAdd, SetRemove, Var)
 from .domain_index import DomainIndex
 
@@ -42,7 +42,7 @@ class StaticEvaluator:
         self.values = static_state(index, me, bm, variants)   # None: not usable
 
     def reified(self, c, env) -> Optional[bool]:
-        """The truth cond() may write for c in place of its tree: static_value, strict; never
+        """The truth cond() (conditions.py) may write for c in place of its tree: value(), strict; never
         with belief management, where a precondition's reads decide the communication
         actions for the other participants (S10) whatever myself's value is."""
         return None if self.bm else self.value(c, env, strict=True)
@@ -52,7 +52,7 @@ class StaticEvaluator:
         attributes (static_state) and takes only the plain forms decided here; None when the
         solver has to decide it. `==`/`!=` between NULL, booleans and object names
         (structural, S5), `in` and `not in` a set of objects (S6), AND, OR, NOT, and
-        FORALL/EXIST expanded over the objects like cond() does (S7). A term that may be
+        FORALL/EXIST expanded over the objects like ConditionWriter.cond() does (S7). A term that may be
         undefined (a NULL base, an entity without the attribute) is left to the solver.
         strict: decided only when every variable c reads is static (all branches, every
         object of a FORALL/EXIST: S8), so that reifying c as its truth loses no read that a
@@ -127,7 +127,7 @@ class StaticEvaluator:
         return None
 
     def term(self, t, env, values: Optional[dict] = None):
-        """A term's value in every state (see static_value), or UNDECIDED."""
+        """A term's value in every state (see value()), or UNDECIDED."""
         if values is None:
             values = self.values
         if isinstance(t, Lit):
@@ -144,7 +144,7 @@ class StaticEvaluator:
         return UNDECIDED
 
     def dead_action(self, name: str, args: tuple) -> bool:
-        """A primitive task whose preconditions are false in every state (static_value): a
+        """A primitive task whose preconditions are false in every state (value()): a
         decomposition holding it never completes, since only a question ends a branch before
         its list is done, and there are none without belief management."""
         key = (name, args)
