@@ -1,5 +1,5 @@
 """Two things the ASP translator resolves at translation instead of per tick in the ground
-program (translator/asp/facts.py), both for the HDDL benchmarks' sake:
+program (translator/asp/translate/), both for the HDDL benchmarks' sake:
 
 - static effects: without belief management, an action whose leaf effects are unguarded and
   write constants into named variables gets its net result as facts (swrite/satom/sset/sin/

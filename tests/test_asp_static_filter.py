@@ -1,5 +1,5 @@
 """SELECT candidates whose filter is false on static attributes are never branches, so the ASP
-translator leaves them out (translator/asp/facts.py, static_value). This matters for HDDL,
+translator leaves them out (translator/asp/translate/static.py). This matters for HDDL,
 whose method parameters become SELECTs over every object (Childsnack p01: 55,280 candidates,
 20,860 of them ruled out by static predicates). With belief management (myself), conditions
 are evaluated in myself's beliefs, and a candidate is left out only when everything its filter
@@ -85,7 +85,7 @@ def test_the_plan_is_the_one_of_the_procedural_planner(agent_line):
     assert {i for i, _ in put} == {"I1", "I3"}
 
 
-# Conditions decided by static attributes alone, beyond SELECT filters (facts.py, static_value):
+# Conditions decided by static attributes alone, beyond SELECT filters (translate/static.py):
 # an EXIST over static relation objects (HDDL's k-ary static predicates take this form) and a
 # static conjunct are folded to one node; a SELECT candidate or an alternative whose
 # decomposition holds an action that can never be executed is not a branch.

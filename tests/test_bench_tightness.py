@@ -61,7 +61,7 @@ def test_without_belief_management_no_action_supports_its_own_preconditions():
     ("Blocksworld-GTOHP", "p01.hddl", 6),
 ])
 def test_without_belief_management_the_program_is_tight(domain, problem, horizon):
-    # facts.py shares condition nodes within one stage only (a task's preconditions, its
+    # conditions.py shares condition nodes within one stage only (a task's preconditions, its
     # i-th binding's filters, an action's effects): the evaluation a later stage needs no
     # longer supports a node an earlier stage rests on. With nodes shared across stages the
     # first problem of every IPC domain had loops (Transport pfile01 to 18 ticks: 43 of
@@ -79,7 +79,7 @@ def test_without_belief_management_the_program_is_tight(domain, problem, horizon
     ("wasted_time.hatp", None),
 ])
 def test_with_belief_management_the_program_is_tight(scenario, horizon):
-    # an inserted communication action's preconditions are nodes of their own (facts.py,
+    # an inserted communication action's preconditions are nodes of their own (grounding.py,
     # stage "comm") and no executed action derives its own preconditions' contexts
     # (decomposition.lp). Otherwise clean_table_7 to 9 ticks has 10 loops of 4,318 atoms:
     # the inserted action's evaluation supports the reads that insert it

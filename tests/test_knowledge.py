@@ -1,4 +1,4 @@
-"""translator/asp/knowledge.py: the variables an effect may make unknown to myself (S10, S16),
+"""translator/asp/translate/divergence.py, may_become_unknown: the variables an effect may make unknown to myself (S10, S16),
 the ones the ASP program must have question actions for."""
 from translator.asp.translate.divergence import may_become_unknown
 from translator.model import (AGENT, Action, And, Assign, AttrName, AttrRef, BeliefLit, Compare,

@@ -1,4 +1,4 @@
-"""Costs paid in advance (translator/asp/facts.py `prepaid_costs`, encodings/objective.lp): each
+"""Costs paid in advance (translator/asp/translate/costs.py `prepaid_facts`, encodings/objective.lp): each
 entry of the task list is charged its least cost when it is made, so that the objective of a
 branch is its cost so far plus its list's least cost while the solver searches."""
 from __future__ import annotations
@@ -82,8 +82,8 @@ def test_a_question_scenario_asks_the_same_and_its_plan_costs_what_clasp_minimiz
 
 
 def test_social_rules_are_prepaid_too():
-    """The charges are made where social rules are kept as well (facts.py,
-    prepaid_costs): effort_balancing prepays with its rule, as without it."""
+    """The charges are made where social rules are kept as well (costs.py,
+    prepaid_facts): effort_balancing prepays with its rule, as without it."""
     domain, _ = load_scenario([str(SCEN / "effort_balancing.hatp")])
     assert domain.social_rules
     assert "prepay." in AspSession(domain, PlanOptions()).facts.text

@@ -1,4 +1,4 @@
-"""The last tick at which a variable can be read (rdend/2, facts.py `read_ends`): the last
+"""The last tick at which a variable can be read (rdend/2, translate/windows.py `read_ends`): the last
 writers of intricateLinks (encodings/schedule.lp, lw/3) are kept only up to it."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The ASP planner's partial-order reduction of commuting siblings (docs/semantics.md, S25;
-translator/asp/commute.py, encodings/reduction.lp) and the time limit that covers
+translator/asp/translate/commute.py, encodings/reduction.lp) and the time limit that covers
 translation and grounding.
 
 * On random scenarios with many unordered siblings (tests/strategies.py, commuting_domains),

@@ -77,7 +77,7 @@ def test_a_set_copied_from_an_unknown_belief_asks(planner):
 
 
 # --------------------------------------------------------------------------- the horizon cap
-# The ASP horizon is capped at 4 * max_steps + 64 ticks (translator/asp/facts.py). At the cap
+# The ASP horizon is capped at 4 * max_steps + 64 ticks (translator/asp/translate/bounds.py). At the cap
 # solve.py asks whether any branch still runs past it (trunc): if none does, the search was
 # complete and NO_PLAN / the optimum is proven; if one does, the result is not proven.
 
@@ -131,7 +131,7 @@ def test_the_action_run_at_the_cut_counts_once_in_the_proof(planner):
 
 # --------------------------------------------------------------------------- symmetry of equal tasks
 # Two equal subtasks may keep their written order (a symmetry of the ASP encoding) only when
-# they are under the same orderings (translator/asp/facts.py, interchangeable).
+# they are under the same orderings (translator/asp/translate/graphs.py, interchangeable).
 
 @pytest.mark.parametrize("planner", ["asp", "procedural"])
 def test_equal_subtasks_under_different_orderings_are_not_kept_in_written_order(planner):

@@ -1,4 +1,4 @@
-"""Effects resolved by the translator with belief management (facts.py
+"""Effects resolved by the translator with belief management (translate/effects.py
 `static_belief_effects`, `static_copies`; encodings/state.lp): an action's constant writes
 per agent (bwrite/batom) and a communication action's copies of myself's beliefs (scopy)
 instead of effect leaves resolved at every tick."""

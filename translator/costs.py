@@ -67,7 +67,7 @@ def _raised_at(path: str, exc: BaseException) -> Pos:
 # (its operands included), on every planner: clingo's integers are 32-bit signed, and a value
 # the ASP planner could not even hold unscaled is refused everywhere, so that the planners
 # accept the same values (docs/language.md, "Numbers and their range"). The ASP planner's
-# further limits, after its scaling and over a plan's sum, are checked in translator/asp/facts.py.
+# further limits, after its scaling and over a plan's sum, are checked in translator/asp/translate/costs.py.
 MAX_NUMBER = 2 ** 31 - 1
 
 
