@@ -102,6 +102,7 @@ class Translation:
     divergence: Divergence
     comm_bound: dict[str, int]
     bounds: Bounds
+    reduction: commute.Reduction      # the commuting siblings and the orderings they leave
     lines: list[str]                  # the facts text's lines, in order
 
 
@@ -174,7 +175,7 @@ def translate(domain: Domain, options: PlanOptions, variants: tuple = ()) -> Tra
                   costs=net.costs, durations=net.durations, static_reads=net.sread_terms,
                   answerable=state.answerable, ansvals=state.ansvals, myself=me,
                   rules=list(soc.rules), top=soc.top, variant_externals=state.variant_externals)
-    return Translation(facts, net, state, static, reads, div, comm_bound, bounds, out)
+    return Translation(facts, net, state, static, reads, div, comm_bound, bounds, reduction, out)
 
 
 def reify(domain: Domain, options: PlanOptions, variants: tuple = ()) -> Facts:

@@ -14,6 +14,7 @@ and candidate that can hold; it decides nothing that plans."""
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Optional
 
 from ...costs import CostEvaluator
@@ -348,7 +349,7 @@ class Grounder:
                     for an in attrs + ([None] if kind == "information" else []):
                         t = AttrName(an) if an is not None else None
                         sym = self.use_task(name, (self.me, p, o.name, t))
-                        self.tasks[sym].comm = kind
+                        self.tasks[sym] = dataclasses.replace(self.tasks[sym], comm=kind)
                         self.emit(f"commact({kind},{q(p)},{q(o.name)},{self.val(t)},{sym}).")
         name = d.comm_action("question")
         if name is not None and d.action(name) is not None:
@@ -365,7 +366,7 @@ class Grounder:
             for (e, an), vs in askable.items():
                 for p in others:
                     sym = self.use_task(name, (self.me, p, e, AttrName(an)))
-                    self.tasks[sym].comm = "question"
+                    self.tasks[sym] = dataclasses.replace(self.tasks[sym], comm="question")
                     self.emit(f"qact({q(p)},{vs},{sym}).")
                     self.questions += 1
 

@@ -14,7 +14,7 @@ from typing import Any, Optional
 from ...model import Domain
 
 
-@dataclass
+@dataclass(frozen=True)
 class GroundTask:
     name: str
     args: tuple
