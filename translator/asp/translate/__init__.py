@@ -60,8 +60,23 @@ Fact vocabulary (see encodings/*.lp for the rules that read them):
                                                    or their net result, when it is static
   tconst(N,X). tattr(N,B,A). tbel(N,B,AgN,A). tsize(N,S).  terms
   ccmp(N,Op,L,R). cmem(N,X,S,pos|neg). cand(N). cor(N). cnot(N,C). cimp(N,F,B). edge(N,C).
+  tundef(N).                           a term undefined in every state (E.T with T bound to NULL)
+  bwrite(G,Ag,V). batom(G,Ag,V,X).     with belief management: an action's static net writes per agent
+  scopy(G,Ag,V).                       a communication action copies myself's belief of V to Ag
+  ifcond(G,I,R). ifguard(G,I,R,pos|neg).  the IF conditions myself evaluates executing G (S10)
   pgoal(R).                            the problem goal
-  ustate(Name,R,Pen,Pri). useq(Name,Pri). effort(Name,A,B,W,Pri). ...   social rules
+  noquestion.                          no question action can be inserted
+  tdur(G,D). rawcost(G,C).             duration in time quanta, cost in 1/unit_cost (costs.py)
+  leastcost(G,C). prepay. rootcost(C). dextra(P,C).   least costs; costs paid in advance
+  sched. needlinks. top(L).            the schedule is ground; intricateLinks; the questions' level
+  ustate(Name,R,Pen,Pri). useq(Name,Pen,Pri,all|plain). effort(Name,A,B,W,Pri).
+  wasted(Name,A,W,Pri). intricate(Name,W,Pri).   social rules (social.py; useq with the rules
+                                       seqstep/4 and, in step(k), seqmatch/3)
+  nestable(G,D).                       nested repeats (nesting.py)
+  commute(P,J,J2). rcommute(J,J2).     commuting siblings (commute.py)
+  hpref(P,V,X). hprefm(P,V,X).         preferred decompositions (projection.py)
+  window(G,E,L). fewest(G,N). fewacts(G,N). rdend(V,L).   windows and bounds (windows.py)
+  #const horizon, maxlist, maxsteps, nestwin, maxdepth, nvars, ns. usedepth.   (emit.py)
 """
 
 from __future__ import annotations
