@@ -1,4 +1,4 @@
-"""The last tick at which a variable can be read (rdend/2, facts.py `read_ends`): the last
+"""The last tick at which a variable can be read (rdend/2, translate/windows.py `read_ends`): the last
 writers of intricateLinks (encodings/schedule.lp, lw/3) are kept only up to it."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import re
 import clingo
 
 import translator.asp.solve as S
-from translator.asp.facts import reify
+from translator.asp.translate import reify
 from translator.asp.measure import clean_table
 from translator.frontend.load import load_scenario
 from translator.options import PlanOptions

@@ -1,5 +1,5 @@
 """The ASP planner's partial-order reduction of commuting siblings (docs/semantics.md, S25;
-translator/asp/commute.py, encodings/reduction.lp) and the time limit that covers
+translator/asp/translate/commute.py, encodings/reduction.lp) and the time limit that covers
 translation and grounding.
 
 * On random scenarios with many unordered siblings (tests/strategies.py, commuting_domains),
@@ -33,10 +33,10 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspa
 
 from strategies import commuting_domains, plan_options, to_hatp  # noqa: E402
 
-import translator.asp.commute as commute_mod  # noqa: E402
+import translator.asp.translate.commute as commute_mod  # noqa: E402
 import translator.asp.solve as asp_solve  # noqa: E402
 import translator.validator.validate as validate_mod  # noqa: E402
-from translator.asp.facts import reify  # noqa: E402
+from translator.asp.translate import reify  # noqa: E402
 from translator.frontend.load import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 
