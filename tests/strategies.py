@@ -551,8 +551,10 @@ class _Gen:
         else:
             init.append(InitialValue(o.name, a.name, self.myself, "=", UNKNOWN))
             init.append(InitialValue(o.name, a.name, h, "=", KNOWN))
-            world.append(InitialValue(o.name, a.name, None, "=", c if c is not None
-                                      else self.random_value(a.value_type)))
+            # the world block gives each variable one value (a second is an input error)
+            if not any(w.entity == o.name and w.attr == a.name for w in world):
+                world.append(InitialValue(o.name, a.name, None, "=", c if c is not None
+                                          else self.random_value(a.value_type)))
         term = Lit(c) if not isinstance(c, str) else ObjRef(c)
         params = (Param("A", AGENT), Param("X0", o.type))
         env = {"A": AGENT, "X0": o.type}

@@ -104,12 +104,14 @@ def measure_in_a_fresh_process(n: int):
     draws, so the distribution is measured where nothing ran before."""
     import json
     import subprocess
-    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    code = ("import json, sys; sys.path[:0] = [%r, %r]; import conftest; "
+    here = os.path.dirname(os.path.abspath(__file__))       # tests/properties
+    tests = os.path.dirname(here)
+    root = os.path.dirname(tests)
+    code = ("import json, sys; sys.path[:0] = [%r, %r, %r]; import conftest; "
             "from test_strategies import measure; c, n, t = measure(%d); "
-            "print(json.dumps([dict(c), n, t]))" % (here, os.path.dirname(here), n))
+            "print(json.dumps([dict(c), n, t]))" % (here, tests, root, n))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, cwd=os.path.dirname(here))
+                         check=True, cwd=root)
     counts, seen, times = json.loads(out.stdout.strip().splitlines()[-1])
     return collections.Counter(counts), seen, times
 
