@@ -32,3 +32,14 @@ commtick(k) :- anyinc(k).
 occurs(k,C) :- commneed(k,T,P,E,A), commact(T,P,E,A,C).
 commok(k) :- commneed(k,T,P,E,A), commact(T,P,E,A,G).
 :- commtick(k), not commok(k).
+% the reason of the communication action of tick k (docs/output.md, "reason"), read back by
+% translator/asp/reasons.py: reason(k,Case,P,V) the Table 1 case, the agent and the variable
+% read first; reasonval(k,mine|theirs,X) myself's value and P's (for a contradiction), a
+% set's members in reasonmem/3. The action whose preconditions read V is the front of the
+% list at tick k, front/2 (shown: one atom per tick, where a rule pairing it with the
+% variables would ground one atom per candidate action and read).
+reason(k,T,P,V)       :- firstinc(k,P,V,T).
+reasonval(k,mine,X)   :- firstinc(k,P,V,T), holds(V,X,k).
+reasonval(k,theirs,X) :- firstinc(k,P,V,contradiction), believes(P,V,X,k).
+reasonmem(k,mine,X)   :- firstinc(k,P,V,T), hmember(V,X,k).
+reasonmem(k,theirs,X) :- firstinc(k,P,V,contradiction), bmember(P,V,X,k).

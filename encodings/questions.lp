@@ -35,3 +35,8 @@ qok(k) :- qaction(k,G).
 :- ask(k,R), not qok(k).
 ctx(R,k) :- qaction(k,G), pre(G,R).
 :- qaction(k,G), pre(G,R), not ctrue(R,k).
+% the reason of the question (docs/output.md, "reason"): the agent asked and the variable;
+% myself's value is unknown and the agent's known. The task whose condition reads it (a
+% method's goal, preconditions or binding filter, an action's preconditions or an IF of its
+% effects) is the front of the list at tick k, front/2.
+reason(k,question,Q,V) :- qagent(k,Q), qv(k,V).

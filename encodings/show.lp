@@ -1,6 +1,7 @@
 % ============================================================================ interface
-% What solve.py reads back: the events of each tick, the question, and the reads and writes
-% of each action (for causal links, precedence and the schedule, S19-S21). Reads the
+% What solve.py reads back: the events of each tick, the question, the reason of each
+% communication action (reasons.py), and the reads and writes of each action (for causal
+% links, precedence and the schedule, S19-S21). Reads the
 % translator found static (sread) are added by solve.py from the facts; they are ground
 % here only for the schedule (schedule.lp), which reads them in the solver.
 #program step(k).
@@ -31,3 +32,7 @@ alive(k+1) :- nonempty(k+1).
 #show stepbread/3.
 #show written/3.
 #show leftwork/3.
+#show front/2.
+#show reason/4.
+#show reasonval/3.
+#show reasonmem/3.

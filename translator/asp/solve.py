@@ -33,7 +33,7 @@ from ..plan import Compound, Link, PlanResult, Primitive, Question
 from ..presentation.output import num, objective_text
 from ..progress import Progress
 from .facts import Facts, reify, q
-from . import disk_cache, prune
+from . import disk_cache, prune, reasons
 from .ticks import SplitProgram, split_program
 
 if TYPE_CHECKING:
@@ -856,6 +856,7 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
                          streams={ag: ([1] if ag in p.agents else []) for ag in domain.agents},
                          question=Question(agent=qagent, entity=ent,
                                            attribute=attr.name if isinstance(attr, AttrName) else attr))
+        reasons.attach(facts, symbols, res, {1: ask})
         return res
 
     # replay the task list: entries (task sym, parent node or None)
@@ -920,6 +921,7 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
     schedule(domain, facts, result, {i: reads.get(tick_of[i], set()) for i in tick_of},
              {i: writes.get(tick_of[i], set()) for i in tick_of})
     objective(domain, facts, result, uhits, seqs)
+    reasons.attach(facts, symbols, result, tick_of)
     return result
 
 

@@ -79,7 +79,7 @@ from ..model import (AGENT, KNOWN, NOPOS, UNKNOWN, Action, And, Assign, AttrName
 from ..options import PlanOptions
 from ..presentation.output import num as show_number, objective_text
 from ..progress import Progress
-from ..plan import Compound, Link, PlanResult, Primitive, Question
+from ..plan import Compound, Link, PlanResult, Primitive, Question, Reason
 
 Number = Union[int, Fraction]
 
@@ -475,6 +475,7 @@ class Step:
     duration: tuple[Number, Number]
     reads: frozenset
     writes: frozenset
+    reason: Optional[Reason] = None        # an inserted communication action: why (uid unset)
 
     @property
     def actor(self) -> Optional[str]:
@@ -822,6 +823,7 @@ class _BestQuestion:
     action: Action
     args: tuple
     asked: Asked
+    task: tuple = ()            # (name, args) of the task whose condition reads the variable
 
 
 class Planner:
@@ -1189,8 +1191,9 @@ class Planner:
         if self.options.first:
             raise _Stop()
 
-    def offer_question(self, state: State, asked: Asked) -> None:
-        """S11: the question plan, if the question action is mapped and applicable."""
+    def offer_question(self, state: State, asked: Asked, task: tuple) -> None:
+        """S11: the question plan, if the question action is mapped and applicable. task: the
+        (name, args) of the task whose condition reads the variable, for the reason."""
         w = self.w
         name = w.domain.comm_action("question")
         if name is None:
@@ -1202,7 +1205,7 @@ class Planner:
             return
         cost = self.cost(action, args)
         if self.best_question is None or cost < self.best_question.cost:
-            self.best_question = _BestQuestion(cost, action, args, asked)
+            self.best_question = _BestQuestion(cost, action, args, asked, task)
             if self.best is None:
                 self.progress.say(f"better question, cost {show_number(cost)} after {self.nodes} "
                                   f"nodes", always=self.options.time_limit is not None)
@@ -1228,7 +1231,7 @@ class Planner:
         if m.goal is not None:
             r = self.ask(m.goal, env, state)
             if isinstance(r, Asked):
-                self.offer_question(state, r)
+                self.offer_question(state, r, (t.name, t.args))
                 return
             if r is NO_KNOWER:
                 return
@@ -1243,14 +1246,15 @@ class Planner:
         for i, alt in enumerate(m.alternatives):
             r = self.ask(alt.preconditions, env, state)
             if isinstance(r, Asked):
-                self.offer_question(state, r)
+                self.offer_question(state, r, (t.name, t.args))
                 continue
             if r is not True:
                 continue
             event = ("C", t.uid, t.parent, t.name, t.args, i, alt.name)
             after = self.scorer.compound(prefix, event)
             named = self.named(t, rest, prefix) if self.before and alt.bindings else None
-            for env2 in self.bind(alt.bindings, env, state, named, alt.subtask_vars):
+            for env2 in self.bind(alt.bindings, env, state, named, alt.subtask_vars,
+                                   (t.name, t.args)):
                 for order in self.linearize(alt.subtasks, env2, state):
                     key = tuple((s.task, args) for s, args in order)
                     if key in seen:
@@ -1272,7 +1276,7 @@ class Planner:
         return frozenset(a for a in out if isinstance(a, str))
 
     def bind(self, bindings: tuple, env: dict, state: State, named: Optional[frozenset] = None,
-             svars: frozenset = frozenset()) -> Iterator[dict]:
+             svars: frozenset = frozenset(), task: tuple = ()) -> Iterator[dict]:
         """S14.2: every way of binding the variables, in order. With `named` (interchangeable
         objects): a SELECT giving a subtask a class member whose predecessor is not yet named
         is no branch; a member it gives is named for the later bindings."""
@@ -1289,9 +1293,10 @@ class Planner:
                 env2 = {**env, b.var: o}
                 r = self.ask(b.filter, env2, state)
                 if isinstance(r, Asked):
-                    self.offer_question(state, r)       # ends only this candidate's branch
+                    self.offer_question(state, r, task)  # ends only this candidate's branch
                 elif r is True:
-                    yield from self.bind(rest, env2, state, named | {o} if gives else named, svars)
+                    yield from self.bind(rest, env2, state, named | {o} if gives else named, svars,
+                                         task)
             return
         if b.mode == "selectordered":
             if b.order_fn is None:
@@ -1305,12 +1310,12 @@ class Planner:
             env2 = {**env, b.var: o}
             r = self.ask(b.filter, env2, state)
             if isinstance(r, Asked):
-                self.offer_question(state, r)           # ends the branch
+                self.offer_question(state, r, task)     # ends the branch
                 return
             if r is NO_KNOWER:
                 return
             if r:
-                yield from self.bind(rest, env2, state, named, svars)
+                yield from self.bind(rest, env2, state, named, svars, task)
                 return
 
     def linearize(self, subtasks: tuple[Subtask, ...], env: dict, state: State
@@ -1488,7 +1493,7 @@ class Planner:
             if belief:
                 q = question_for(w, state, pre.reads, participants)              # S15.1
                 if isinstance(q, Asked):
-                    self.offer_question(state, q)
+                    self.offer_question(state, q, (t.name, t.args))
                     return
                 if q is NO_KNOWER:
                     return
@@ -1506,7 +1511,7 @@ class Planner:
                 return
             r = self.exe.run(action, t.args, state, asking=belief, pre=pre)
             if isinstance(r, Asked):
-                self.offer_question(state, r)
+                self.offer_question(state, r, (t.name, t.args))
                 return
             if r is NO_KNOWER:
                 return
@@ -1527,7 +1532,8 @@ class Planner:
     def inconsistency(self, reads: set, state: State, participants: tuple[str, ...]
                       ) -> Optional[tuple]:
         """S15.2: the first participant and variable (of those the preconditions read) whose
-        belief differs from myself's."""
+        belief differs from myself's: (kind, P, E, attribute or None for the whole entity,
+        the attribute read)."""
         w = self.w
         variables = sorted(reads, key=w.state_var_key)
         for p in participants:
@@ -1539,16 +1545,16 @@ class Planner:
                     continue
                 if theirs == UNKNOWN:
                     whole = all(state.get(p, e, x) == UNKNOWN for x in w.attrs[e])
-                    return ("information", p, e, None if whole else a)
+                    return ("information", p, e, None if whole else a, a)
                 if not same(theirs, state.get(w.myself, e, a)):
-                    return ("contradiction", p, e, a)
+                    return ("contradiction", p, e, a, a)
         return None
 
     def communicate(self, need: tuple, t: Pending, state: State, prefix: Prefix
                     ) -> Optional[tuple[State, Prefix]]:
         """Insert and execute one communication action before t (S15.2, S16)."""
         w = self.w
-        kind, p, e, a = need
+        kind, p, e, a, read = need
         name = w.domain.comm_action(kind)
         if name is None:
             return None                       # S15: the type is not mapped: no plan
@@ -1561,8 +1567,19 @@ class Planner:
             return None
         new_state, reads, writes = self.exe.run(action, args, state, asking=False)
         step = Step(self.new_uid(), t.parent, action, args, w.participants(action, args),
-                    kind, self.cost(action, args), self.duration(action, args), reads, writes)
+                    kind, self.cost(action, args), self.duration(action, args), reads, writes,
+                    self.reason_for(need, t, state))
         return new_state, self.scorer.append(prefix, step, new_state)
+
+    def reason_for(self, need: tuple, t: Pending, state: State) -> Reason:
+        """Why the communication action `need` (inconsistency()) goes before t, in the state
+        before it (docs/output.md, "reason"); its action id is set when the plan is built."""
+        kind, p, e, a, read = need
+        me = self.w.myself
+        return Reason(case=kind, action=None, action_name=t.name, action_parameters=tuple(t.args),
+                      agent=p, entity=e, attribute=read, robot_value=state.get(me, e, read),
+                      belief=UNKNOWN if kind == "information" else state.get(p, e, read),
+                      whole_entity=a is None)
 
 
 # =========================================================================== results
@@ -1572,7 +1589,15 @@ def _primitive(step: Step, pid: int, index: int, times) -> Primitive:
     return Primitive(id=pid, name=step.action.name, parameters=step.args, agents=step.agents,
                      communication=step.comm, cost=num(step.cost),
                      duration=(num(step.duration[0]), num(step.duration[1])), step=index + 1,
-                     begin=num(begin), end=num(end))
+                     begin=num(begin), end=num(end), reason=step.reason)
+
+
+def _reason_actions(primitives: list[Primitive]) -> None:
+    """Each reason names the action it was inserted for: the next non-communication action."""
+    for i, p in enumerate(primitives):
+        if p.reason is not None:
+            nxt = next((q.id for q in primitives[i + 1:] if not q.communication), None)
+            p.reason = dataclasses.replace(p.reason, action=nxt)
 
 
 def build_plan(planner: Planner, best: _Best, optimal: bool, stats: dict) -> PlanResult:
@@ -1609,6 +1634,7 @@ def build_plan(planner: Planner, best: _Best, optimal: bool, stats: dict) -> Pla
          for uid, (name, args, method, method_name) in compounds.items()),
         key=lambda c: c.id)
     primitives = [_primitive(s, i + 1, i, prefix.times[i]) for i, s in enumerate(steps)]
+    _reason_actions(primitives)
     streams = {a: [i + 1 for i, s in enumerate(steps) if a in s.participants]
                for a in w.agents}                     # every agent, in declaration order
     links = [Link(source=i + 1, target=j + 1, kind="causal",
@@ -1632,7 +1658,7 @@ def build_question(planner: Planner, q: _BestQuestion, optimal: bool, stats: dic
     agents = tuple(dict.fromkeys(w.participants(action, args)))
     prim = Primitive(id=1, name=action.name, parameters=args, agents=agents,
                      communication="question", cost=num(q.cost), duration=(num(lo), num(hi)),
-                     step=1, begin=0, end=num(hi))
+                     step=1, begin=0, end=num(hi), reason=_question_reason(q))
     return PlanResult(report="QUESTION", planner="procedural", optimal=optimal,
                       objective=[(1, num(q.cost))], cost=num(q.cost), penalties={},
                       primitives=[prim], compounds=[], streams={a: [1] if a in agents else [] for a in w.agents},
@@ -1640,6 +1666,15 @@ def build_question(planner: Planner, q: _BestQuestion, optimal: bool, stats: dic
                       question=Question(agent=q.asked.agent, entity=q.asked.entity,
                                         attribute=q.asked.attr),
                       stats=stats)
+
+
+def _question_reason(q: _BestQuestion) -> Reason:
+    """The question's reason: myself does not know the variable a task's condition reads, the
+    agent asked knows it; the task is not in a QUESTION result (action None)."""
+    name, args = q.task
+    return Reason(case="question", action=None, action_name=name, action_parameters=tuple(args),
+                  agent=q.asked.agent, entity=q.asked.entity, attribute=q.asked.attr,
+                  robot_value=UNKNOWN, belief=KNOWN)
 
 
 def solve(domain: Domain, options: Optional[PlanOptions] = None) -> PlanResult:

@@ -59,7 +59,7 @@ from ..model import (AGENT, Pos, ATTRIBUTE, PRIMITIVE_TYPES, KNOWN, UNKNOWN, Act
                     SetRemove, Size, StrVal, Subtask, UndesirableSequence, UndesirableState,
                     Value, Var, WastedTime)
 from ..options import PlanOptions
-from ..plan import Compound, HugeNumber, Link, NonFinite, PlanResult, Primitive, Question
+from ..plan import Compound, HugeNumber, Link, NonFinite, PlanResult, Primitive, Question, Reason
 
 COMM_KINDS = ("information", "contradiction", "question")
 SEARCH_BUDGET = 50000   # nodes of the branch search that checks QUESTION and NO_PLAN results
@@ -515,6 +515,52 @@ def required_communication(m: Model, st: State, action: Action, args: tuple, pre
                 return ("contradiction", p, v[0], AttrName(v[1]),
                         f"{p} believes {v[0]}.{v[1]} = {show_value(theirs)}, "
                         f"{m.me}: {show_value(mine)}")
+    return None
+
+
+def expected_reason(m: Model, st: State, action: Action, args: tuple, pre: Reads,
+                    action_id: Optional[int]) -> Optional[Reason]:
+    """The reason (docs/output.md, "reason") of the communication action S15 step 2 inserts
+    before `action` in state `st`, recomputed from the beliefs: the first participant and
+    variable read whose belief differs from myself's; None when they all agree."""
+    if m.me is None or action.is_comm:
+        return None
+    for p in participants(action, args):
+        if p == m.me or m.agent_key(p) is None:
+            continue
+        for e, a in sorted(pre.state, key=m.var_key):
+            mine, theirs = st.get(None, e, a), st.get(p, e, a)
+            if theirs is KNOWN:
+                continue
+            if theirs is UNKNOWN:
+                whole = all(st.get(p, e, at.name) is UNKNOWN for at in m.attrs.get(e, ()))
+                return Reason("information", action_id, action.name, tuple(args), p, e, a,
+                              mine, UNKNOWN, whole)
+            if not same(mine, theirs):
+                return Reason("contradiction", action_id, action.name, tuple(args), p, e, a,
+                              mine, theirs, False)
+    return None
+
+
+_REASON_FIELDS = ("case", "action", "action_name", "action_parameters", "agent", "entity",
+                  "attribute", "robot_value", "belief", "whole_entity")
+
+
+def reason_difference(want: Reason, got: Optional[Reason], fields=_REASON_FIELDS) -> Optional[str]:
+    """None when `got` is `want` in the given fields, else the difference as text."""
+    if got is None:
+        return "no reason"
+    for f in fields:
+        w, g = getattr(want, f), getattr(got, f)
+        if f == "action_parameters":
+            ok = len(w) == len(g) and all(same(x, y) for x, y in zip(w, g))
+        elif f in ("robot_value", "belief"):
+            ok = same(w, g) and (w is UNKNOWN) == (g is UNKNOWN) and (w is KNOWN) == (g is KNOWN)
+        else:
+            ok = w == g
+        if not ok:
+            shown = (lambda v: show_call("", v)[1:-1]) if f == "action_parameters" else show_value
+            return f"reason {f} is {shown(g)}, recomputed {shown(w)}"
     return None
 
 
@@ -1192,6 +1238,29 @@ class _Replay:
                 self.err(f"{where}: parameter {prm.name} = {show_value(v)} is not a {prm.type}")
         return cost, dur
 
+    def check_reason(self, p: Primitive, want: Optional[Reason], fields=_REASON_FIELDS) -> None:
+        """A communication action's reason must be the one recomputed (docs/output.md)."""
+        if want is None:
+            return
+        diff = reason_difference(want, p.reason, fields)
+        if diff:
+            self.err(f"{self.node_text(p.id)}: wrong reason: {diff}")
+
+    def question_reason(self, p: Primitive, q: str, e: str, attr: str) -> None:
+        """The question's reason: myself does not know e.attr, q knows it, and the task named
+        is one of the domain's whose condition a branch evaluates (which one, of the branches
+        that end with this question at the same cost, is the planner's choice)."""
+        r = p.reason
+        want = Reason("question", None, "", (), q, e, attr, UNKNOWN, KNOWN)
+        self.check_reason(p, want, tuple(f for f in _REASON_FIELDS
+                                         if f not in ("action_name", "action_parameters")))
+        if r is None:
+            return
+        task = self.d.action(r.action_name) or self.d.method(r.action_name)
+        if task is None or len(task.params) != len(r.action_parameters):
+            self.err(f"{self.node_text(p.id)}: wrong reason: no task "
+                     f"{show_call(r.action_name, r.action_parameters)} in the domain")
+
     def take_step(self, nid: int) -> Primitive:
         p = self.prims[nid]
         if self.next_step >= len(self.r.primitives) or self.r.primitives[self.next_step].id != nid:
@@ -1246,6 +1315,7 @@ class _Replay:
             if not holds(self.m, ca.preconditions, cenv, self.st, Reads()):
                 self.fatal(f"{cwhere}: precondition fails")
             cost, dur = self.check_prim_fields(cp, ca, cargs)
+            self.check_reason(cp, expected_reason(self.m, self.st, a, args, rd, nid))
             ex = execute(self.m, self.st, ca, cargs)
             self.steps.append((ca, cargs, ex, cost, dur))
             self.st = ex.after
@@ -1383,6 +1453,7 @@ class _Replay:
                 self.err(f"{where}: {q} is not known to know {e}.{attr} initially "
                          f"({show_value(self.st.get(q, e, attr))})")
         cost, dur = self.check_prim_fields(p, a, args)
+        self.question_reason(p, q, e, attr)
         if not num_eq(r.cost, cost):
             self.err(f"objective: wrong cost {show_value(r.cost)}, the question costs {show_value(cost)}")
         if r.penalties:
