@@ -169,6 +169,12 @@ MUTATIONS = {
     "a question result without the question": (_question, lambda d: d.update(question=None)),
     "a question result with two tasks": (_question, lambda d: d["tasks"].append(copy.deepcopy(d["tasks"][0]))),
     "a question without its agent": (_question, lambda d: d["question"].pop("agent")),
+    "a reason of an unknown case": (_plan, lambda d: _first(d, True)["reason"].update(case="hint")),
+    "a reason with an unknown field": (_plan, lambda d: _first(d, True)["reason"].update(why="x")),
+    "a question without its reason": (_question, lambda d: d["tasks"][0].pop("reason")),
+    "a question's reason of another case": (_question, lambda d: d["tasks"][0]["reason"].update(
+        case="information")),
+    "a reason without its variable": (_question, lambda d: d["tasks"][0]["reason"].pop("attribute")),
     "procedural stats without nodes": (_question, lambda d: d["stats"].pop("nodes")),
     "no plan with tasks": (_plan, lambda d: d.update(report="NO_PLAN")),
     "no plan with a cost": (_no_plan, lambda d: d.update(cost=3)),
@@ -206,7 +212,7 @@ def test_output_md_names_every_command_option_and_json_field():
                     missing.append(f"{name} {opt}")
     schema = _schema()
     fields = list(schema["properties"])
-    for kind in ("primitive", "compound", "round"):
+    for kind in ("primitive", "compound", "round", "reason"):
         fields += list(schema["$defs"][kind]["properties"])
     for kind in ("asp_stats", "procedural_stats"):
         fields += list(schema["$defs"][kind]["properties"])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -49,6 +50,8 @@ def test_contradiction_plan_is_valid_and_information_is_wrong_type():
     r = ok_result()
     r.primitives[0].name = "Force"
     r.primitives[0].communication = "contradiction"
+    r.primitives[0].reason = dataclasses.replace(r.primitives[0].reason, case="contradiction",
+                                                 belief=PINK)
     assert validate(d, r) == []
     msgs = validate(d, ok_result())
     assert has(msgs, "step 1", "wrong type", "[contradiction] Force(JIDO, HERAKLES, BLACK_TAPE, isIn)",
@@ -59,6 +62,7 @@ def test_information_about_the_whole_entity():
     d = make_domain(initial_extra=(InitialValue(BT, None, H, "=", UNKNOWN),))
     r = ok_result()
     r.primitives[0].parameters = (J, H, BT, None)
+    r.primitives[0].reason = dataclasses.replace(r.primitives[0].reason, whole_entity=True)
     r.links[0] = Link(1, 2, "causal", ["BLACK_TAPE(HERAKLES).isIn", "BLACK_TAPE(HERAKLES).isReachableBy"])
     assert validate(d, r) == []
     # with only isIn transmitted, HERAKLES still does not know BLACK_TAPE.isReachableBy
@@ -395,6 +399,7 @@ def test_question_must_be_the_cheapest(tmp_path):
     assert has(validate(d, r), "a cheaper question ends another branch: ask HERAKLES about GREY_TAPE.isIn (cost 1)")
     r = question_result()
     r.primitives[0].parameters = (J, H, GT, AttrName("isIn"))
+    r.primitives[0].reason = replace(r.primitives[0].reason, entity=GT, action_parameters=(J, GT))
     r.question.entity = GT
     assert validate(d, r) == []
 

@@ -24,7 +24,7 @@ from translator.model import (AGENT, KNOWN, UNKNOWN, Action, And, Assign, AttrNa
                               EntityType, InitialValue, IntricateLinks, Lit, Member, Method, Obj,
                               ObjRef, Param, PatternStep, Problem, StrVal, Subtask,
                               UndesirableSequence, UndesirableState, Var)
-from translator.plan import Compound, Link, PlanResult, Primitive, Question
+from translator.plan import Compound, Link, PlanResult, Primitive, Question, Reason
 
 
 def V(n):
@@ -140,7 +140,7 @@ def ok_result() -> PlanResult:
         Compound(7, "Handle", (J,), 0, [8]),
         Compound(8, "Clean", (J, GT), 0, [4, 5]),
     ]
-    return PlanResult(
+    r = PlanResult(
         report="OK", planner="hand", objective=[(2, 3), (1, 17)], cost=7,
         penalties={"humanHolds": 5, "effortBalancing": 1, "pickThrow": 4, "intricateLinks": 3},
         primitives=prims, compounds=comps,
@@ -149,6 +149,9 @@ def ok_result() -> PlanResult:
                Link(2, 3, "causal", ["HERAKLES.hasInRightHand", "HERAKLES(HERAKLES).hasInRightHand"]),
                Link(4, 5, "causal", ["JIDO.hasInRightHand"])],
         root=[6, 7], makespan=5)
+    r.primitives[0].reason = Reason("information", 2, "Pick", (H, BT), H, BT, "isIn",
+                                    "BLUE_TRASHBIN", UNKNOWN)
+    return r
 
 
 def question_domain() -> Domain:
@@ -159,6 +162,8 @@ def question_domain() -> Domain:
 def question_result() -> PlanResult:
     p = prim(1, "Ask", ("JIDO", "HERAKLES", "BLACK_TAPE", AttrName("isIn")), ("JIDO", "HERAKLES"), 1, 2, 0,
              "question")
+    p.reason = Reason("question", None, "Pick", ("HERAKLES", "BLACK_TAPE"), "HERAKLES",
+                      "BLACK_TAPE", "isIn", UNKNOWN, KNOWN)
     return PlanResult(report="QUESTION", planner="hand", objective=[(1, 1)], cost=1, penalties={},
                       primitives=[p], streams={"JIDO": [1], "HERAKLES": [1]}, root=[1], makespan=2,
                       question=Question("HERAKLES", "BLACK_TAPE", "isIn"))

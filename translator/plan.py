@@ -160,6 +160,15 @@ def number_to_json(x: Number) -> Union[int, float]:
     return x
 
 
+def reason_to_json(r: Reason) -> dict[str, Any]:
+    """The `reason` object of a communication task (docs/output.md)."""
+    return {"case": r.case, "action": r.action, "action_name": r.action_name,
+            "action_parameters": [value_to_json(v) for v in r.action_parameters],
+            "agent": r.agent, "entity": r.entity, "attribute": r.attribute,
+            "robot_value": value_to_json(r.robot_value), "belief": value_to_json(r.belief),
+            "whole_entity": r.whole_entity}
+
+
 def to_json(result: PlanResult) -> dict[str, Any]:
     tasks: list[dict[str, Any]] = []
     for p in result.primitives:
@@ -171,6 +180,8 @@ def to_json(result: PlanResult) -> dict[str, Any]:
             "duration": [number_to_json(p.duration[0]), number_to_json(p.duration[1])],
             "step": p.step,
         })
+        if p.reason is not None:
+            tasks[-1]["reason"] = reason_to_json(p.reason)
     for c in result.compounds:
         entry = {"id": c.id, "primitive": False, "name": c.name,
                  "parameters": [value_to_json(v) for v in c.parameters],

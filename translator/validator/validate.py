@@ -1657,13 +1657,56 @@ class _PlanReader:
                              cost=self.field(t, "cost", where, self.number, 0),
                              duration=(dur[0], dur[1]), step=self.field(t, "step", where, self.integer, 0),
                              begin=self.field(t, "begin", where, self.number, 0),
-                             end=self.field(t, "end", where, self.number, 0))
+                             end=self.field(t, "end", where, self.number, 0),
+                             reason=self.field(t, "reason", where, self.reason))
         meth = self.domain.method(name)
         params = self.parameters(t, where, [p.type for p in meth.params] if meth else [])
         return Compound(id=tid, name=name, parameters=params,
                         method=self.field(t, "method", where, self.opt_integer),
                         children=self.field(t, "children", where, self.list_of(self.integer), []),
                         method_name=self.field(t, "method_name", where, self.opt_string))
+
+    _CASES = ("information", "contradiction", "question")
+
+    def reason(self, v: Any, where: tuple) -> Optional[Reason]:
+        """A communication task's `reason` (docs/output.md): every field present and of its
+        type; the action and variable named must be the domain's, the values of the
+        variable's type (checking them against the plan is validate()'s)."""
+        if v is None:
+            return None
+        o = self.obj(v, where)
+        req = dict(where=where, required=True)
+        case = self.field(o, "case", read=self.string, **req)
+        if case not in self._CASES:
+            raise self.fail(where + ("case",), f"expected one of {', '.join(self._CASES)}, got {case!r}")
+        action = self.field(o, "action", where, self.opt_integer, required=True)
+        name = self.field(o, "action_name", read=self.string, **req)
+        task = self.domain.action(name) or self.domain.method(name)
+        if task is None:
+            raise self.fail(where + ("action_name",), f"no task '{name}' in the domain")
+        values = self.field(o, "action_parameters", read=self.array, **req)
+        types = [p.type for p in task.params]
+        if len(values) != len(types):
+            raise self.fail(where + ("action_parameters",),
+                            f"{name} takes {len(types)} parameter(s), got {len(values)}")
+        params = tuple(self.parameter(x, where + ("action_parameters", k), types[k])
+                       for k, x in enumerate(values))
+        agent = self.field(o, "agent", read=self.string, **req)
+        if agent not in self.domain.agents:
+            raise self.fail(where + ("agent",), f"'{agent}' is not an agent of the domain")
+        entity = self.field(o, "entity", read=self.string, **req)
+        ent = self.domain.object(entity)
+        if ent is None:
+            raise self.fail(where + ("entity",), f"'{entity}' is not an entity of the domain")
+        attribute = self.field(o, "attribute", read=self.string, **req)
+        if not any(a.name == attribute for a in self.domain.attributes_of(ent.type)):
+            raise self.fail(where + ("attribute",), f"'{attribute}' is not an attribute of {entity}")
+        robot = self.parameter(self.field(o, "robot_value", where, lambda x, w: x, required=True),
+                               where + ("robot_value",), None)
+        belief = self.parameter(self.field(o, "belief", where, lambda x, w: x, required=True),
+                                where + ("belief",), None)
+        whole = self.field(o, "whole_entity", where, self.boolean, False)
+        return Reason(case, action, name, params, agent, entity, attribute, robot, belief, whole)
 
     def objective_level(self, v: Any, where: tuple) -> tuple:
         pair = self.array(v, where)
