@@ -21,7 +21,7 @@ from fractions import Fraction
 from typing import Any
 
 from ..model import Domain, EffortBalancing, IntricateLinks, UndesirableSequence, UndesirableState, WastedTime
-from ..plan import PlanResult, Primitive, value_to_json
+from ..plan import PlanResult, Primitive, Reason, value_to_json
 
 RULE_KINDS = {UndesirableState: "undesirableState", UndesirableSequence: "undesirableSequence",
               EffortBalancing: "effortBalancing", WastedTime: "wastedTime", IntricateLinks: "intricateLinks"}
@@ -108,12 +108,44 @@ def streams_table(domain: Domain, result: PlanResult) -> list[str]:
                      for p in result.primitives if p.begin == t and p.id in members[a]]
             row.append("; ".join(cells))
         rows.append(row)
+        rows += reason_rows(agents, members, [p for p in result.primitives if p.begin == t])
     unassigned = [p for p in result.primitives if not any(p.id in members[a] for a in agents)]
     lines = _table(["time"] + agents, rows)
     for p in unassigned:
         lines.append(f"  (no agent) {p.id}: {action_label(p)} ({num(p.begin)}-{num(p.end)})")
     del by_id
     return lines
+
+
+def reason_text(r: Reason) -> str:
+    """A communication action's reason in one line (docs/output.md, "reason")."""
+    var = f"{r.entity}.{r.attribute}"
+    if r.case == "question":
+        why = f"myself does not know {var}, {r.agent} knows it"
+    elif r.case == "contradiction":
+        why = f"{r.agent} believes {var} = {param(r.belief)}, myself {param(r.robot_value)}"
+    elif r.whole_entity:
+        why = f"{r.agent} knows nothing of {r.entity} (myself: {var} = {param(r.robot_value)})"
+    else:
+        why = f"{r.agent} does not know {var} (myself: {param(r.robot_value)})"
+    by = call(r.action_name, r.action_parameters)
+    return f"{r.case}: {why}; read by " + (f"{r.action}: {by}" if r.action is not None else by)
+
+
+def reason_rows(agents: list[str], members: dict, prims: list[Primitive]) -> list[list[str]]:
+    """The rows under a row of the streams table: each communication action's reason, in its
+    actor's column (docs/output.md, text)."""
+    rows = []
+    for p in prims:
+        if p.reason is None:
+            continue
+        col = next((i for i, a in enumerate(agents) if p.id in members[a]), None)
+        if col is None:
+            continue
+        row = [""] * (len(agents) + 1)
+        row[col + 1] = f"  why {p.id}: {reason_text(p.reason)}"
+        rows.append(row)
+    return rows
 
 
 def objective_lines(domain: Domain, result: PlanResult, options=None) -> list[str]:
