@@ -6,17 +6,31 @@ the objective.
 
 In the SVG every primitive action is one box (`<g class="action" data-id=...>`) in its actor's
 lane, as long as its scheduled duration (begin to end on the time axis); a joint action also
-shows a dashed outline (`class="joint"`) in the other participants' lanes. Communication actions
-are coloured by type (information, contradiction, question, see the legend). Every causal link
-whose source and target actors differ is an arrow between lanes (`<path class="link"
-data-from=... data-to=...>`). Hovering a box (its <title>) shows the parameters with their
-names, cost, duration and times, and for a communication action why it was inserted (from the
-beliefs replayed by translator.validator.validate, e.g. "HERAKLES does not know BLACK_TAPE.isIn").
+shows a dashed outline (`class="joint"`) in the other participants' lanes, labelled with the
+action and the actor it comes from (`told by`, `asked by`, `with`). Communication actions
+are coloured by type (information, contradiction, question); the legend shows the kinds the
+plan has. Every causal link whose source and target actors differ is an arrow between lanes
+(`<path class="link" data-from=... data-to=...>`). Hovering a box (its <title>) shows the
+parameters with their names, cost, duration and times, and for a communication action its
+`reason` as the planner gave it (plan.Reason, docs/output.md). The objective is spelled out
+under the title.
+
+Labels are never cut: the text is a monospaced font (LABEL_FONT), so its width is the number
+of characters times CHAR_EM font sizes; a label is wrapped onto at most three lines (an action's
+name at its camel-case humps, the parameters after commas) and shrunk down to MIN_FONT, and the
+time scale grows until every box holds its label (at most MAX_SCALE pixels per time unit). A box
+still too short for its parameters shows its name alone; one too short for its name (a
+zero-length action) is drawn as wide as the name needs.
+
+`render_contingent_file(domain, tree, path)`: a contingent plan (plan.Contingent) as an HTML
+page: the question, then one lane set per branch under its answer, each foldable (<details>),
+nested where a branch asks again.
 """
 
 from __future__ import annotations
 
 import os
+import re
 import stat
 import tempfile
 from fractions import Fraction
@@ -25,18 +39,149 @@ from xml.sax.saxutils import escape, quoteattr
 
 from ..errors import HatpError
 from ..model import Domain, Pos
-from .output import action_label, call, lane_agents, num, objective_lines, param, report_line
-from ..plan import PlanResult, Primitive
+from .output import (action_label, call, lane_agents, num, objective_lines, param, reason_text,
+                     report_line)
+from ..plan import Contingent, PlanResult, Primitive
 
 COMM_COLOURS = {"information": "#2ca02c", "contradiction": "#d62728", "question": "#9467bd"}
 AGENT_COLOURS = ["#f2c14e", "#5b9bd5", "#ed7d31", "#70ad47", "#a5a5a5", "#4bacc6", "#c55a9e"]
 
 LEFT = 170          # lane labels
-TOP = 78            # title and legend
-LANE_H = 64
-BOX_H = 34
+TOP = 96            # title, objective and legend
+LANE_H = 66
+BOX_H = 42
 AXIS_H = 34
 RIGHT = 30
+
+# Box labels: a monospaced font, every character CHAR_EM font sizes wide (DejaVu Sans Mono,
+# Menlo and Liberation Mono advance 0.60; Consolas 0.55), with a margin.
+LABEL_FONT = "DejaVu Sans Mono, Menlo, Liberation Mono, Consolas, monospace"
+CHAR_EM = 0.62
+LINE_EM = 1.2
+FONT_SIZES = (11, 10, 9, 8)
+MIN_FONT = FONT_SIZES[-1]
+PAD = 3             # left and right padding inside a box
+MAX_LINES = 3
+MAX_SCALE = 400.0   # pixels per time unit at most, however long a label
+
+
+def text_width(text: str, size: float) -> float:
+    """The width of `text` in LABEL_FONT at `size` pixels (an upper bound)."""
+    return len(text) * CHAR_EM * size
+
+
+def _name_pieces(name: str) -> list[str]:
+    """An action's name cut where it may wrap: before each camel-case hump and after `_`."""
+    return [x for x in re.split(r"(?<=[a-z0-9])(?=[A-Z])|(?<=_)", name) if x]
+
+
+def _param_pieces(params) -> list[str]:
+    shown = [param(v) for v in params]
+    return [v + ("," if i < len(shown) - 1 else "") for i, v in enumerate(shown)]
+
+
+def _wrap(groups: list[tuple[list[str], str]], cap: int) -> Optional[list[str]]:
+    """Lines of at most `cap` characters; each group (pieces, joiner) starts a new line, its
+    pieces joined by the joiner; None if a piece alone is longer than `cap`."""
+    lines: list[str] = []
+    for pieces, joiner in groups:
+        cur = ""
+        for piece in pieces:
+            if len(piece) > cap:
+                return None
+            cand = cur + (joiner if cur else "") + piece
+            if len(cand) <= cap:
+                cur = cand
+            else:
+                lines.append(cur)
+                cur = piece
+        if cur:
+            lines.append(cur)
+    return lines
+
+
+def fit(groups: list[tuple[list[str], str]], width: float, height: float = BOX_H
+        ) -> Optional[tuple[int, list[str]]]:
+    """(font size, lines) of the largest font at which the label fits width x height, wrapped
+    onto at most MAX_LINES lines; None if it does not fit at MIN_FONT."""
+    for size in FONT_SIZES:
+        rows = min(MAX_LINES, int((height - 4) // (size * LINE_EM)))
+        cap = int((width - 2 * PAD) // (CHAR_EM * size))
+        if cap < 1 or rows < 1:
+            continue
+        lines = _wrap(groups, cap)
+        if lines is not None and len(lines) <= rows:
+            return size, lines
+    return None
+
+
+def min_width(groups: list[tuple[list[str], str]]) -> float:
+    """The narrowest box that holds the label at MIN_FONT."""
+    w = max((text_width(p, MIN_FONT) for g, _ in groups for p in g), default=0.0) + 2 * PAD + 1
+    while fit(groups, w) is None:
+        w += CHAR_EM * MIN_FONT
+    return w
+
+
+def action_groups(p: Primitive, with_params: bool = True) -> list[tuple[list[str], str]]:
+    groups = [(_name_pieces(p.name), "")]
+    if with_params and p.parameters:
+        groups.append((_param_pieces(p.parameters), " "))
+    return groups
+
+
+def joint_groups(p: Primitive) -> list[tuple[list[str], str]]:
+    """The receiving side of a joint action: the action and whom it comes from."""
+    role = {"information": "told by", "contradiction": "told by", "question": "asked by"}.get(
+        p.communication or "", "with")
+    actor = p.agents[0] if p.agents else "?"
+    return [(_name_pieces(p.name), ""), (role.split() + [actor], " ")]
+
+
+def choose_scale(result: PlanResult, span: float) -> float:
+    """The smallest scale from the default up at which every box holds its whole label and
+    the receiving sides theirs; else the one at which every name fits; at most MAX_SCALE."""
+    scale = max(24.0, min(110.0, 900.0 / span))
+    timed = [p for p in result.primitives if _f(p.end) > _f(p.begin)]
+
+    def all_fit(sc: float, whole: bool) -> bool:
+        for p in timed:
+            w = (_f(p.end) - _f(p.begin)) * sc
+            if fit(action_groups(p, whole), w) is None:
+                return False
+            if whole and len(p.agents) > 1 and fit(joint_groups(p), w) is None:
+                return False
+        return True
+
+    for whole in (True, False):
+        sc = scale
+        while sc <= MAX_SCALE:
+            if all_fit(sc, whole):
+                return sc
+            sc *= 1.15
+    return MAX_SCALE
+
+
+def objective_words(domain: Domain, result: PlanResult) -> str:
+    """The objective in words: what is minimised, most important first."""
+    if result.report == "NO_PLAN" or not result.objective:
+        return ""
+    rules = {r.name: r for r in domain.social_rules}
+    parts = []
+    for prio, value in result.objective:
+        terms = [f"the actions' cost {num(result.cost)}"] if prio == 1 else []
+        for name, v in result.penalties.items():
+            r = rules.get(name)
+            if (r.priority if r is not None else 1) == prio:
+                terms.append(f"the penalty {name} {num(v)}")
+        what = " plus ".join(terms) if terms else "nothing"
+        parts.append(f"priority {prio}: {num(value)} ({what})")
+    if result.report == "QUESTION":
+        return f"Objective: the question's cost, {num(result.cost)}."
+    if len(parts) == 1 and not result.penalties:
+        return f"Objective: the sum of the actions' costs, {num(result.cost)}, minimised."
+    lead = "Objective, minimised in this order: " if len(parts) > 1 else "Objective, minimised: "
+    return lead + "; then ".join(parts) + "."
 
 
 def _f(x: Any) -> float:
@@ -63,8 +208,8 @@ def agent_colours(domain: Domain, agents: list[str]) -> dict[str, str]:
     return out
 
 
-def tooltip(domain: Domain, result: PlanResult, p: Primitive, reasons: dict) -> str:
-    """What hovering an action shows."""
+def tooltip(domain: Domain, result: PlanResult, p: Primitive) -> str:
+    """What hovering an action shows; for a communication action, its reason from the result."""
     lines = [f"step {p.step}: {action_label(p)}"]
     act = domain.action(p.name)
     if act is not None and len(act.params) == len(p.parameters):
@@ -72,28 +217,43 @@ def tooltip(domain: Domain, result: PlanResult, p: Primitive, reasons: dict) -> 
     lines.append(f"agents: {', '.join(p.agents)}")
     dur = num(p.duration[0]) if p.duration[0] == p.duration[1] else f"[{num(p.duration[0])}, {num(p.duration[1])}]"
     lines.append(f"cost {num(p.cost)}, duration {dur}, time {num(p.begin)}-{num(p.end)}")
-    if p.communication:
-        why = reasons.get(p.id)
-        if why:
-            lines.append(f"why ({p.communication}): {why}")
-        after = [q for q in result.primitives if q.step > p.step and not q.communication]
-        if after and p.communication != "question":
-            lines.append(f"inserted before step {after[0].step} {call(after[0].name, after[0].parameters)}")
+    if p.reason is not None:
+        lines.append(f"why {reason_text(p.reason)}")
     ins = [l for l in result.links if l.target == p.id]
     for l in ins:
         lines.append(f"after {l.source} (causal: {', '.join(l.variables)})")
     return "\n".join(lines)
 
 
+def _label(x: float, y: float, size: int, lines: list[str], colour: str, cls: str) -> str:
+    """A box's label: one <text> of LABEL_FONT, one <tspan> a line."""
+    spans = "".join(f'<tspan x="{_fmt(x)}" dy="{_fmt(size * LINE_EM) if i else 0}">{escape(l)}</tspan>'
+                    for i, l in enumerate(lines))
+    return (f'<text class="{cls}" x="{_fmt(x)}" y="{_fmt(y)}" font-family="{LABEL_FONT}" '
+            f'font-size="{size}" fill="{colour}">{spans}</text>')
+
+
+def _box_label(groups_options, x0: float, y: float, w: float, colour: str, cls: str) -> str:
+    """The first of the label variants that fits the box, vertically centred."""
+    for groups in groups_options:
+        got = fit(groups, w)
+        if got is not None:
+            size, lines = got
+            top = y + (BOX_H - size * LINE_EM * len(lines)) / 2 + size * 0.9
+            return _label(x0 + PAD, top, size, lines, colour, cls)
+    return ""
+
+
 def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
-    from ..validator.validate import communication_reasons
-    reasons = communication_reasons(domain, result)
     agents = lane_agents(domain, result)
     colours = agent_colours(domain, agents)
     lane_of = {a: i for i, a in enumerate(agents)}
     span = max([_f(result.makespan)] + [_f(p.end) for p in result.primitives] + [1.0])
-    scale = max(24.0, min(110.0, 900.0 / span))
-    width = LEFT + span * scale + RIGHT
+    scale = choose_scale(result, span)
+    # a box too short for its name (zero-length) is drawn as wide as the name needs
+    box_w = {p.id: max((_f(p.end) - _f(p.begin)) * scale, min_width(action_groups(p, False)))
+             for p in result.primitives}
+    width = LEFT + max([span * scale] + [_f(p.begin) * scale + box_w[p.id] for p in result.primitives]) + RIGHT
     height = TOP + LANE_H * max(len(agents), 1) + AXIS_H + 10
 
     def x_of(t: Any) -> float:
@@ -111,23 +271,29 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
                'stroke-width:1.4;marker-end:url(#arrow)} .link:hover{stroke:#c00;stroke-width:2.5}</style>')
     title = f"{domain.source}: {result.report}"
     if result.report != "NO_PLAN":
-        title += f", {len(result.primitives)} actions, makespan {num(result.makespan)}, objective " + \
-            "[" + ", ".join(f"[{p}, {num(v)}]" for p, v in result.objective) + "]"
+        title += f", {len(result.primitives)} actions, makespan {num(result.makespan)}"
     out.append(f'<text x="10" y="20" font-size="14" font-weight="bold" class="title">{escape(title)}</text>')
-    # legend
+    words = objective_words(domain, result)
+    if words:
+        out.append(f'<text x="10" y="40" font-size="12" class="objective">{escape(words)}</text>')
+    # legend: the kinds of action the plan has
     out.append('<g class="legend">')
     lx = 10
-    items = [(k, c, "comm") for k, c in COMM_COLOURS.items()] + [(a, colours[a], "agent") for a in agents]
+    present = {p.communication for p in result.primitives}
+    items = [(k, c, "comm") for k, c in COMM_COLOURS.items() if k in present] + \
+        [(a, colours[a], "agent") for a in agents]
     for label, colour, kind in items:
         lx = round(lx)
-        shape = (f'<rect x="{lx}" y="34" width="16" height="12" rx="6" fill="{colour}"/>' if kind == "comm"
-                 else f'<rect x="{lx}" y="34" width="16" height="12" fill="{colour}" stroke="#555"/>')
+        shape = (f'<rect x="{lx}" y="54" width="16" height="12" rx="6" fill="{colour}"/>' if kind == "comm"
+                 else f'<rect x="{lx}" y="54" width="16" height="12" fill="{colour}" stroke="#555"/>')
         out.append(f'<g class="legend-item"{_attrs(data_kind=kind, data_label=label)}>{shape}'
-                   f'<text x="{lx + 20}" y="44">{escape(label)}</text></g>')
+                   f'<text x="{lx + 20}" y="64">{escape(label)}</text></g>')
         lx += 36 + 7.2 * len(label)
-    out.append(f'<g class="legend-item" data-kind="link"><path d="M {lx} 40 L {lx + 26} 40" class="link-sample" '
-               f'stroke="#333" stroke-width="1.4" marker-end="url(#arrow)"/><text x="{lx + 32}" y="44">'
-               'causal link between agents</text></g>')
+    actor_of = {p.id: (p.agents[0] if p.agents else None) for p in result.primitives}
+    if any(actor_of.get(l.source) != actor_of.get(l.target) for l in result.links):
+        out.append(f'<g class="legend-item" data-kind="link"><path d="M {lx} 60 L {lx + 26} 60" class="link-sample" '
+                   f'stroke="#333" stroke-width="1.4" marker-end="url(#arrow)"/><text x="{lx + 32}" y="64">'
+                   'causal link between agents</text></g>')
     out.append('</g>')
     # lanes
     for a in agents:
@@ -156,28 +322,20 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
     pos: dict[int, tuple[float, float, float]] = {}     # id -> (x0, x1, lane centre y)
     for p in result.primitives:
         actor = p.agents[0] if p.agents else None
-        x0, x1 = x_of(p.begin), x_of(p.end)
-        w = max(x1 - x0, 6.0)
+        x0 = x_of(p.begin)
+        w = box_w[p.id]
         y = lane_y(actor) + (LANE_H - BOX_H) / 2
         pos[p.id] = (x0, x0 + w, y + BOX_H / 2)
         fill = COMM_COLOURS.get(p.communication or "", colours.get(actor, "#ccc"))
         rx = 12 if p.communication else 3
-        tip = tooltip(domain, result, p, reasons)
-        label = p.name
-        max_chars = int((w - 6) / 6.2)
-        if len(label) > max_chars:
-            label = label[:max(max_chars - 1, 0)] + "…" if max_chars > 1 else ""
-        sub = ",".join(param(v) for v in p.parameters)
-        if len(sub) > max_chars:
-            sub = sub[:max(max_chars - 1, 0)] + "…" if max_chars > 1 else ""
+        tip = tooltip(domain, result, p)
         txt_colour = "#fff" if p.communication else "#000"
         out.append(f'<g class="action"{_attrs(data_id=p.id, data_step=p.step, data_agent=actor, data_name=p.name, data_begin=num(p.begin), data_end=num(p.end), data_communication=p.communication)}>'
                    f'<title>{escape(tip)}</title>'
                    f'<rect x="{_fmt(x0)}" y="{_fmt(y)}" width="{_fmt(w)}" height="{BOX_H}" rx="{rx}" '
                    f'fill="{fill}" stroke="#333"/>'
-                   f'<text x="{_fmt(x0 + 3)}" y="{_fmt(y + 14)}" fill="{txt_colour}">{escape(label)}</text>'
-                   f'<text x="{_fmt(x0 + 3)}" y="{_fmt(y + 27)}" font-size="9" fill="{txt_colour}">{escape(sub)}</text>'
-                   '</g>')
+                   + _box_label((action_groups(p), action_groups(p, False)), x0, y, w, txt_colour, "label")
+                   + '</g>')
         for other in p.agents[1:]:
             if other == actor or other not in lane_of:
                 continue
@@ -186,9 +344,10 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
                        f'<line x1="{_fmt(x0 + w / 2)}" y1="{_fmt(min(y, oy) + BOX_H)}" x2="{_fmt(x0 + w / 2)}" '
                        f'y2="{_fmt(max(y, oy))}" stroke="{fill}" stroke-width="2" stroke-dasharray="3,2"/>'
                        f'<rect x="{_fmt(x0)}" y="{_fmt(oy)}" width="{_fmt(w)}" height="{BOX_H}" rx="{rx}" '
-                       f'fill="{fill}" fill-opacity="0.25" stroke="{fill}" stroke-dasharray="4,2"/></g>')
+                       f'fill="{fill}" fill-opacity="0.25" stroke="{fill}" stroke-dasharray="4,2"/>'
+                       + _box_label((joint_groups(p), action_groups(p, False)), x0, oy, w, "#000", "joint-label")
+                       + '</g>')
     # causal links between agents
-    actor_of = {p.id: (p.agents[0] if p.agents else None) for p in result.primitives}
     for l in result.links:
         if actor_of.get(l.source) == actor_of.get(l.target) or l.source not in pos or l.target not in pos:
             continue
@@ -209,8 +368,6 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
 
 def tree_html(domain: Domain, result: PlanResult) -> str:
     """The decomposition tree as nested <details> (open), primitives as leaves."""
-    from ..validator.validate import communication_reasons
-    reasons = communication_reasons(domain, result)
     prims = {p.id: p for p in result.primitives}
     comps = {c.id: c for c in result.compounds}
 
@@ -218,7 +375,7 @@ def tree_html(domain: Domain, result: PlanResult) -> str:
         if i in prims:
             p = prims[i]
             cls = "prim comm-" + p.communication if p.communication else "prim"
-            return (f'<li class="{cls}" title={quoteattr(tooltip(domain, result, p, reasons))}>'
+            return (f'<li class="{cls}" title={quoteattr(tooltip(domain, result, p))}>'
                     f'<span class="step">{p.step}</span> {escape(action_label(p))} '
                     f'<span class="time">[{num(p.begin)}-{num(p.end)}]</span></li>')
         if i not in comps:
