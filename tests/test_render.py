@@ -3,6 +3,7 @@ as its duration), one arrow per cross-agent causal link; the HTML page with a fo
 
 from __future__ import annotations
 
+import dataclasses
 import glob
 import os
 import xml.etree.ElementTree as ET
@@ -72,8 +73,14 @@ def test_communication_colours_and_legend(tmp_path):
     info = by_class(check_picture(d, ok_result(), tmp_path / "i.svg"), "action")[0].find(NS + "rect").get("fill")
     assert len({info, fills["contradiction"], qfill}) == 3
     assert fills["contradiction"] not in {fills[None]}
-    legend = {i.get("data-label") for i in by_class(root, "legend-item")}
-    assert {"information", "contradiction", "question"} <= legend
+    # the legend shows the kinds of action present only
+    legend = {i.get("data-label") for i in by_class(root, "legend-item") if i.get("data-kind") == "comm"}
+    assert legend == {"contradiction"}
+    qlegend = {i.get("data-label") for i in by_class(qroot, "legend-item") if i.get("data-kind") == "comm"}
+    assert qlegend == {"question"}
+    # the causal-link sample only where an arrow is drawn
+    assert [i for i in by_class(root, "legend-item") if i.get("data-kind") == "link"]
+    assert not [i for i in by_class(qroot, "legend-item") if i.get("data-kind") == "link"]
 
 
 def test_tooltip_says_why_a_communication_was_inserted(tmp_path):
@@ -81,8 +88,22 @@ def test_tooltip_says_why_a_communication_was_inserted(tmp_path):
     g = next(g for g in by_class(root, "action") if g.get("data-id") == "1")
     tip = g.find(NS + "title").text
     assert "parameters: A = JIDO, B = HERAKLES, E = BLACK_TAPE, T = isIn" in tip
-    assert "why (information): HERAKLES does not know BLACK_TAPE.isIn" in tip
-    assert "inserted before step 2 Pick(HERAKLES, BLACK_TAPE)" in tip
+    assert ("why information: HERAKLES does not know BLACK_TAPE.isIn (myself: BLUE_TRASHBIN); "
+            "read by 2: Pick(HERAKLES, BLACK_TAPE)") in tip
+
+
+def test_tooltip_is_the_results_reason_not_recomputed(tmp_path):
+    """The hover text is the reason the planner gave (here one no replay would give)."""
+    import dataclasses
+    r = ok_result()
+    r.primitives[0].reason = dataclasses.replace(r.primitives[0].reason, robot_value="PINK_TRASHBIN")
+    root = check_picture(make_domain(), r, tmp_path / "p.svg")
+    tip = next(g for g in by_class(root, "action") if g.get("data-id") == "1").find(NS + "title").text
+    assert "(myself: PINK_TRASHBIN)" in tip
+    r.primitives[0].reason = None
+    root = check_picture(make_domain(), r, tmp_path / "n.svg")
+    tip = next(g for g in by_class(root, "action") if g.get("data-id") == "1").find(NS + "title").text
+    assert "why" not in tip
 
 
 def test_tooltip_contradiction_reason(tmp_path):
@@ -91,9 +112,11 @@ def test_tooltip_contradiction_reason(tmp_path):
                     hide_black=False)
     r = ok_result()
     r.primitives[0].name, r.primitives[0].communication = "Force", "contradiction"
+    r.primitives[0].reason = dataclasses.replace(r.primitives[0].reason, case="contradiction",
+                                                 belief="PINK_TRASHBIN")
     root = check_picture(d, r, tmp_path / "p.svg")
     tip = by_class(root, "action")[0].find(NS + "title").text
-    assert "HERAKLES believes BLACK_TAPE.isIn = PINK_TRASHBIN, JIDO: BLUE_TRASHBIN" in tip
+    assert "HERAKLES believes BLACK_TAPE.isIn = PINK_TRASHBIN, myself BLUE_TRASHBIN" in tip
 
 
 class _Count(HTMLParser):
@@ -119,6 +142,7 @@ def test_html_page_has_svg_and_foldable_tree(tmp_path):
     assert c.tags.get("details") == 3 and c.tags.get("summary") == 3      # three compound tasks
     assert len(c.titles) == 5                                             # one leaf per primitive
     assert any("HERAKLES does not know BLACK_TAPE.isIn" in t for t in c.titles)
+    assert "Objective, minimised in this order: priority 2: 3" in page
     assert "Handle(JIDO)" in page and "alternative 0" in page
     # the inline SVG is well-formed XML too
     start, end = page.index("<svg"), page.index("</svg>") + len("</svg>")
@@ -161,3 +185,149 @@ def test_cli_render_writes_both_formats(tmp_path):
         assert out.exists() and "<svg" in out.read_text()
     root = ET.parse(str(tmp_path / "p.svg")).getroot()
     assert len(by_class(root, "action")) == 5 and len(by_class(root, "lane")) == 2
+
+
+# --------------------------------------------------------------------------- labels
+
+def _solved(path, planner="procedural"):
+    from translator.frontend import load as frontend
+    from translator.procedural.search import solve
+    costs = path[:-5] + "_costs.py"
+    domain, _ = frontend.load_scenario((path,), costs=costs if os.path.exists(costs) else None)
+    if planner == "asp":
+        from translator.asp.solve import solve as asp_solve
+        from translator.options import PlanOptions
+        return domain, asp_solve(domain, PlanOptions())
+    return domain, solve(domain)
+
+
+def label_problems(root) -> list[str]:
+    """Every box label checked against its box with the renderer's per-character width of the
+    monospaced font: inside the box, never cut (no ellipsis)."""
+    from translator.presentation.render import CHAR_EM, PAD
+    out = []
+    for g in by_class(root, "action") + by_class(root, "joint"):
+        rect = g.find(NS + "rect")
+        w, h = float(rect.get("width")), float(rect.get("height"))
+        for t in g.findall(NS + "text"):
+            size = float(t.get("font-size"))
+            lines = [sp.text or "" for sp in t.findall(NS + "tspan")]
+            assert "monospace" in t.get("font-family")
+            for line in lines:
+                if "…" in line:
+                    out.append(f"{g.get('data-id') or g.get('data-of')}: cut {line!r}")
+                if len(line) * CHAR_EM * size > w - 2 * PAD + 1e-6:
+                    out.append(f"{g.get('data-id') or g.get('data-of')}: {line!r} wider than {w}")
+            if len(lines) * size * 1.2 > h:
+                out.append(f"{g.get('data-id') or g.get('data-of')}: {len(lines)} lines taller than {h}")
+    return out
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=os.path.basename)
+def test_labels_fit_their_boxes(path, tmp_path):
+    domain, result = _solved(path)
+    root = check_picture(domain, result, tmp_path / "plan.svg")
+    assert label_problems(root) == []
+    # every action box is labelled with at least its name, wrapped at its humps
+    for g in by_class(root, "action"):
+        text = "".join(sp.text for sp in g.find(NS + "text").findall(NS + "tspan"))
+        assert text.startswith(g.get("data-name")), text
+
+
+def test_long_names_wrap_instead_of_being_cut(tmp_path):
+    from translator.presentation.render import fit
+    groups = [(["Give", "Information", "About"], ""), (["JIDO_ROBOT,", "HERAKLES_HUMAN"], " ")]
+    # wide enough at 10 px for the name on one line and the parameters on two
+    assert fit(groups, 160) == (10, ["GiveInformationAbout", "JIDO_ROBOT,", "HERAKLES_HUMAN"])
+    # narrower: the name alone wraps at its humps
+    assert fit(groups, 70) is None
+    assert fit(groups[:1], 70) == (9, ["Give", "Information", "About"])
+    assert fit(groups, 10) is None           # far too narrow: no label rather than a cut one
+    domain, result = _solved(os.path.join(ROOT, "scenarios", "clean_table_7.hatp"))
+    page = tmp_path / "p.svg"
+    render_file(domain, result, str(page))
+    assert "…" not in page.read_text()
+
+
+def test_receiving_side_of_a_joint_action_is_labelled(tmp_path):
+    domain, result = _solved(os.path.join(ROOT, "scenarios", "clean_table_7.hatp"))
+    root = check_picture(domain, result, tmp_path / "p.svg")
+    joint = {j.get("data-of"): " ".join(sp.text for sp in j.find(NS + "text").findall(NS + "tspan"))
+             for j in by_class(root, "joint")}
+    comm = [p for p in result.primitives if p.communication]
+    assert comm
+    for p in comm:
+        assert "told by JIDO_ROBOT" in joint[str(p.id)]
+    give = next(p for p in result.primitives if p.name == "GiveObject")
+    assert "with JIDO_ROBOT" in joint[str(give.id)]
+
+
+def test_objective_in_words(tmp_path):
+    domain, result = _solved(os.path.join(ROOT, "scenarios", "clean_table_7.hatp"))
+    root = check_picture(domain, result, tmp_path / "p.svg")
+    words = by_class(root, "objective")[0].text
+    assert words == f"Objective: the sum of the actions' costs, {result.cost}, minimised."
+
+
+@pytest.mark.parametrize("planner", ["asp", "procedural"])
+def test_scenario_hover_text_is_the_planners_reason(planner, tmp_path):
+    from translator.presentation.output import reason_text
+    domain, result = _solved(os.path.join(ROOT, "scenarios", "clean_table_7.hatp"), planner)
+    root = check_picture(domain, result, tmp_path / "p.svg")
+    tips = {g.get("data-id"): g.find(NS + "title").text for g in by_class(root, "action")}
+    comm = [p for p in result.primitives if p.communication]
+    assert len(comm) == 2
+    for p in comm:
+        assert "why " + reason_text(p.reason) in tips[str(p.id)]
+
+
+# --------------------------------------------------------------------------- contingent
+
+def contingent_6_2():
+    """The 6.2 scenario's plan for every answer, built from solved results: the question, then
+    the scenario answered with each value the attribute may take."""
+    from translator.driver import answer_choices, with_answer
+    from translator.plan import Branch, Contingent
+    from translator.procedural.search import solve
+    domain, q = _solved(os.path.join(ROOT, "scenarios", "clean_table_6_2.hatp"))
+    assert q.report == "QUESTION"
+    branches = []
+    for text, value in answer_choices(domain, q.question.entity, q.question.attribute).items():
+        answered = with_answer(domain, q.question.entity, q.question.attribute, value, q.question.agent)
+        branches.append(Branch(value, solve(answered)))
+    return domain, Contingent(q, branches)
+
+
+def test_contingent_tree_one_lane_set_per_branch(tmp_path):
+    from translator.presentation.render import render_contingent_file
+    domain, tree = contingent_6_2()
+    path = tmp_path / "tree.html"
+    render_contingent_file(domain, tree, str(path))
+    page = path.read_text()
+    c = _Count()
+    c.feed(page)
+    drawn = [b for b in tree.branches if b.result.report != "NO_PLAN"]
+    assert len(drawn) >= 2
+    assert c.tags.get("svg") == 1 + len(drawn)           # the question's, then one per branch
+    assert page.count('<details class="branch"') == len(tree.branches)
+    for b in tree.branches:
+        assert f'data-answer="{b.answer if b.answer is not None else "NULL"}"' in page
+    # each SVG is well-formed and its labels fit
+    for chunk in page.split("<svg")[1:]:
+        root = ET.fromstring("<svg" + chunk[:chunk.index("</svg>") + len("</svg>")])
+        assert label_problems(root) == []
+    from translator.errors import HatpError
+    with pytest.raises(HatpError, match="HTML"):
+        render_contingent_file(domain, tree, str(tmp_path / "tree.svg"))
+
+
+def test_contingent_tree_nests(tmp_path):
+    from translator.plan import Branch, Contingent
+    from translator.presentation.render import render_contingent_file
+    domain, tree = contingent_6_2()
+    nested = Contingent(tree.question, [Branch(tree.branches[0].answer, tree)] + tree.branches[1:])
+    path = tmp_path / "nested.html"
+    render_contingent_file(domain, nested, str(path))
+    page = path.read_text()
+    assert 'data-depth="1"' in page and "asks again" in page
+    assert page.count('<details class="branch"') == 2 * len(tree.branches)   # 1 + inner + the rest

@@ -106,7 +106,7 @@ def fit(groups: list[tuple[list[str], str]], width: float, height: float = BOX_H
     onto at most MAX_LINES lines; None if it does not fit at MIN_FONT."""
     for size in FONT_SIZES:
         rows = min(MAX_LINES, int((height - 4) // (size * LINE_EM)))
-        cap = int((width - 2 * PAD) // (CHAR_EM * size))
+        cap = int((width - 2 * PAD - 0.1) // (CHAR_EM * size))     # 0.1: the width as written
         if cap < 1 or rows < 1:
             continue
         lines = _wrap(groups, cap)
@@ -421,6 +421,64 @@ def html(domain: Domain, result: PlanResult) -> str:
         parts += ['<h2>Objective</h2>', f'<pre class="objective">{escape(chr(10).join(objective_lines(domain, result)))}</pre>']
     parts.append('</body></html>')
     return "\n".join(parts) + "\n"
+
+
+def _answer_text(v) -> str:
+    return param(v)
+
+
+def _objective_short(result: PlanResult) -> str:
+    return "[" + ", ".join(f"[{p}, {num(v)}]" for p, v in result.objective) + "]"
+
+
+def contingent_html_part(domain: Domain, tree: Contingent, depth: int = 0) -> str:
+    """One question of a contingent plan and its branches, each a foldable <details> holding
+    the branch's lane set (or, where it asks again, the nested question)."""
+    q = tree.question
+    ask = q.primitives[0] if q.primitives else None
+    head = f"question: {action_label(ask)}" if ask is not None else "question"
+    why = f" ({reason_text(ask.reason)})" if ask is not None and ask.reason is not None else ""
+    parts = [f'<div class="question" data-depth="{depth}"><p class="ask">{escape(head + why)}</p>',
+             '<div class="streams">', svg(domain, q, standalone=False), '</div>']
+    for b in tree.branches:
+        answer = _answer_text(b.answer)
+        if isinstance(b.result, Contingent):
+            summary = f"answer {answer}: asks again"
+            inner = contingent_html_part(domain, b.result, depth + 1)
+        else:
+            r = b.result
+            summary = f"answer {answer}: {r.report}"
+            if r.report == "OK":
+                summary += f", {len(r.primitives)} actions, objective {_objective_short(r)}"
+            inner = ('<div class="streams">' + svg(domain, r, standalone=False) + '</div>'
+                     if r.report != "NO_PLAN" else '<p class="no-plan">no plan for this answer</p>')
+        parts.append(f'<details class="branch" open{_attrs(data_answer=answer, data_depth=depth)}>'
+                     f'<summary>{escape(summary)}</summary>{inner}</details>')
+    parts.append('</div>')
+    return "\n".join(parts)
+
+
+def contingent_html(domain: Domain, tree: Contingent) -> str:
+    parts = ['<!DOCTYPE html>', '<html lang="en"><head><meta charset="utf-8"/>',
+             f'<title>{escape(domain.source)}: contingent plan</title><style>{CSS}'
+             '.branch { margin-left: 18px; border-left: 3px solid #ddd; padding-left: 8px; }'
+             '.branch > summary { cursor: pointer; font-weight: bold; }</style></head><body>',
+             f'<h1>{escape(domain.source)}: a plan for every answer</h1>',
+             contingent_html_part(domain, tree),
+             '<p class="hint">Hover an action for its parameters and, for a communication action, why it '
+             'is there. Each answer folds.</p>',
+             '</body></html>']
+    return "\n".join(parts) + "\n"
+
+
+def render_contingent_file(domain: Domain, tree: Contingent, path: str) -> None:
+    """Write the contingent plan `tree` to `path`, an HTML page (one lane set per branch,
+    foldable); any other extension is a HatpError at `path`."""
+    check_output(path)
+    if not path.lower().endswith((".html", ".htm")):
+        raise HatpError(Pos(path, 1, 1), "a contingent plan is drawn as an HTML page: the output "
+                                         "must end with .html")
+    write_atomically(path, contingent_html(domain, tree))
 
 
 def render_file(domain: Domain, result: PlanResult, path: str) -> None:
