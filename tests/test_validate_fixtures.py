@@ -162,7 +162,7 @@ def question_domain() -> Domain:
 def question_result() -> PlanResult:
     p = prim(1, "Ask", ("JIDO", "HERAKLES", "BLACK_TAPE", AttrName("isIn")), ("JIDO", "HERAKLES"), 1, 2, 0,
              "question")
-    p.reason = Reason("question", None, "Pick", ("HERAKLES", "BLACK_TAPE"), "HERAKLES",
+    p.reason = Reason("question", None, "Clean", ("HERAKLES", "BLACK_TAPE"), "HERAKLES",
                       "BLACK_TAPE", "isIn", UNKNOWN, KNOWN)
     return PlanResult(report="QUESTION", planner="hand", objective=[(1, 1)], cost=1, penalties={},
                       primitives=[p], streams={"JIDO": [1], "HERAKLES": [1]}, root=[1], makespan=2,

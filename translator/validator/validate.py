@@ -774,6 +774,7 @@ class BranchSearch:
         self.nodes = 0
         self.plan: Optional[list] = None         # the first complete plan found (labels)
         self.questions: dict = {}                # (Q, E, a) -> cost of the question action
+        self.askers: dict = {}                   # (Q, E, a) -> {(task name, args)} asking it
         self.exhausted = False
         self.trace: list = []
 
@@ -798,8 +799,10 @@ class BranchSearch:
             out.append(None if v is BOT else v)
         return tuple(out)
 
-    def ended(self, rd: Reads, st: State, action: Optional[Action] = None, args: tuple = ()) -> bool:
-        """S10: True when the branch ends here (a question, recorded, or no plan)."""
+    def ended(self, rd: Reads, st: State, action: Optional[Action] = None, args: tuple = (),
+              task: Optional[tuple] = None) -> bool:
+        """S10: True when the branch ends here (a question, recorded with the task (name,
+        args) whose condition asks it, or no plan)."""
         m = self.m
         if m.me is None:
             return False
@@ -825,6 +828,10 @@ class BranchSearch:
             cost = m.costs.cost(qa, qargs)
             key = (q, v[0], v[1])
             self.questions[key] = min(cost, self.questions.get(key, cost))
+            if task is None and action is not None:
+                task = (action.name, tuple(args))
+            if task is not None:
+                self.askers.setdefault(key, set()).add((task[0], tuple(task[1])))
         return True
 
     def tick(self) -> None:
@@ -857,7 +864,7 @@ class BranchSearch:
         if meth.goal is not None:
             rd = Reads()
             g = holds(self.m, meth.goal, env, st, rd)
-            if self.ended(rd, st):
+            if self.ended(rd, st, task=(meth.name, args)):
                 return
             if g:
                 self.go(rest, st, nsteps)
@@ -865,14 +872,14 @@ class BranchSearch:
         for alt in meth.alternatives:
             rd = Reads()
             ok = holds(self.m, alt.preconditions, env, st, rd)
-            if self.ended(rd, st) or not ok:
+            if self.ended(rd, st, task=(meth.name, args)) or not ok:
                 continue
-            for env2 in self.bindings(alt, env, st, 0):
+            for env2 in self.bindings(alt, env, st, 0, (meth.name, args)):
                 specs = [(s, s.task, self._args(s.args, env2, st)) for s in alt.subtasks]
                 for lin in linearizations(specs):
                     self.go(tuple((n, a, depth + 1) for _, n, a in lin) + rest, st, nsteps)
 
-    def bindings(self, alt, env, st, i):
+    def bindings(self, alt, env, st, i, task=None):
         if i == len(alt.bindings):
             yield env
             return
@@ -886,12 +893,12 @@ class BranchSearch:
             e2 = {**env, b.var: o}
             rd = Reads()
             ok = holds(self.m, b.filter, e2, st, rd)
-            if self.ended(rd, st):
+            if self.ended(rd, st, task=task):
                 if b.mode == "select":
                     continue
                 return
             if ok:
-                yield from self.bindings(alt, e2, st, i + 1)
+                yield from self.bindings(alt, e2, st, i + 1, task)
                 if b.mode != "select":
                     return
 
@@ -1246,20 +1253,28 @@ class _Replay:
         if diff:
             self.err(f"{self.node_text(p.id)}: wrong reason: {diff}")
 
-    def question_reason(self, p: Primitive, q: str, e: str, attr: str) -> None:
+    def question_reason(self, p: Primitive, q: str, e: str, attr: str,
+                        askers: Optional[set] = None) -> None:
         """The question's reason: myself does not know e.attr, q knows it, and the task named
-        is one of the domain's whose condition a branch evaluates (which one, of the branches
-        that end with this question at the same cost, is the planner's choice)."""
+        is one whose condition asks it on some branch (`askers`, from the branch search when it
+        was exhaustive; else a task of the domain). Which one, of the branches that end with
+        this question, is the planner's choice."""
         r = p.reason
         want = Reason("question", None, "", (), q, e, attr, UNKNOWN, KNOWN)
         self.check_reason(p, want, tuple(f for f in _REASON_FIELDS
                                          if f not in ("action_name", "action_parameters")))
         if r is None:
             return
+        named = show_call(r.action_name, r.action_parameters)
         task = self.d.action(r.action_name) or self.d.method(r.action_name)
         if task is None or len(task.params) != len(r.action_parameters):
-            self.err(f"{self.node_text(p.id)}: wrong reason: no task "
-                     f"{show_call(r.action_name, r.action_parameters)} in the domain")
+            self.err(f"{self.node_text(p.id)}: wrong reason: no task {named} in the domain")
+        elif askers is not None and not any(
+                n == r.action_name and len(a) == len(r.action_parameters)
+                and all(same(x, y) for x, y in zip(a, r.action_parameters)) for n, a in askers):
+            self.err(f"{self.node_text(p.id)}: wrong reason: no branch asks this question at "
+                     f"{named} (it is asked at "
+                     + ", ".join(sorted(show_call(n, a) for n, a in askers)) + ")")
 
     def take_step(self, nid: int) -> Primitive:
         p = self.prims[nid]
@@ -1453,7 +1468,7 @@ class _Replay:
                 self.err(f"{where}: {q} is not known to know {e}.{attr} initially "
                          f"({show_value(self.st.get(q, e, attr))})")
         cost, dur = self.check_prim_fields(p, a, args)
-        self.question_reason(p, q, e, attr)
+        self.question_reason(p, q, e, attr, search.askers.get((q, e, attr)) if search.exhausted else None)
         if not num_eq(r.cost, cost):
             self.err(f"objective: wrong cost {show_value(r.cost)}, the question costs {show_value(cost)}")
         if r.penalties:
