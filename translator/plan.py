@@ -34,9 +34,11 @@ class Reason:
 
     case: "information" (myself knows a value, the agent's is unknown), "contradiction" (the
     agent believes another value) or "question" (myself does not know, the agent does).
-    action: the id of the action that reads the variable; None when that action is not in the
-    result (a QUESTION result holds only the question action). action_name and
-    action_parameters name it in either case.
+    action: the id of the action that reads the variable (the next non-communication action
+    of the plan); None for a question (a QUESTION result holds only the question action).
+    action_name and action_parameters name it in either case; for a question they name the task
+    whose condition reads the variable (an action, or a method whose goal, preconditions or
+    binding filter read it), one of those on a branch that ends with this question.
     agent: the other agent (told, or asked). entity, attribute: the variable read.
     robot_value: myself's value (UNKNOWN for a question). belief: the agent's value (UNKNOWN,
     KNOWN for a question, or another value). whole_entity: the agent knows nothing of the

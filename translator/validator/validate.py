@@ -564,28 +564,6 @@ def reason_difference(want: Reason, got: Optional[Reason], fields=_REASON_FIELDS
     return None
 
 
-def why_communication(m: Model, st: State, prim_params: tuple, kind: Optional[str]) -> str:
-    """Why a communication action with these parameters is there, from the beliefs before it."""
-    if len(prim_params) < 4:
-        return ""
-    a, b, e, t = prim_params[:4]
-    if kind == "question":
-        attr = t.name if isinstance(t, AttrName) else str(t)
-        return f"{a} does not know {e}.{attr}; {b} knows it"
-    if t is None:
-        return f"{b} knows nothing about {e}"
-    attr = t.name if isinstance(t, AttrName) else str(t)
-    if not m.has_attr(e, attr) or m.agent_key(b) is None:
-        return ""
-    theirs = st.get(b, e, attr)
-    mine = st.get(None, e, attr)
-    if theirs is UNKNOWN:
-        return f"{b} does not know {e}.{attr}"
-    if kind == "contradiction" or not same(theirs, mine):
-        return f"{b} believes {e}.{attr} = {show_value(theirs)}, {a}: {show_value(mine)}"
-    return f"{b} already believes {e}.{attr} = {show_value(theirs)}"
-
-
 # =========================================================================== objective (S19-S22)
 
 @dataclass
@@ -738,20 +716,6 @@ def objective_explanation(domain: Domain, result: PlanResult, options: PlanOptio
         return derive(Model(domain), simulate(domain, result), options).explain
     except (KeyError, HatpError, ValueError, TypeError):
         return []
-
-
-def communication_reasons(domain: Domain, result: PlanResult) -> dict:
-    """id -> why each communication action was inserted (from the beliefs before it)."""
-    out: dict = {}
-    try:
-        m = Model(domain)
-        steps = simulate(domain, result, m)
-    except (KeyError, HatpError, ValueError, TypeError):
-        return out
-    for p, (a, args, ex, _, _) in zip(result.primitives, steps):
-        if a.is_comm or p.communication:
-            out[p.id] = why_communication(m, ex.before, args, p.communication)
-    return out
 
 
 # =========================================================================== branch search
@@ -1293,6 +1257,8 @@ class _Replay:
             self.fatal(f"{where}: a communication action used as a subtask")
         if p.communication:
             self.err(f"{where}: labelled {p.communication} but it is not a communication action")
+        if p.reason is not None:
+            self.err(f"{where}: a reason, but it is not a communication action")
         args = tuple(p.parameters)
         if len(args) != len(a.params):
             self.fatal(f"{where}: {len(args)} parameters, {a.name} has {len(a.params)}")
