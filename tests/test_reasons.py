@@ -8,7 +8,7 @@ recomputes it. Here:
   * a reason with a wrong case, variable, agent, value or action, or none, fails validation;
   * the JSON carries it, `hatp validate` reads it back, a malformed one is a positioned error;
   * 500 random belief configurations of bench/generate.py's clean-table (a seeded loop, marked
-    `slow`: about two minutes) and the random scenarios of tests/strategies.py (hypothesis,
+    `slow`: 100 s of CPU, 4 min on a busy machine) and the random scenarios of tests/strategies.py (hypothesis,
     the default profile's count) give the same reasons from both planners.
 
 A question's reason names a task whose condition reads the variable; where several branches
@@ -310,7 +310,7 @@ def test_reasons_agree_on_random_belief_configurations():
 
 @pytest.mark.slow
 def test_reasons_agree_on_500_random_belief_configurations():
-    """Issue 35's target: 500 configurations (5 seeds of 100; about two minutes)."""
+    """Issue 35's target: 500 configurations (5 seeds of 100; 100 s of CPU)."""
     seen = check_configurations([1, 2, 3, 4, 5], 100)
     assert seen["configurations"] == 500
     assert seen["same plan"] >= 450

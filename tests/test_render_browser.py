@@ -1,6 +1,7 @@
 """The picture in a real browser: every scenario rendered as HTML and opened in headless
 Chromium (playwright with the system's Chromium). Every action box is visible, no label is
-wider or taller than its box (the text's getBBox inside the box's rect), and hovering a
+wider or taller than its box (the text's getBBox inside the box's rect), the title, objective
+and legend lie inside the picture, and hovering a
 communication action shows its reason (the <title> of the element under the pointer).
 
 Runs where playwright (the `test` extra) and a Chromium executable are present; skips with the
@@ -116,6 +117,14 @@ def test_scenario_in_chromium(path, page, tmp_path):
                                 f"({t['x']:.1f}+{t['w']:.1f}, {t['y']:.1f}+{t['h']:.1f}) outside its "
                                 f"box ({b['x']:.1f}+{b['w']:.1f}, {b['y']:.1f}+{b['h']:.1f})")
     assert problems == []
+    # the title, the objective in words and the legend lie inside the picture
+    cut = page.evaluate("""() => {
+      const svg = document.querySelector('svg.streams');
+      const w = svg.viewBox.baseVal.width;
+      return [...svg.querySelectorAll('text.title, text.objective, g.legend')]
+        .map(e => e.getBBox()).filter(b => b.x + b.width > w + 0.5).map(b => b.x + b.width);
+    }""")
+    assert cut == []
     # hover every communication action: the pointer is on its box, whose title is its reason
     by_id = {str(p.id): p for p in result.primitives}
     for p in result.primitives:

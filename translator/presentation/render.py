@@ -254,6 +254,19 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
     box_w = {p.id: max((_f(p.end) - _f(p.begin)) * scale, min_width(action_groups(p, False)))
              for p in result.primitives}
     width = LEFT + max([span * scale] + [_f(p.begin) * scale + box_w[p.id] for p in result.primitives]) + RIGHT
+    title = f"{domain.source}: {result.report}"
+    if result.report != "NO_PLAN":
+        title += f", {len(result.primitives)} actions, makespan {num(result.makespan)}"
+    words = objective_words(domain, result)
+    present = {p.communication for p in result.primitives}
+    items = [(k, c, "comm") for k, c in COMM_COLOURS.items() if k in present] + \
+        [(a, colours[a], "agent") for a in agents]
+    actor_of = {p.id: (p.agents[0] if p.agents else None) for p in result.primitives}
+    cross_links = any(actor_of.get(l.source) != actor_of.get(l.target) for l in result.links)
+    # wide enough for the title, the objective and the legend (sans-serif, at most 0.62 em a
+    # character): the picture's edge would cut them
+    legend_w = 10 + sum(36 + 7.2 * len(label) for label, _, _ in items) + (200 if cross_links else 0)
+    width = max(width, 20 + len(title) * 0.62 * 14, 20 + len(words) * 0.62 * 12, legend_w)
     height = TOP + LANE_H * max(len(agents), 1) + AXIS_H + 10
 
     def x_of(t: Any) -> float:
@@ -269,19 +282,12 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
                'markerHeight="7" orient="auto-start-reverse"><path d="M 0 0 L 10 5 L 0 10 z" fill="#333"/></marker></defs>')
     out.append('<style>.action:hover rect{stroke:#000;stroke-width:2.5} .link{fill:none;stroke:#333;'
                'stroke-width:1.4;marker-end:url(#arrow)} .link:hover{stroke:#c00;stroke-width:2.5}</style>')
-    title = f"{domain.source}: {result.report}"
-    if result.report != "NO_PLAN":
-        title += f", {len(result.primitives)} actions, makespan {num(result.makespan)}"
     out.append(f'<text x="10" y="20" font-size="14" font-weight="bold" class="title">{escape(title)}</text>')
-    words = objective_words(domain, result)
     if words:
         out.append(f'<text x="10" y="40" font-size="12" class="objective">{escape(words)}</text>')
     # legend: the kinds of action the plan has
     out.append('<g class="legend">')
     lx = 10
-    present = {p.communication for p in result.primitives}
-    items = [(k, c, "comm") for k, c in COMM_COLOURS.items() if k in present] + \
-        [(a, colours[a], "agent") for a in agents]
     for label, colour, kind in items:
         lx = round(lx)
         shape = (f'<rect x="{lx}" y="54" width="16" height="12" rx="6" fill="{colour}"/>' if kind == "comm"
@@ -289,8 +295,7 @@ def svg(domain: Domain, result: PlanResult, standalone: bool = True) -> str:
         out.append(f'<g class="legend-item"{_attrs(data_kind=kind, data_label=label)}>{shape}'
                    f'<text x="{lx + 20}" y="64">{escape(label)}</text></g>')
         lx += 36 + 7.2 * len(label)
-    actor_of = {p.id: (p.agents[0] if p.agents else None) for p in result.primitives}
-    if any(actor_of.get(l.source) != actor_of.get(l.target) for l in result.links):
+    if cross_links:
         out.append(f'<g class="legend-item" data-kind="link"><path d="M {lx} 60 L {lx + 26} 60" class="link-sample" '
                    f'stroke="#333" stroke-width="1.4" marker-end="url(#arrow)"/><text x="{lx + 32}" y="64">'
                    'causal link between agents</text></g>')
