@@ -34,9 +34,11 @@ class Reason:
 
     case: "information" (myself knows a value, the agent's is unknown), "contradiction" (the
     agent believes another value) or "question" (myself does not know, the agent does).
-    action: the id of the action that reads the variable; None when that action is not in the
-    result (a QUESTION result holds only the question action). action_name and
-    action_parameters name it in either case.
+    action: the id of the action that reads the variable (the next non-communication action
+    of the plan); None for a question (a QUESTION result holds only the question action).
+    action_name and action_parameters name it in either case; for a question they name the task
+    whose condition reads the variable (an action, or a method whose goal, preconditions or
+    binding filter read it), one of those on a branch that ends with this question.
     agent: the other agent (told, or asked). entity, attribute: the variable read.
     robot_value: myself's value (UNKNOWN for a question). belief: the agent's value (UNKNOWN,
     KNOWN for a question, or another value). whole_entity: the agent knows nothing of the
@@ -173,6 +175,15 @@ def number_to_json(x: Number) -> Union[int, float]:
     return x
 
 
+def reason_to_json(r: Reason) -> dict[str, Any]:
+    """The `reason` object of a communication task (docs/output.md)."""
+    return {"case": r.case, "action": r.action, "action_name": r.action_name,
+            "action_parameters": [value_to_json(v) for v in r.action_parameters],
+            "agent": r.agent, "entity": r.entity, "attribute": r.attribute,
+            "robot_value": value_to_json(r.robot_value), "belief": value_to_json(r.belief),
+            "whole_entity": r.whole_entity}
+
+
 def to_json(result: PlanResult) -> dict[str, Any]:
     tasks: list[dict[str, Any]] = []
     for p in result.primitives:
@@ -184,6 +195,8 @@ def to_json(result: PlanResult) -> dict[str, Any]:
             "duration": [number_to_json(p.duration[0]), number_to_json(p.duration[1])],
             "step": p.step,
         })
+        if p.reason is not None:
+            tasks[-1]["reason"] = reason_to_json(p.reason)
     for c in result.compounds:
         entry = {"id": c.id, "primitive": False, "name": c.name,
                  "parameters": [value_to_json(v) for v in c.parameters],

@@ -59,7 +59,7 @@ from ..model import (AGENT, Pos, ATTRIBUTE, PRIMITIVE_TYPES, KNOWN, UNKNOWN, Act
                     SetRemove, Size, StrVal, Subtask, UndesirableSequence, UndesirableState,
                     Value, Var, WastedTime)
 from ..options import PlanOptions
-from ..plan import Compound, HugeNumber, Link, NonFinite, PlanResult, Primitive, Question
+from ..plan import Compound, HugeNumber, Link, NonFinite, PlanResult, Primitive, Question, Reason
 
 COMM_KINDS = ("information", "contradiction", "question")
 SEARCH_BUDGET = 50000   # nodes of the branch search that checks QUESTION and NO_PLAN results
@@ -518,26 +518,50 @@ def required_communication(m: Model, st: State, action: Action, args: tuple, pre
     return None
 
 
-def why_communication(m: Model, st: State, prim_params: tuple, kind: Optional[str]) -> str:
-    """Why a communication action with these parameters is there, from the beliefs before it."""
-    if len(prim_params) < 4:
-        return ""
-    a, b, e, t = prim_params[:4]
-    if kind == "question":
-        attr = t.name if isinstance(t, AttrName) else str(t)
-        return f"{a} does not know {e}.{attr}; {b} knows it"
-    if t is None:
-        return f"{b} knows nothing about {e}"
-    attr = t.name if isinstance(t, AttrName) else str(t)
-    if not m.has_attr(e, attr) or m.agent_key(b) is None:
-        return ""
-    theirs = st.get(b, e, attr)
-    mine = st.get(None, e, attr)
-    if theirs is UNKNOWN:
-        return f"{b} does not know {e}.{attr}"
-    if kind == "contradiction" or not same(theirs, mine):
-        return f"{b} believes {e}.{attr} = {show_value(theirs)}, {a}: {show_value(mine)}"
-    return f"{b} already believes {e}.{attr} = {show_value(theirs)}"
+def expected_reason(m: Model, st: State, action: Action, args: tuple, pre: Reads,
+                    action_id: Optional[int]) -> Optional[Reason]:
+    """The reason (docs/output.md, "reason") of the communication action S15 step 2 inserts
+    before `action` in state `st`, recomputed from the beliefs: the first participant and
+    variable read whose belief differs from myself's; None when they all agree."""
+    if m.me is None or action.is_comm:
+        return None
+    for p in participants(action, args):
+        if p == m.me or m.agent_key(p) is None:
+            continue
+        for e, a in sorted(pre.state, key=m.var_key):
+            mine, theirs = st.get(None, e, a), st.get(p, e, a)
+            if theirs is KNOWN:
+                continue
+            if theirs is UNKNOWN:
+                whole = all(st.get(p, e, at.name) is UNKNOWN for at in m.attrs.get(e, ()))
+                return Reason("information", action_id, action.name, tuple(args), p, e, a,
+                              mine, UNKNOWN, whole)
+            if not same(mine, theirs):
+                return Reason("contradiction", action_id, action.name, tuple(args), p, e, a,
+                              mine, theirs, False)
+    return None
+
+
+_REASON_FIELDS = ("case", "action", "action_name", "action_parameters", "agent", "entity",
+                  "attribute", "robot_value", "belief", "whole_entity")
+
+
+def reason_difference(want: Reason, got: Optional[Reason], fields=_REASON_FIELDS) -> Optional[str]:
+    """None when `got` is `want` in the given fields, else the difference as text."""
+    if got is None:
+        return "no reason"
+    for f in fields:
+        w, g = getattr(want, f), getattr(got, f)
+        if f == "action_parameters":
+            ok = len(w) == len(g) and all(same(x, y) for x, y in zip(w, g))
+        elif f in ("robot_value", "belief"):
+            ok = same(w, g) and (w is UNKNOWN) == (g is UNKNOWN) and (w is KNOWN) == (g is KNOWN)
+        else:
+            ok = w == g
+        if not ok:
+            shown = (lambda v: show_call("", v)[1:-1]) if f == "action_parameters" else show_value
+            return f"reason {f} is {shown(g)}, recomputed {shown(w)}"
+    return None
 
 
 # =========================================================================== objective (S19-S22)
@@ -694,20 +718,6 @@ def objective_explanation(domain: Domain, result: PlanResult, options: PlanOptio
         return []
 
 
-def communication_reasons(domain: Domain, result: PlanResult) -> dict:
-    """id -> why each communication action was inserted (from the beliefs before it)."""
-    out: dict = {}
-    try:
-        m = Model(domain)
-        steps = simulate(domain, result, m)
-    except (KeyError, HatpError, ValueError, TypeError):
-        return out
-    for p, (a, args, ex, _, _) in zip(result.primitives, steps):
-        if a.is_comm or p.communication:
-            out[p.id] = why_communication(m, ex.before, args, p.communication)
-    return out
-
-
 # =========================================================================== branch search
 
 class _Stop(Exception):
@@ -728,6 +738,7 @@ class BranchSearch:
         self.nodes = 0
         self.plan: Optional[list] = None         # the first complete plan found (labels)
         self.questions: dict = {}                # (Q, E, a) -> cost of the question action
+        self.askers: dict = {}                   # (Q, E, a) -> {(task name, args)} asking it
         self.exhausted = False
         self.trace: list = []
 
@@ -752,8 +763,10 @@ class BranchSearch:
             out.append(None if v is BOT else v)
         return tuple(out)
 
-    def ended(self, rd: Reads, st: State, action: Optional[Action] = None, args: tuple = ()) -> bool:
-        """S10: True when the branch ends here (a question, recorded, or no plan)."""
+    def ended(self, rd: Reads, st: State, action: Optional[Action] = None, args: tuple = (),
+              task: Optional[tuple] = None) -> bool:
+        """S10: True when the branch ends here (a question, recorded with the task (name,
+        args) whose condition asks it, or no plan)."""
         m = self.m
         if m.me is None:
             return False
@@ -779,6 +792,10 @@ class BranchSearch:
             cost = m.costs.cost(qa, qargs)
             key = (q, v[0], v[1])
             self.questions[key] = min(cost, self.questions.get(key, cost))
+            if task is None and action is not None:
+                task = (action.name, tuple(args))
+            if task is not None:
+                self.askers.setdefault(key, set()).add((task[0], tuple(task[1])))
         return True
 
     def tick(self) -> None:
@@ -811,7 +828,7 @@ class BranchSearch:
         if meth.goal is not None:
             rd = Reads()
             g = holds(self.m, meth.goal, env, st, rd)
-            if self.ended(rd, st):
+            if self.ended(rd, st, task=(meth.name, args)):
                 return
             if g:
                 self.go(rest, st, nsteps)
@@ -819,14 +836,14 @@ class BranchSearch:
         for alt in meth.alternatives:
             rd = Reads()
             ok = holds(self.m, alt.preconditions, env, st, rd)
-            if self.ended(rd, st) or not ok:
+            if self.ended(rd, st, task=(meth.name, args)) or not ok:
                 continue
-            for env2 in self.bindings(alt, env, st, 0):
+            for env2 in self.bindings(alt, env, st, 0, (meth.name, args)):
                 specs = [(s, s.task, self._args(s.args, env2, st)) for s in alt.subtasks]
                 for lin in linearizations(specs):
                     self.go(tuple((n, a, depth + 1) for _, n, a in lin) + rest, st, nsteps)
 
-    def bindings(self, alt, env, st, i):
+    def bindings(self, alt, env, st, i, task=None):
         if i == len(alt.bindings):
             yield env
             return
@@ -840,12 +857,12 @@ class BranchSearch:
             e2 = {**env, b.var: o}
             rd = Reads()
             ok = holds(self.m, b.filter, e2, st, rd)
-            if self.ended(rd, st):
+            if self.ended(rd, st, task=task):
                 if b.mode == "select":
                     continue
                 return
             if ok:
-                yield from self.bindings(alt, e2, st, i + 1)
+                yield from self.bindings(alt, e2, st, i + 1, task)
                 if b.mode != "select":
                     return
 
@@ -1192,6 +1209,37 @@ class _Replay:
                 self.err(f"{where}: parameter {prm.name} = {show_value(v)} is not a {prm.type}")
         return cost, dur
 
+    def check_reason(self, p: Primitive, want: Optional[Reason], fields=_REASON_FIELDS) -> None:
+        """A communication action's reason must be the one recomputed (docs/output.md)."""
+        if want is None:
+            return
+        diff = reason_difference(want, p.reason, fields)
+        if diff:
+            self.err(f"{self.node_text(p.id)}: wrong reason: {diff}")
+
+    def question_reason(self, p: Primitive, q: str, e: str, attr: str,
+                        askers: Optional[set] = None) -> None:
+        """The question's reason: myself does not know e.attr, q knows it, and the task named
+        is one whose condition asks it on some branch (`askers`, from the branch search when it
+        was exhaustive; else a task of the domain). Which one, of the branches that end with
+        this question, is the planner's choice."""
+        r = p.reason
+        want = Reason("question", None, "", (), q, e, attr, UNKNOWN, KNOWN)
+        self.check_reason(p, want, tuple(f for f in _REASON_FIELDS
+                                         if f not in ("action_name", "action_parameters")))
+        if r is None:
+            return
+        named = show_call(r.action_name, r.action_parameters)
+        task = self.d.action(r.action_name) or self.d.method(r.action_name)
+        if task is None or len(task.params) != len(r.action_parameters):
+            self.err(f"{self.node_text(p.id)}: wrong reason: no task {named} in the domain")
+        elif askers is not None and not any(
+                n == r.action_name and len(a) == len(r.action_parameters)
+                and all(same(x, y) for x, y in zip(a, r.action_parameters)) for n, a in askers):
+            self.err(f"{self.node_text(p.id)}: wrong reason: no branch asks this question at "
+                     f"{named} (it is asked at "
+                     + ", ".join(sorted(show_call(n, a) for n, a in askers)) + ")")
+
     def take_step(self, nid: int) -> Primitive:
         p = self.prims[nid]
         if self.next_step >= len(self.r.primitives) or self.r.primitives[self.next_step].id != nid:
@@ -1209,6 +1257,8 @@ class _Replay:
             self.fatal(f"{where}: a communication action used as a subtask")
         if p.communication:
             self.err(f"{where}: labelled {p.communication} but it is not a communication action")
+        if p.reason is not None:
+            self.err(f"{where}: a reason, but it is not a communication action")
         args = tuple(p.parameters)
         if len(args) != len(a.params):
             self.fatal(f"{where}: {len(args)} parameters, {a.name} has {len(a.params)}")
@@ -1246,6 +1296,7 @@ class _Replay:
             if not holds(self.m, ca.preconditions, cenv, self.st, Reads()):
                 self.fatal(f"{cwhere}: precondition fails")
             cost, dur = self.check_prim_fields(cp, ca, cargs)
+            self.check_reason(cp, expected_reason(self.m, self.st, a, args, rd, nid))
             ex = execute(self.m, self.st, ca, cargs)
             self.steps.append((ca, cargs, ex, cost, dur))
             self.st = ex.after
@@ -1383,6 +1434,7 @@ class _Replay:
                 self.err(f"{where}: {q} is not known to know {e}.{attr} initially "
                          f"({show_value(self.st.get(q, e, attr))})")
         cost, dur = self.check_prim_fields(p, a, args)
+        self.question_reason(p, q, e, attr, search.askers.get((q, e, attr)) if search.exhausted else None)
         if not num_eq(r.cost, cost):
             self.err(f"objective: wrong cost {show_value(r.cost)}, the question costs {show_value(cost)}")
         if r.penalties:
@@ -1586,13 +1638,56 @@ class _PlanReader:
                              cost=self.field(t, "cost", where, self.number, 0),
                              duration=(dur[0], dur[1]), step=self.field(t, "step", where, self.integer, 0),
                              begin=self.field(t, "begin", where, self.number, 0),
-                             end=self.field(t, "end", where, self.number, 0))
+                             end=self.field(t, "end", where, self.number, 0),
+                             reason=self.field(t, "reason", where, self.reason))
         meth = self.domain.method(name)
         params = self.parameters(t, where, [p.type for p in meth.params] if meth else [])
         return Compound(id=tid, name=name, parameters=params,
                         method=self.field(t, "method", where, self.opt_integer),
                         children=self.field(t, "children", where, self.list_of(self.integer), []),
                         method_name=self.field(t, "method_name", where, self.opt_string))
+
+    _CASES = ("information", "contradiction", "question")
+
+    def reason(self, v: Any, where: tuple) -> Optional[Reason]:
+        """A communication task's `reason` (docs/output.md): every field present and of its
+        type; the action and variable named must be the domain's, the values of the
+        variable's type (checking them against the plan is validate()'s)."""
+        if v is None:
+            return None
+        o = self.obj(v, where)
+        req = dict(where=where, required=True)
+        case = self.field(o, "case", read=self.string, **req)
+        if case not in self._CASES:
+            raise self.fail(where + ("case",), f"expected one of {', '.join(self._CASES)}, got {case!r}")
+        action = self.field(o, "action", where, self.opt_integer, required=True)
+        name = self.field(o, "action_name", read=self.string, **req)
+        task = self.domain.action(name) or self.domain.method(name)
+        if task is None:
+            raise self.fail(where + ("action_name",), f"no task '{name}' in the domain")
+        values = self.field(o, "action_parameters", read=self.array, **req)
+        types = [p.type for p in task.params]
+        if len(values) != len(types):
+            raise self.fail(where + ("action_parameters",),
+                            f"{name} takes {len(types)} parameter(s), got {len(values)}")
+        params = tuple(self.parameter(x, where + ("action_parameters", k), types[k])
+                       for k, x in enumerate(values))
+        agent = self.field(o, "agent", read=self.string, **req)
+        if agent not in self.domain.agents:
+            raise self.fail(where + ("agent",), f"'{agent}' is not an agent of the domain")
+        entity = self.field(o, "entity", read=self.string, **req)
+        ent = self.domain.object(entity)
+        if ent is None:
+            raise self.fail(where + ("entity",), f"'{entity}' is not an entity of the domain")
+        attribute = self.field(o, "attribute", read=self.string, **req)
+        if not any(a.name == attribute for a in self.domain.attributes_of(ent.type)):
+            raise self.fail(where + ("attribute",), f"'{attribute}' is not an attribute of {entity}")
+        robot = self.parameter(self.field(o, "robot_value", where, lambda x, w: x, required=True),
+                               where + ("robot_value",), None)
+        belief = self.parameter(self.field(o, "belief", where, lambda x, w: x, required=True),
+                                where + ("belief",), None)
+        whole = self.field(o, "whole_entity", where, self.boolean, False)
+        return Reason(case, action, name, params, agent, entity, attribute, robot, belief, whole)
 
     def objective_level(self, v: Any, where: tuple) -> tuple:
         pair = self.array(v, where)
