@@ -344,16 +344,38 @@ def compare(paths, task, costs, max_steps, max_depth, time_limit, threads, first
 @_with(scenario_args + plan_args + progress_args)
 @click.option("-o", "--output", required=True, type=click.Path(), help="plan.svg or plan.html")
 @click.option("--planner", type=click.Choice(["asp", "procedural"]), default="asp", show_default=True)
+@click.option("--contingent", is_flag=True,
+              help="Where the optimal result is a question, draw the plan of every answer "
+                   "(HTML: one foldable lane set per branch).")
+@click.option("--max-questions", type=click.IntRange(1, 10), default=None,
+              help="With --contingent: questions on the way from the root, at most (default 3).")
 @_fail_on_input_errors
 def render(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, progress,
-           output, planner):
+           output, planner, contingent, max_questions):
     """Draw the agents' streams on a time axis (SVG, or HTML with the decomposition tree)."""
-    from translator.presentation.render import check_output, render_file
+    from translator.presentation.render import check_output, render_contingent_file, render_file
+    if contingent:
+        _check_contingent(first, "html")
+        if not output.lower().endswith((".html", ".htm")):
+            raise click.BadParameter("a contingent plan is drawn as an HTML page: end the file "
+                                     "name with .html.", param_hint="'--output'")
+    elif max_questions is not None:
+        raise click.BadParameter("needs --contingent.", param_hint="'--max-questions'")
     domain = _load(paths, costs, task)
     check_output(output)
-    result = _planner(planner)(domain, _options(max_steps, max_depth, time_limit, threads, first, no_rule,
-                                                no_symmetry, progress, no_reduction=no_reduction))
-    render_file(domain, result, output)
+    options = _options(max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry,
+                       progress, no_reduction=no_reduction)
+    if contingent:
+        from translator.contingent import MAX_QUESTIONS_DEFAULT, plan_tree
+        from translator.plan import PlanResult
+        tree = plan_tree(domain, planner, options,
+                         MAX_QUESTIONS_DEFAULT if max_questions is None else max_questions)
+        if isinstance(tree, PlanResult):
+            render_file(domain, tree, output)
+        else:
+            render_contingent_file(domain, tree, output)
+    else:
+        render_file(domain, _planner(planner)(domain, options), output)
     click.echo(f"wrote {output}")
 
 

@@ -22,7 +22,12 @@ def table_rows(out: str) -> list[list[str]]:
 
 def test_text_table_has_one_column_per_agent_and_one_row_per_begin_time():
     out = text(make_domain(), ok_result())
-    rows = table_rows(out)
+    every = table_rows(out)
+    # a row with no time is the reason under the communication action above it
+    reason_rows = [r for r in every[1:] if not r[0]]
+    rows = [r for r in every if r[0]]
+    assert len(reason_rows) == 1 and reason_rows[0][1].startswith("why 1: information: HERAKLES does not know BLACK_TAPE.isIn")
+    assert every[2] == reason_rows[0]                           # right under the action
     assert rows[0] == ["time", "JIDO", "HERAKLES"]
     assert [r[0] for r in rows[1:]] == ["0", "2", "3"]          # begin times 0, 2, 3
     # the joint information action is in both columns of row 0, marked with its type

@@ -331,3 +331,27 @@ def test_contingent_tree_nests(tmp_path):
     page = path.read_text()
     assert 'data-depth="1"' in page and "asks again" in page
     assert page.count('<details class="branch"') == 2 * len(tree.branches)   # 1 + inner + the rest
+
+
+def test_render_contingent_command_draws_the_tree_of_solve_contingent(tmp_path):
+    """`hatp render --contingent` draws the tree solve --contingent gives: one branch section
+    per answer, with the answers of the JSON tree; an .svg output is a usage error."""
+    import json
+    import subprocess
+    import sys
+    scenario = os.path.join(ROOT, "scenarios", "clean_table_6_2.hatp")
+    tree = json.loads(subprocess.run([sys.executable, os.path.join(ROOT, "cli.py"), "solve", scenario,
+                                      "--contingent", "--format", "json"],
+                                     capture_output=True, text=True, cwd=ROOT, check=True).stdout)
+    out = tmp_path / "tree.html"
+    done = subprocess.run([sys.executable, os.path.join(ROOT, "cli.py"), "render", scenario,
+                           "--contingent", "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    page = out.read_text()
+    assert page.count('<details class="branch"') == len(tree["branches"]) >= 2
+    for branch in tree["branches"]:
+        assert f'data-answer="{branch["answer"]}"' in page
+    bad = subprocess.run([sys.executable, os.path.join(ROOT, "cli.py"), "render", scenario,
+                          "--contingent", "-o", str(tmp_path / "tree.svg")],
+                         capture_output=True, text=True, cwd=ROOT)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and ".html" in bad.stderr

@@ -19,7 +19,7 @@ import clingo
 
 from ..model import KNOWN, UNKNOWN
 from ..plan import PlanResult, Reason
-from .facts import Facts
+from .translate import Facts
 
 
 def read(symbols: Iterable[clingo.Symbol]) -> dict[str, dict]:
