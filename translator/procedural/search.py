@@ -826,6 +826,10 @@ class _BestQuestion:
     task: tuple = ()            # (name, args) of the task whose condition reads the variable
 
 
+# Planner._static_bounds: (the objects they were computed from, the bounds), a few domains
+_STATIC_BOUNDS: dict = {}
+
+
 class Planner:
     def __init__(self, domain: Domain, options: PlanOptions):
         self.w = World(domain)
@@ -845,9 +849,8 @@ class Planner:
         # each better plan on stderr (always with --time-limit: the anytime mode's report),
         # and a line now and then while none comes (translator/progress.py)
         self.progress = Progress("procedural", options.progress)
-        self.min_actions = self._min_actions()
-        self.min_cost = self._min_costs()
-        self.questions_possible = self._questions_possible()
+        self.min_actions, self.min_cost, copies_unknown = self._static_bounds()
+        self.questions_possible = self._questions_possible(copies_unknown)
         # interchangeable objects (Domain.interchangeable): each class member -> the one
         # before it; a binding may give a subtask a member only once that one is named
         self.before = domain.predecessors() if options.symmetry else {}
@@ -966,16 +969,42 @@ class Planner:
                 break
         return mc
 
-    def _questions_possible(self) -> bool:
+    def _static_bounds(self) -> tuple[dict[str, int], dict[str, Number], bool]:
+        """`_min_actions()`, `_min_costs()` and `_may_copy_unknown()`: what depends on the
+        domain's methods, actions, objects and cost functions and not on its initial values.
+        A warm caller (the planning service, a belief sweep) plans one domain under many
+        initial states, and these walks are about a third of a small plan's time, so they
+        are kept for the last few domains. An entry holds the very objects it was computed
+        from and serves only those (compared by identity): another domain never meets
+        another's bounds."""
+        d = self.w.domain
+        sources = (d.methods, d.actions, d.objects, d.types, d.problem)
+        key = tuple(id(x) for x in sources) + (d.costs_module, self.options.max_steps)
+        entry = _STATIC_BOUNDS.get(key)
+        if entry is not None and all(a is b for a, b in zip(entry[0], sources)):
+            return entry[1]
+        bounds = (self._min_actions(), self._min_costs(), self._may_copy_unknown())
+        if len(_STATIC_BOUNDS) >= 8:
+            _STATIC_BOUNDS.pop(next(iter(_STATIC_BOUNDS)))
+        _STATIC_BOUNDS[key] = (sources, bounds)
+        return bounds
+
+    def _questions_possible(self, copies_unknown: bool) -> bool:
         """Can a branch end with a question at all? (Only then must branches that cannot
-        complete within max_steps still be explored.)"""
+        complete within max_steps still be explored.) `copies_unknown`:
+        `_may_copy_unknown()`."""
         w = self.w
         if w.myself is None or w.domain.comm_action("question") is None:
             return False
         state = initial_state(w)
         if any(v == UNKNOWN for v in state.maps[w.myself].values()):
             return True
-        # an effect may copy an unknown value into myself's state
+        return copies_unknown
+
+    def _may_copy_unknown(self) -> bool:
+        """Whether an effect, or a communication action used as a task, may copy a belief
+        (perhaps unknown) into myself's state."""
+        w = self.w
         found = False
 
         def visit(x: Any) -> None:
