@@ -525,7 +525,8 @@ class _Gen:
                 if a.is_set:
                     vals = {self.random_value(a.value_type) for _ in range(self.int(1, 2))}
                     world += [InitialValue(o.name, a.name, None, "<<=", v) for v in sorted(vals, key=str)]
-                else:
+                elif not any(w.entity == o.name and w.attr == a.name for w in world):
+                    # the same variable drawn twice: the world block gives it one value
                     world.append(InitialValue(o.name, a.name, None, "=", self.random_value(a.value_type)))
         return init, world
 
