@@ -91,17 +91,18 @@ def ground_loops(paths, horizon=None, encodings=None):
     horizon(h); the horizon h and the loops, each a list of clingo symbols (None for an
     auxiliary atom). HatpError for bad input."""
     from translator.asp import solve as asp
+    from translator.asp.solve import program
     from translator.frontend import load_scenario
     from translator.options import PlanOptions
 
     domain, _ = load_scenario(tuple(paths))
-    enc_dir = asp.ENC_DIR
+    enc_dir = program.ENC_DIR
     if encodings:
-        asp.ENC_DIR = os.path.abspath(encodings)
+        program.ENC_DIR = os.path.abspath(encodings)
     try:
         session = asp.AspSession(domain, PlanOptions(first=True, tick_names=0))
     finally:
-        asp.ENC_DIR = enc_dir
+        program.ENC_DIR = enc_dir
     # the observer sees the ticks, not `base` (ground by the session already): base atoms
     # depend on no tick, so a loop through a tick never passes through them
     recorder = RuleRecorder()

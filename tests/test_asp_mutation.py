@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-import translator.asp.solve as S
+import translator.asp.solve.program as S
 import tests.test_asp_encoding as T
 
 MUTATIONS = {

@@ -10,6 +10,7 @@ import clingo
 import pytest
 
 import translator.asp.solve as S
+from translator.asp.solve.horizon import estimate, next_horizon
 from translator.asp.facts import reify
 from translator.asp.measure import clean_table
 from translator.frontend import load_scenario
@@ -30,23 +31,23 @@ def run_with(left):
 def test_the_estimate_stretches_the_work_left_as_the_work_done():
     # 48 ticks held 48 - 6 = 42 fewest ticks of work: the 6 left (two entries, 4 + 2) take
     # ceil(6 * 48 / 42) = 7
-    assert S._estimate(run_with((48, 4, 2)), 48, 48) == 55
-    assert S._estimate(run_with((10, 3)), 10, 10) == 15      # ceil(3 * 10 / 7) = 5
-    assert S._estimate(run_with((10, 1, 1, 1)), 10, 10) == 15
+    assert estimate(run_with((48, 4, 2)), 48, 48) == 55
+    assert estimate(run_with((10, 3)), 10, 10) == 15      # ceil(3 * 10 / 7) = 5
+    assert estimate(run_with((10, 1, 1, 1)), 10, 10) == 15
     # no leftwork of this horizon, or nothing done: no estimate
-    assert S._estimate(run_with(None), 48, 48) is None
-    assert S._estimate(run_with((47, 6)), 48, 48) is None
-    assert S._estimate(run_with((20, 30)), 20, 30) is None
-    assert S._estimate({}, 48, 48) is None
+    assert estimate(run_with(None), 48, 48) is None
+    assert estimate(run_with((47, 6)), 48, 48) is None
+    assert estimate(run_with((20, 30)), 20, 30) is None
+    assert estimate({}, 48, 48) is None
 
 
 def test_the_next_horizon_takes_the_estimate_between_two_more_and_half_again():
-    assert S._next_horizon(48, 272) == 72
-    assert S._next_horizon(48, 272, 55) == 55
-    assert S._next_horizon(48, 272, 100) == 72       # never past half again
-    assert S._next_horizon(48, 272, 48) == 50        # at least two more
-    assert S._next_horizon(48, 52, 60) == 52         # never past the cap
-    assert S._next_horizon(3, 272, None) == 5
+    assert next_horizon(48, 272) == 72
+    assert next_horizon(48, 272, 55) == 55
+    assert next_horizon(48, 272, 100) == 72       # never past half again
+    assert next_horizon(48, 272, 48) == 50        # at least two more
+    assert next_horizon(48, 52, 60) == 52         # never past the cap
+    assert next_horizon(3, 272, None) == 5
 
 
 def test_a_clean_table_with_handovers_goes_straight_to_the_ticks_it_needs(tmp_path):

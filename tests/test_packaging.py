@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from translator.asp import solve as S
+from translator.asp.solve import program as S
 from translator.errors import HatpError
 
 ROOT = Path(__file__).resolve().parent.parent
