@@ -13,6 +13,7 @@
 #include "beliefs.lp".
 #include "questions.lp".
 #include "schedule.lp".
+#include "penalties.lp".
 #include "social.lp".
 #include "objective.lp".
 #include "heuristic.lp".

@@ -1,8 +1,15 @@
 % ============================================================================ schedule (S19-S21)
-% Ground only when a wastedTime or intricateLinks rule needs the schedule (fact sched);
-% otherwise solve.py derives links, precedence and times from the reads and writes shown.
+% Causal links, precedence, begin and end times, each agent's stream, and the penalties of
+% wastedTime and intricateLinks. Ground in two programs (fact sched):
+% - the planner's, only when a wastedTime or intricateLinks rule needs the schedule;
+% - the plan's: after the search, the chosen model's events, reads and writes as facts with
+%   this file alone, ground once (translator/asp/solve/decode.py), which reads the plan's
+%   links, times, streams and these penalties from its atoms.
 % Keys: s(V) myself's state variable V, b(Ag,V) agent Ag's belief of V.
 #program step(k).
+% the variables the action reads: those show.lp reports, and those the translator found
+% static (sread), which only the schedule needs
+stepread(k,V) :- occurs(k,G), sread(G,V), sched.
 rd(k,s(V))    :- sched, stepread(k,V).
 rd(k,b(Ag,V)) :- sched, stepbread(k,Ag,V).
 wr(k,s(V))    :- sched, written(k,M,V), myself(M).
@@ -13,8 +20,9 @@ part(k,P)     :- sched, occurs(k,G), participant(G,P,I).
 % up to the last tick L at which X can be read (rdlast/2, from the translator's rdend/2)
 lw(X,k,k+1) :- needlinks, wr(k,X), rdlast(X,L), k < L.
 lw(X,I,k+1) :- lw(X,I,k), not wr(k,X), rdlast(X,L), k < L.
-% a causal link I -> k: k reads a variable whose last writer is I (one per pair)
-link(I,k) :- rd(k,X), lw(X,I,k).
+% a causal link I -> k: k reads X, whose last writer is I (causal/3: the link's variables)
+causal(I,k,X) :- rd(k,X), lw(X,I,k).
+link(I,k) :- causal(I,k,X).
 % precedence (S20): a causal link, a shared participant, or k writes what I read or wrote.
 % For the times, any earlier writer of what k reads may stand for the last one: it precedes
 % the last writer (both write the variable), so the latest end is the same.
@@ -41,12 +49,14 @@ firstp(A,k) :- part(k,A), not seen(A,k).
 seen(A,k+1) :- part(k,A).
 seen(A,k+1) :- seen(A,k).
 
-% intricateLinks (S22): each causal link between actions of different actors
-:~ intricate(N,W,Pri), link(I,k), actorof(I,A1), actorof(k,A2), A1 != A2. [W@Pri, N, I, k]
-% wastedTime (S22): end of the last - begin of the first - the durations of the stream,
-% as a sum of terms; the end of the last is known once the horizon is
-:~ wasted(N,A,W,Pri), firstp(A,k), begge(k,T). [-W@Pri, N, A, first, T]
-:~ wasted(N,A,W,Pri), part(k,A), lasts(k,D). [-W*D@Pri, N, A, k]
+% The penalties (S22), as terms penalty(N,W,Pri,T,k) of rule N: weight W at priority Pri
+% for the term T, derived at tick k (penalties.lp minimizes them; decode.py sums each rule's).
+% intricateLinks: each causal link between actions of different actors
+penalty(N,W,Pri,(I,k),k) :- intricate(N,W,Pri), link(I,k), actorof(I,A1), actorof(k,A2), A1 != A2.
+% wastedTime: end of the last - begin of the first - the durations of the stream, as a sum
+% of terms; the end of the last is known once the horizon is (hpenalty/5, below)
+penalty(N,-W,Pri,(A,first,T),k) :- wasted(N,A,W,Pri), firstp(A,k), begge(k,T).
+penalty(N,-W*D,Pri,(A,k),k) :- wasted(N,A,W,Pri), part(k,A), lasts(k,D).
 
 #program base.
 hasactor(G) :- actor(G,A).
@@ -60,4 +70,5 @@ rdlast(b(Ag,V),L) :- rdend(V,L), agent(Ag,I), not myself(Ag).
 #external hz(h).
 partafter(A,K,h) :- hz(h), part(K,A), part(K2,A), K2 > K.
 lastp(A,K,h) :- hz(h), part(K,A), not partafter(A,K,h).
-:~ wasted(N,A,W,Pri), lastp(A,K,h), endge(K,T). [W@Pri, N, A, last, T]
+% hpenalty(N,W,Pri,T,h): a penalty term of the horizon h (as penalty/5 of a tick)
+hpenalty(N,W,Pri,(A,last,T),h) :- wasted(N,A,W,Pri), lastp(A,K,h), endge(K,T).

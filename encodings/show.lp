@@ -1,11 +1,10 @@
 % ============================================================================ interface
-% What solve.py reads back: the events of each tick, the question, and the reads and writes
-% of each action (for causal links, precedence and the schedule, S19-S21). Reads the
-% translator found static (sread) are added by solve.py from the facts; they are ground
-% here only for the schedule (schedule.lp), which reads them in the solver.
+% What translator/asp/solve/decode.py reads back: the events of each tick, the question, the
+% reads and writes of each action (the facts of the plan's schedule program, schedule.lp),
+% and the social rules' penalty terms. Reads the translator found static (sread) are derived
+% by schedule.lp from the facts.
 #program step(k).
 stepread(k,V)     :- occurs(k,G), pre(G,R), reads(R,V,k).
-stepread(k,V)     :- occurs(k,G), sread(G,V), sched.
 stepread(k,V)     :- occurs(k,G), eguard(G,I,R,Pol), reads(R,V,k).
 stepread(k,V)     :- occurs(k,G), eff(G,I,Op,N,Tgt,A,VN), reads(N,V,k).
 stepread(k,V)     :- occurs(k,G), eff(G,I,Op,TB,Tgt,A,N), reads(N,V,k).
@@ -31,3 +30,5 @@ alive(k+1) :- nonempty(k+1).
 #show stepbread/3.
 #show written/3.
 #show leftwork/3.
+#show penalty/5.
+#show hpenalty/5.

@@ -18,8 +18,8 @@ seqnext(N,K,k) :- seqvis(N,k), lastvis(N,k,K).
 % the action at tick k matches step I of pattern N, with the values V of the variables
 % other steps share (seqstep/4: the translator's match of each step on the ground tasks)
 seqat(N,I,k,V) :- occurs(k,G), seqstep(N,I,G,V).
-:~ uhit(N,k-1), ustate(N,_,P,Pri). [P@Pri, N, k]
-:~ seqmatch(N,K,k), useq(N,P,Pri,_). [P@Pri, N, K]
+penalty(N,P,Pri,k,k) :- uhit(N,k-1), ustate(N,R,P,Pri).
+penalty(N,P,Pri,K,k) :- seqmatch(N,K,k), useq(N,P,Pri,Kind).
 
 #program horizon(h).
 % effortBalancing: weight * |effort(A) - effort(B)|, effort = the costs of the actions whose
@@ -30,7 +30,7 @@ seqat(N,I,k,V) :- occurs(k,G), seqstep(N,I,G,V).
 ge(N,A,B,h) :- cur(h), effort(N,A,B,W,Pri),
              #sum{ C,K : occurs(K,G), actor(G,A), rawcost(G,C) ; -C,K : occurs(K,G), actor(G,B), rawcost(G,C) } >= 0.
 lt(N,A,B,h) :- cur(h), effort(N,A,B,W,Pri), not ge(N,A,B,h).
-:~ ge(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,A), rawcost(G,C). [W*C@Pri, N, A, B, K]
-:~ ge(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,B), rawcost(G,C). [-W*C@Pri, N, A, B, K]
-:~ lt(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,B), rawcost(G,C). [W*C@Pri, N, A, B, K]
-:~ lt(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,A), rawcost(G,C). [-W*C@Pri, N, A, B, K]
+hpenalty(N,W*C,Pri,(A,B,K),h)  :- ge(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,A), rawcost(G,C).
+hpenalty(N,-W*C,Pri,(A,B,K),h) :- ge(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,B), rawcost(G,C).
+hpenalty(N,W*C,Pri,(A,B,K),h)  :- lt(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,B), rawcost(G,C).
+hpenalty(N,-W*C,Pri,(A,B,K),h) :- lt(N,A,B,h), effort(N,A,B,W,Pri), occurs(K,G), actor(G,A), rawcost(G,C).
