@@ -1,50 +1,33 @@
 """The best model read back as a PlanResult (the ASP planner's decoding).
 
-Decoding is bookkeeping, not planning: the model gives the events of each tick (which
-decomposition and linearization, which action, the question); Python replays the task list to
-name the tree nodes canonically (plan.py), and derives causal links, precedence and the
-schedule (S19-S21) from the reads and writes the model reports for each action.
+The answer set is the plan. The planner's model gives the events of each tick (which
+decomposition and linearization, which action, the question), each action's reads and writes,
+and the social rules' penalty terms (show.lp); its cost vector is the objective. The plan's
+schedule is read from a second, small program: the chosen model's events, reads and writes as
+facts with the rules of encodings/schedule.lp, ground once on that one plan, whose atoms are the
+causal links (causal/3), each action's begin and end (the thresholds begge/2, endge/2, in the
+translator's time quantum), the streams (part/2) and the penalty terms of wastedTime and
+intricateLinks. Python only names things: it replays the task list to number the tree nodes
+canonically (plan.py) and turns the atoms into the plan's fields (docs/architecture.md,
+"Decoding"). The validator (translator/validate.py) recomputes every plan independently.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any, Optional
+from typing import Optional
 
 import clingo
 
-from ...model import AGENT, KNOWN, UNKNOWN, AttrName, Domain, StrVal, EffortBalancing, WastedTime, IntricateLinks, UndesirableState, UndesirableSequence
+from ...model import AttrName, Domain
 from ...plan import Compound, Link, PlanResult, Primitive, Question
 from ..facts import Facts
-
-# --------------------------------------------------------------------------- values back
-
-def sym_value(s: clingo.Symbol, ns: int) -> Any:
-    if s.type == clingo.SymbolType.String:
-        return s.string
-    if s.type == clingo.SymbolType.Number:
-        return s.number
-    if s.name == "null":
-        return None
-    if s.name == "unknown":
-        return UNKNOWN
-    if s.name == "known":
-        return KNOWN
-    if s.name == "true":
-        return True
-    if s.name == "false":
-        return False
-    if s.name == "num":
-        v = Fraction(s.arguments[0].number, ns)
-        return int(v) if v.denominator == 1 else v
-    if s.name == "s":
-        return StrVal(s.arguments[0].string)
-    if s.name == "attr":
-        return AttrName(s.arguments[0].string)
-    return str(s)
+from . import program
 
 
 def var_name(v: clingo.Symbol, agent: Optional[str] = None) -> str:
+    """A state variable v(E,A) as the plan names it: E.A, or E(agent).A for an agent's belief."""
     e, a = v.arguments[0].string, v.arguments[1].string
     return f"{e}.{a}" if agent is None else f"{e}({agent}).{a}"
 
@@ -54,58 +37,72 @@ def _num(x: Fraction):
     return int(x) if x.denominator == 1 else x
 
 
-# --------------------------------------------------------------------------- decoding
+# --------------------------------------------------------------------------- the shown atoms
 
-def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
-    occurs: dict[int, str] = {}
-    choose: dict[int, int] = {}
-    skip: set[int] = set()
-    rlin: dict[int, int] = {}
-    lin: dict[int, dict[int, int]] = {}
-    ask = None
-    qaction = None
-    qagent = None
-    qv = None
-    uhits: list[tuple[str, int]] = []
-    seqs: list[tuple[str, int]] = []
-    reads: dict[int, set] = {}
-    writes: dict[int, set] = {}
-    me = facts.myself
+# the shown atoms that are the facts of the plan's schedule program
+EVENTS = ("occurs", "stepread", "stepbread", "written")
+
+
+@dataclass
+class Shown:
+    """The shown atoms of a model, by what they say."""
+    occurs: dict[int, str] = field(default_factory=dict)        # tick -> action
+    choose: dict[int, int] = field(default_factory=dict)        # tick -> decomposition
+    skip: set[int] = field(default_factory=set)                 # ticks of goal skips
+    rlin: dict[int, int] = field(default_factory=dict)          # position -> root index
+    lin: dict[int, dict[int, int]] = field(default_factory=dict)  # tick -> position -> subtask
+    ask: Optional[int] = None                                   # the question's tick
+    qaction: Optional[str] = None
+    qagent: Optional[str] = None
+    qv: Optional[clingo.Symbol] = None
+    events: list[clingo.Symbol] = field(default_factory=list)   # EVENTS atoms
+    terms: set[tuple] = field(default_factory=set)              # penalty terms (N, W, Pri, T)
+
+
+def dispatch(symbols) -> Shown:
+    """The one place where the shown atoms of a model are told apart (show.lp names them)."""
+    shown = Shown()
     for s in symbols:
         n, a = s.name, s.arguments
-        if n == "occurs":
-            occurs[a[0].number] = str(a[1])
-            static = facts.static_reads.get(str(a[1]))
-            if static:
-                reads.setdefault(a[0].number, set()).update(
-                    (None, clingo.parse_term(v)) for v in static)
+        if n in EVENTS:
+            shown.events.append(s)
+            if n == "occurs":
+                shown.occurs[a[0].number] = str(a[1])
         elif n == "choose":
-            choose[a[0].number] = a[1].number
+            shown.choose[a[0].number] = a[1].number
         elif n == "skip":
-            skip.add(a[0].number)
+            shown.skip.add(a[0].number)
         elif n == "rlin":
-            rlin[a[1].number] = a[0].number
+            shown.rlin[a[1].number] = a[0].number
         elif n == "lin":
-            lin.setdefault(a[0].number, {})[a[2].number] = a[1].number
+            shown.lin.setdefault(a[0].number, {})[a[2].number] = a[1].number
         elif n == "ask":
-            ask = a[0].number
+            shown.ask = a[0].number
         elif n == "qaction":
-            qaction = str(a[1])
+            shown.qaction = str(a[1])
         elif n == "qagent":
-            qagent = a[1].string
+            shown.qagent = a[1].string
         elif n == "qv":
-            qv = a[1]
-        elif n == "uhit":
-            uhits.append((a[0].string, a[1].number))
-        elif n == "seqmatch":
-            seqs.append((a[0].string, a[1].number))
-        elif n == "stepread":
-            reads.setdefault(a[0].number, set()).add((None, a[1]))
-        elif n == "stepbread":
-            reads.setdefault(a[0].number, set()).add((a[1].string, a[2]))
-        elif n == "written":
-            ag = a[1].string
-            writes.setdefault(a[0].number, set()).add((None if ag == me else ag, a[2]))
+            shown.qv = a[1]
+        elif n in ("penalty", "hpenalty"):
+            shown.terms.add(_term(s))
+    return shown
+
+
+def _term(s: clingo.Symbol) -> tuple:
+    """penalty(N,W,Pri,T,k) or hpenalty(N,W,Pri,T,h) as the weak constraint's tuple
+    (N, W, Pri, T): a term counts once whatever tick or horizon derived it (penalties.lp)."""
+    n, w, pri, t = s.arguments[:4]
+    return (n.string, w.number, pri.number, str(t))
+
+
+# --------------------------------------------------------------------------- decoding
+
+def decode(domain: Domain, facts: Facts, symbols, cost: dict, plan_facts: str = "") -> PlanResult:
+    """The plan of a model: its shown `symbols` and its cost vector `cost` (priority ->
+    cost, clasp's). plan_facts: the domain's facts the schedule program reads
+    (session.py, `schedule_facts`)."""
+    shown = dispatch(symbols)
 
     def prim(sym: str, pid: int, step: int) -> Primitive:
         gt = facts.tasks[sym]
@@ -118,42 +115,43 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
         return Primitive(id=pid, name=gt.name, parameters=tuple(gt.args), agents=tuple(agents),
                          communication=gt.comm, cost=facts.costs[sym], duration=(lo, hi), step=step)
 
-    if ask is not None:
-        p = prim(qaction, 1, 1)
+    if shown.ask is not None:
+        # a question ends the branch (S11): the plan is the question action alone, at time 0,
+        # and the objective the question's level (objective.lp: level top holds its cost)
+        p = prim(shown.qaction, 1, 1)
         p.communication = "question"
         p.begin, p.end = 0, p.duration[1]
-        gt = facts.tasks[qaction]
+        gt = facts.tasks[shown.qaction]
         ent, attr = gt.args[2], gt.args[3]
-        res = PlanResult(report="QUESTION", planner="asp", objective=[(1, p.cost)], cost=p.cost,
-                         primitives=[p], root=[1], makespan=p.end,
-                         streams={ag: ([1] if ag in p.agents else []) for ag in domain.agents},
-                         question=Question(agent=qagent, entity=ent,
-                                           attribute=attr.name if isinstance(attr, AttrName) else attr))
-        return res
+        return PlanResult(report="QUESTION", planner="asp",
+                          objective=[(1, _num(Fraction(cost.get(facts.top, 0), facts.unit)))],
+                          cost=p.cost, primitives=[p], root=[1], makespan=p.end,
+                          streams={ag: ([1] if ag in p.agents else []) for ag in domain.agents},
+                          question=Question(agent=shown.qagent, entity=ent,
+                                            attribute=attr.name if isinstance(attr, AttrName) else attr))
 
     # replay the task list: entries (task sym, parent node or None)
-    nodes: list[dict] = []
     roots: list[dict] = []
-    lst = [(facts.roots[rlin[i] - 1], None) for i in sorted(rlin)]
+    lst = [(facts.roots[shown.rlin[i] - 1], None) for i in sorted(shown.rlin)]
     prims: list[tuple[int, dict]] = []
     k = 1
     while lst:
         sym, parent = lst[0]
         siblings = parent["children"] if parent is not None else roots
         gt = facts.tasks[sym]
-        if k in skip:
+        if k in shown.skip:
             node = {"kind": "c", "sym": sym, "method": None, "children": []}
             siblings.append(node)
             lst.pop(0)
-        elif k in choose:
-            alt, dec, subs = facts.dls[choose[k]]
-            order = lin.get(k, {})
+        elif k in shown.choose:
+            alt, dec, subs = facts.dls[shown.choose[k]]
+            order = shown.lin.get(k, {})
             ch = [subs[order[i] - 1] for i in sorted(order)]
             node = {"kind": "c", "sym": sym, "method": alt, "children": []}
             siblings.append(node)
             lst = [(c, node) for c in ch] + lst[1:]
-        elif k in occurs:
-            asym = occurs[k]
+        elif k in shown.occurs:
+            asym = shown.occurs[k]
             node = {"kind": "p", "sym": asym, "tick": k, "children": []}
             siblings.append(node)
             prims.append((k, node))
@@ -190,9 +188,10 @@ def decode(domain: Domain, facts: Facts, symbols) -> PlanResult:
         num(r)
     result = PlanResult(report="OK", planner="asp", primitives=primitives, compounds=compounds,
                         root=[r["id"] for r in roots])
-    schedule(domain, facts, result, {i: reads.get(tick_of[i], set()) for i in tick_of},
-             {i: writes.get(tick_of[i], set()) for i in tick_of})
-    objective(domain, facts, result, uhits, seqs)
+    result.cost = _num(sum((Fraction(p.cost) for p in primitives), Fraction(0)))
+    sched = schedule_model(shown, plan_facts, max(tick_of.values(), default=0))
+    read_schedule(domain, facts, result, tick_of, sched)
+    read_objective(facts, result, cost, shown.terms | sched.terms)
     return result
 
 
@@ -205,96 +204,112 @@ def _method_name(domain, name, alt):
     return m.alternatives[alt].name
 
 
-def _vkey(domain, facts, agent, v):
-    return var_name(v, agent)
 
 
-def schedule(domain: Domain, facts: Facts, result: PlanResult, reads, writes) -> None:
-    """S19-S21: causal links, precedence, begin/end, makespan, streams."""
-    prims = result.primitives
-    last_writer: dict[tuple, int] = {}
-    links: list[Link] = []
-    ends: dict[int, Any] = {}
-    order = {}
-    for o_i, o in enumerate(domain.objects):
-        order[o.name] = o_i
+# --------------------------------------------------------------------------- the plan's schedule
+
+@dataclass
+class ScheduleAtoms:
+    """The atoms of the plan's schedule program (schedule.lp), by tick of the planner's model."""
+    causal: dict[tuple[int, int], list] = field(default_factory=dict)   # (I, k) -> keys X
+    begin: dict[int, int] = field(default_factory=dict)    # k -> the largest T of begge(k,T)
+    end: dict[int, int] = field(default_factory=dict)      # k -> the largest T of endge(k,T)
+    lasts: dict[int, int] = field(default_factory=dict)    # k -> the duration in quanta
+    part: dict[int, set] = field(default_factory=dict)     # k -> its participants
+    terms: set[tuple] = field(default_factory=set)         # penalty terms (N, W, Pri, T)
+
+
+def schedule_model(shown: Shown, plan_facts: str, last: int) -> ScheduleAtoms:
+    """Ground schedule.lp once on the plan: the domain's facts it reads, the model's events,
+    reads and writes (EVENTS) as facts, `sched` and `needlinks` (links and stream penalties
+    alike), and the last tick at which each variable can be read, the plan's last tick + 1
+    (the translator's rdend/2 bounds every branch's; this is the one plan's). Ticks 1..last,
+    the horizon `last` (hz(last) on). No choice is left: the program has one model."""
+    got = ScheduleAtoms()
+    if last == 0:
+        return got
+    written = {str(s.arguments[2]) for s in shown.events if s.name == "written"}
+    text = "\n".join([plan_facts, "sched.", "needlinks."]
+                     + [f"{s}." for s in shown.events]
+                     + [f"rdend({v},{last + 1})." for v in sorted(written)])
+    ctl = clingo.Control(["-W", "none"], logger=lambda code, msg: None)
+    ctl.add("base", [], text + "\n" + program.schedule_text())
+    ctl.ground([("base", [])] + [("step", [clingo.Number(k)]) for k in range(1, last + 1)]
+               + [("horizon", [clingo.Number(last)])])
+    ctl.assign_external(clingo.Function("hz", [clingo.Number(last)]), True)
+    with ctl.solve(yield_=True) as handle:
+        model = next(iter(handle))
+        symbols = model.symbols(atoms=True)
+    for s in symbols:
+        n, a = s.name, s.arguments
+        if n == "causal":
+            got.causal.setdefault((a[0].number, a[1].number), []).append(a[2])
+        elif n == "begge":
+            k, t = a[0].number, a[1].number
+            got.begin[k] = max(got.begin.get(k, 0), t)
+        elif n == "endge":
+            k, t = a[0].number, a[1].number
+            got.end[k] = max(got.end.get(k, 0), t)
+        elif n == "lasts":
+            got.lasts[a[0].number] = a[1].number
+        elif n == "part":
+            got.part.setdefault(a[0].number, set()).add(a[1].string)
+        elif n in ("penalty", "hpenalty"):
+            got.terms.add(_term(s))
+    return got
+
+
+def read_schedule(domain: Domain, facts: Facts, result: PlanResult, tick_of: dict,
+                  sched: ScheduleAtoms) -> None:
+    """S19-S21 from the schedule program's atoms: the causal links with their variables,
+    each action's begin and end, the makespan, the streams."""
+    id_of = {k: i for i, k in tick_of.items()}
+    # the time quantum: an action of D > 0 quanta lasts its longest duration hi = D quanta
+    # (facts.py: tdur/2); with no such action every time is 0
+    quantum = Fraction(0)
+    for k, d in sched.lasts.items():
+        if d > 0:
+            quantum = Fraction(result.primitives[id_of[k] - 1].duration[1]) / d
+            break
+    for p in result.primitives:
+        k = tick_of[p.id]
+        p.begin = _num(sched.begin.get(k, 0) * quantum)
+        p.end = _num(sched.end.get(k, 0) * quantum)
+    order = {o.name: i for i, o in enumerate(domain.objects)}
     agent_idx = {a: i for i, a in enumerate(domain.agents)}
 
-    def vsort(item):
-        ag, v = item
+    def item(x: clingo.Symbol) -> tuple:
+        """A key of schedule.lp, s(V) or b(Ag,V), as (agent or None, V)."""
+        return (None, x.arguments[0]) if x.name == "s" else (x.arguments[0].string, x.arguments[1])
+
+    def vsort(it):
+        ag, v = it
         e, a = v.arguments[0].string, v.arguments[1].string
         ob = domain.object(e)
         ai = [x.name for x in domain.attributes_of(ob.type)].index(a) if ob else 0
         return (order.get(e, 0), ai, -1 if ag is None else agent_idx.get(ag, 0))
 
-    for p in prims:
-        j = p.id
-        rd = {(ag, str(v)): (ag, v) for ag, v in reads[j]}
-        wr = {(ag, str(v)): (ag, v) for ag, v in writes[j]}
-        causal: dict[int, list] = {}
-        for key, item in rd.items():
-            i = last_writer.get(key)
-            if i is not None:
-                causal.setdefault(i, []).append(item)
-        preds = set(causal)
-        for q_ in prims[: j - 1]:
-            i = q_.id
-            if set(q_.agents) & set(p.agents):
-                preds.add(i)
-            else:
-                rdi = {(ag, str(v)) for ag, v in reads[i]}
-                wri = {(ag, str(v)) for ag, v in writes[i]}
-                if any(k in rdi or k in wri for k in wr):
-                    preds.add(i)
-        for i in sorted(causal):
-            items = sorted(causal[i], key=vsort)
-            links.append(Link(source=i, target=j, kind="causal",
-                              variables=[var_name(v, ag) for ag, v in items]))
-        begin = max((ends[i] for i in preds), default=0)
-        p.begin = begin
-        p.end = _num(Fraction(begin) + Fraction(p.duration[1]))
-        ends[j] = p.end
-        for key in wr:
-            last_writer[key] = j
+    links = []
+    for (i, k) in sorted(sched.causal, key=lambda ik: (ik[1], ik[0])):
+        items = sorted((item(x) for x in sched.causal[(i, k)]), key=vsort)
+        links.append(Link(source=id_of[i], target=id_of[k], kind="causal",
+                          variables=[var_name(v, ag) for ag, v in items]))
     result.links = links
-    result.makespan = max(ends.values(), default=0)
-    result.streams = {a: [p.id for p in prims if a in p.agents] for a in domain.agents}
+    result.makespan = max((p.end for p in result.primitives), default=0)
+    result.streams = {a: [p.id for p in result.primitives if a in sched.part.get(tick_of[p.id], ())]
+                      for a in domain.agents}
 
 
-def objective(domain: Domain, facts: Facts, result: PlanResult, uhits, seqs) -> None:
-    """S22 in the original units, from the plan (and the rule matches the model reports)."""
-    prims = result.primitives
-    result.cost = _num(sum((Fraction(p.cost) for p in prims), Fraction(0)))
-    levels: dict[int, Fraction] = {1: Fraction(result.cost)}
-    pens: dict[str, Fraction] = {}
-    for r in facts.rules:
-        levels.setdefault(r.priority, Fraction(0))
-        if isinstance(r, UndesirableState):
-            v = Fraction(r.penalty) * sum(1 for n, _ in uhits if n == r.name)
-        elif isinstance(r, UndesirableSequence):
-            v = Fraction(r.penalty) * sum(1 for n, _ in seqs if n == r.name)
-        elif isinstance(r, EffortBalancing):
-            eff = {a: Fraction(0) for a in r.agents}
-            for p in prims:
-                if p.agents and p.agents[0] in eff:
-                    eff[p.agents[0]] += Fraction(p.cost)
-            ags = list(r.agents)
-            v = Fraction(r.weight) * sum(abs(eff[ags[i]] - eff[ags[j]]) for i in range(len(ags))
-                                         for j in range(i + 1, len(ags)))
-        elif isinstance(r, WastedTime):
-            v = Fraction(0)
-            for a in r.agents:
-                st = [p for p in prims if a in p.agents]
-                if st:
-                    v += Fraction(max(p.end for p in st)) - Fraction(min(p.begin for p in st)) \
-                        - sum(Fraction(p.duration[1]) for p in st)
-            v *= Fraction(r.weight)
-        elif isinstance(r, IntricateLinks):
-            actor = {p.id: (p.agents[0] if p.agents else None) for p in prims}
-            v = Fraction(r.weight) * sum(1 for l in result.links if actor[l.source] != actor[l.target])
-        else:
-            continue
-        pens[r.name] = pens.get(r.name, Fraction(0)) + v
-        levels[r.priority] += v
-    result.penalties = {k: _num(v) for k, v in pens.items()}
-    result.objective = [(p, _num(levels[p])) for p in sorted(levels, reverse=True)]
+def read_objective(facts: Facts, result: PlanResult, cost: dict, terms: set) -> None:
+    """The objective is clasp's cost vector in the user's units (the priorities of the actions'
+    costs and of the rules kept; objective.lp's levels top and top+1 mark questions), and
+    each rule's penalty the sum of its terms' weights (penalties.lp), both divided by the
+    objective unit (S23)."""
+    unit = facts.unit
+    levels = sorted({1} | {r.priority for r in facts.rules}, reverse=True)
+    result.objective = [(p, _num(Fraction(cost.get(p, 0), unit))) for p in levels]
+    pens: dict[str, int] = {r.name: 0 for r in facts.rules}
+    for name, w, _pri, _t in terms:
+        if name in pens:
+            pens[name] += w
+    result.penalties = {name: _num(Fraction(v, unit)) for name, v in pens.items()}

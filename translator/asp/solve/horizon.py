@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import enum
 import time
-from typing import TYPE_CHECKING, Any, Optional
+from typing import TYPE_CHECKING, Optional
 
 from ...plan import PlanResult
 from ...progress import Progress
@@ -84,7 +84,7 @@ class HorizonSearch:
             stats["resolve_s"] = round(time.perf_counter() - start, 4)
         if self.best is None:
             return PlanResult(report="NO_PLAN", planner="asp", optimal=self.optimal, stats=stats)
-        result = decode(s.domain, s.facts, self.best["symbols"])
+        result = decode(s.domain, s.facts, self.best["symbols"], self.best["cost"], s.plan_facts)
         result.optimal = self.optimal
         result.stats = stats
         return result

@@ -130,7 +130,7 @@ MULTI_SHOT_NOTE = """\
 
 
 def program_text(domain: Domain, options: PlanOptions) -> str:
-    """Facts and encodings, as one clingo program. solve.py grounds `base`, then `step(k)`
+    """Facts and encodings, as one clingo program. The session grounds `base`, then `step(k)`
     for k = 1, 2, ... up to the horizon h + 1 and `horizon(h)`, solving with the externals
     stop(h+1) (a finished branch) and trunc(h+1) (the optimality proof), deepening h."""
     facts = reify(domain, options)
@@ -174,3 +174,49 @@ def later_parts(statements: list) -> dict:
     """(part, params) -> text of the live statements of the parts after `base` (step(k),
     horizon(h)), added to the Control before the first ground() call of those parts."""
     return prune.by_part([s for s in statements if s.part != "base"])
+
+
+# --------------------------------------------------------------------------- the plan's schedule
+
+SCHEDULE = "schedule.lp"    # the rules of the plan's schedule program (decode.py)
+_SCHEDULE_INPUTS: dict = {}
+
+
+def schedule_text() -> str:
+    """encodings/schedule.lp as the encodings text holds it: the rules of causal links,
+    precedence, times, streams and the schedule's penalties, ground in the planner's program
+    where a rule needs them and, once per plan, in the plan's schedule program."""
+    text = encodings_text()
+    mark = f"% ---- encodings/{SCHEDULE}\n"
+    start = text.find(mark)
+    if start < 0:
+        # the manifest is checked (encoding_names); a manifest without the schedule has none
+        return ""
+    end = text.find("\n% ---- encodings/", start + len(mark))
+    return text[start + len(mark):] if end < 0 else text[start + len(mark):end + 1]
+
+
+def schedule_inputs() -> tuple[tuple[str, int], ...]:
+    """The predicates schedule.lp reads and does not derive: the facts of the domain (and of
+    the plan: occurs/2, stepread/2, ...) its rules need."""
+    text = schedule_text()
+    got = _SCHEDULE_INPUTS.get(text)
+    if got is None:
+        table = prune.statements(text)
+        gives = {g for s in table for g in s.gives}
+        got = tuple(sorted({n for s in table for n in s.needs} - gives))
+        _SCHEDULE_INPUTS[text] = got
+    return got
+
+
+def schedule_facts(symbolic_atoms) -> str:
+    """The facts of a ground `base` that the schedule program reads (schedule_inputs), as
+    program text: taken once the planner's base is ground, so that decoding a plan never
+    touches the planner's Control (a time-limited round decodes while its planning thread
+    may still be in a clingo call)."""
+    out = []
+    for name, arity in schedule_inputs():
+        for atom in symbolic_atoms.by_signature(name, arity):
+            if atom.is_fact:
+                out.append(f"{atom.symbol}.")
+    return "\n".join(out)

@@ -87,6 +87,8 @@ class AspSession:
             self.ctl.add(part, list(params), text)
         self.ctl.ground([("base", [])])
         self.base_atoms = len(self.ctl.symbolic_atoms)
+        # the domain's facts the plan's schedule program reads (decode.py)
+        self.plan_facts = program.schedule_facts(self.ctl.symbolic_atoms)
         # the other parts only with the statements that can fire for these facts (prune.py)
         sa = self.ctl.symbolic_atoms
         possible = {(n, a) for n, a, _ in sa.signatures if next(iter(sa.by_signature(n, a)), None)}
@@ -407,7 +409,7 @@ class AspSession:
         stats["models"] = got[0].get("models", 0) if got is not None else 0
         if got is None or "symbols" not in got[0]:
             return PlanResult(report="NO_PLAN", planner="asp", optimal=False, stats=stats)
-        result = decode(self.domain, self.facts, got[0]["symbols"])
+        result = decode(self.domain, self.facts, got[0]["symbols"], got[0]["cost"], self.plan_facts)
         result.optimal = False
         result.stats = stats
         return result
