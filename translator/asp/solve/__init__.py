@@ -8,7 +8,6 @@ program for the rounds of the question/answer driver and for belief sweeps.
 from .program import (MULTI_SHOT_NOTE, encoding_names, encodings_dir, encodings_text,
                       program_text, split_encodings)
 from .session import AspSession, solve
-from .decode import decode
 
-__all__ = ["AspSession", "MULTI_SHOT_NOTE", "decode", "encoding_names", "encodings_dir",
-           "encodings_text", "program_text", "solve", "split_encodings"]
+__all__ = ["AspSession", "MULTI_SHOT_NOTE", "encoding_names", "encodings_dir", "encodings_text",
+           "program_text", "solve", "split_encodings"]

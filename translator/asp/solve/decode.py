@@ -98,10 +98,10 @@ def _term(s: clingo.Symbol) -> tuple:
 
 # --------------------------------------------------------------------------- decoding
 
-def decode(domain: Domain, facts: Facts, symbols, cost: dict, plan_facts: str = "") -> PlanResult:
+def decode(domain: Domain, facts: Facts, symbols, cost: dict, plan_facts: str) -> PlanResult:
     """The plan of a model: its shown `symbols` and its cost vector `cost` (priority ->
     cost, clasp's). plan_facts: the domain's facts the schedule program reads
-    (session.py, `schedule_facts`)."""
+    (program.schedule_facts, kept by the session once it has a model)."""
     shown = dispatch(symbols)
 
     def prim(sym: str, pid: int, step: int) -> Primitive:

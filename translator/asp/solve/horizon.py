@@ -139,6 +139,7 @@ class HorizonSearch:
         self.solve_s += self.complete_s
         self.models += run["models"]
         if "symbols" in run:
+            s.take_plan_facts()
             self.best = run
             s._best_so_far = (run, tuple(self.horizons))
         if not run["finished"]:

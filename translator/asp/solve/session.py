@@ -87,8 +87,7 @@ class AspSession:
             self.ctl.add(part, list(params), text)
         self.ctl.ground([("base", [])])
         self.base_atoms = len(self.ctl.symbolic_atoms)
-        # the domain's facts the plan's schedule program reads (decode.py)
-        self.plan_facts = program.schedule_facts(self.ctl.symbolic_atoms)
+        self.plan_facts: Optional[str] = None      # take_plan_facts()
         # the other parts only with the statements that can fire for these facts (prune.py)
         sa = self.ctl.symbolic_atoms
         possible = {(n, a) for n, a, _ in sa.signatures if next(iter(sa.by_signature(n, a)), None)}
@@ -107,6 +106,15 @@ class AspSession:
         self._variant_syms = {a: clingo.parse_term(a) for atoms in self.facts.variant_externals
                               for a in atoms}
         self._built = True
+
+    def take_plan_facts(self) -> None:
+        """Keep the domain's facts the plan's schedule program reads (decode.py), once, on the
+        planning thread between two solves: a model decoded after the planning thread was
+        abandoned (_so_far) must not read the Control that thread may still be using. Taken
+        when the first model is found, so that a run without one does not pay for them
+        (50 ms on the 16-tape clean-table)."""
+        if self.plan_facts is None:
+            self.plan_facts = program.schedule_facts(self.ctl.symbolic_atoms)
 
     def _stop(self, deadline: Optional[float]) -> bool:
         """Whether the planning thread stops here: its solve() returned without it, or the
