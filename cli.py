@@ -19,7 +19,7 @@ import time
 
 # --time-limit counts from the process's first line when the process is the command
 # (run_and_exit), else from main()'s call (click's test runner, a program calling main()):
-# translator/asp/solve.py, AspSession's `started`
+# translator/asp/solve/session.py, AspSession's `started`
 _STARTED = time.perf_counter()
 _COUNT_FROM_IMPORT = [False]      # set by run_and_exit for its one call of main()
 from typing import Callable, Optional

@@ -1,4 +1,4 @@
-"""--first below the last horizon (translator/asp/solve.py): the complete solve at a horizon
+"""--first below the last horizon (translator/asp/solve/horizon.py): the complete solve at a horizon
 gets a time slice; undecided, the horizon grows, unless no branch runs past it, and then it is
 solved again without a slice. The slices are forced to run out here (a solve given a slice
 returns undecided at once), which is what a slow refutation looks like to the loop."""

@@ -1,4 +1,4 @@
-"""The horizon after h (translator/asp/solve.py, docs/architecture.md "Horizons"): half as
+"""The horizon after h (translator/asp/solve/horizon.py, docs/architecture.md "Horizons"): half as
 many ticks again, or fewer, up to where the proof solve's branch would end if its work left
 stretched as its work so far did."""
 
