@@ -3,8 +3,8 @@
 % wastedTime and intricateLinks. Ground in two programs (fact sched):
 % - the planner's, only when a wastedTime or intricateLinks rule needs the schedule;
 % - the plan's: after the search, the chosen model's events, reads and writes as facts with
-%   this file alone, ground once (translator/asp/solve/decode.py), which reads the plan's
-%   links, times, streams and these penalties from its atoms.
+%   this file alone and the fact oneplan, ground once (translator/asp/solve/decode.py), which
+%   reads the plan's links, times and streams from its atoms (part plan(k), below).
 % Keys: s(V) myself's state variable V, b(Ag,V) agent Ag's belief of V.
 #program step(k).
 % the variables the action reads: those show.lp reports, and those the translator found
@@ -40,7 +40,7 @@ prec(I,k) :- wr(k,X), wr(I,X), I < k.
 % of the 8-tape clean-table's 720 k ground rules).
 lasts(k,D) :- sched, occurs(k,G), tdur(G,D).
 begge(k,T) :- prec(I,k), endge(I,T).
-endge(k,T) :- lasts(k,D), T = 1..D.
+endge(k,T) :- lasts(k,D), T = 1..D, not oneplan.
 endge(k,T+D) :- begge(k,T), lasts(k,D).
 actorof(k,A) :- sched, occurs(k,G), actor(G,A).
 actorof(k,none) :- sched, occurs(k,G), not hasactor(G).
@@ -72,3 +72,17 @@ partafter(A,K,h) :- hz(h), part(K,A), part(K2,A), K2 > K.
 lastp(A,K,h) :- hz(h), part(K,A), not partafter(A,K,h).
 % hpenalty(N,W,Pri,T,h): a penalty term of the horizon h (as penalty/5 of a tick)
 hpenalty(N,W,Pri,(A,last,T),h) :- wasted(N,A,W,Pri), lastp(A,K,h), endge(K,T).
+
+#program plan(k).
+% The plan's times (S21), in the schedule program of one plan only (fact oneplan): there every
+% time is known, so each begin is the latest end of a predecessor and each end the begin plus
+% the duration, as the thresholds above say of every plan. The thresholds are not ground there
+% (oneplan): once per quantum of each end and per predecessor, they were most of the work of
+% a long plan (40 actions of 999 and 1000 quanta: minutes; 0.02 s so).
+% latest(k,I,E): the latest end of a predecessor of k at a tick before I (0 if none)
+latest(k,1,0) :- lasts(k,D).
+latest(k,I+1,E) :- latest(k,I,E), I < k, not prec(I,k).
+latest(k,I+1,E) :- latest(k,I,E), I < k, prec(I,k), ends(I,F), F <= E.
+latest(k,I+1,F) :- latest(k,I,E), I < k, prec(I,k), ends(I,F), F > E.
+begins(k,B) :- latest(k,k,B).
+ends(k,B+D) :- begins(k,B), lasts(k,D).

@@ -35,11 +35,12 @@ def load(rel: str):
     return load_scenario((str(ROOT / rel),))[0]
 
 
-def drop(monkeypatch, rule: str) -> None:
-    """The encodings without `rule` (a statement of schedule.lp, as written)."""
+def drop(monkeypatch, rule: str, instead: str = "") -> None:
+    """The encodings without `rule` (a statement of schedule.lp, as written), or with the
+    rule `instead` in its place."""
     text = program.encodings_text()
     assert rule in text, rule
-    mutated = text.replace(rule, "% dropped: " + rule)
+    mutated = text.replace(rule, instead + "% dropped: " + rule)
     monkeypatch.setattr(program, "encodings_text", lambda: mutated)
 
 
@@ -52,19 +53,38 @@ def times(r):
 SCENARIO = "scenarios/clean_table_6_1.hatp"
 
 
-def test_the_times_are_the_thresholds_of_schedule_lp(monkeypatch):
+def test_the_times_are_the_plan_part_of_schedule_lp(monkeypatch):
     d = load(SCENARIO)
     whole = solve(d, OPTS)
     assert whole.report == "OK" and validate(d, whole, OPTS) == []
     assert any(p.begin > 0 for p in whole.primitives)
-    # an action ends when it begins plus its duration: without the rule it ends after its
-    # duration from time 0
-    drop(monkeypatch, "endge(k,T+D) :- begge(k,T), lasts(k,D).")
+    # an end is the begin plus the duration: with the end the duration alone, no action
+    # ends later than its duration and none begins later than the longest duration
+    drop(monkeypatch, "ends(k,B+D) :- begins(k,B), lasts(k,D).",
+         instead="ends(k,D) :- begins(k,B), lasts(k,D).\n")
     cut = solve(d, OPTS)
     assert [p.name for p in cut.primitives] == [p.name for p in whole.primitives]
-    assert times(cut) != times(whole)
     assert all(p.end == p.duration[1] for p in cut.primitives)
+    assert times(cut) != times(whole)
     assert validate(d, cut, OPTS) != []
+
+
+def test_a_long_plan_of_coprime_durations_is_decoded_without_the_thresholds():
+    # 60 actions of 999 and 1000 time units in a row: the search's thresholds would be
+    # ground once per unit of each end and per predecessor; the plan's part has one begin
+    # and one end per action
+    from tests.test_asp_encoding import dom
+    htn = """
+      action Step(Agent A) { preconditions { }; effects { }; cost { 1 }; duration { 1000 }; }
+      action Tick(Agent A) { preconditions { }; effects { }; cost { 1 }; duration { 999 }; }"""
+    n = 60
+    tasks = " ".join(f"{i}: {'Step' if i % 2 else 'Tick'}(R)" + (f" > {i - 1};" if i > 1 else ";")
+                     for i in range(1, n + 1))
+    d = dom("R = myself; H = new Agent;", htn, tasks)
+    r = solve(d, PlanOptions(max_steps=n + 4))
+    assert r.report == "OK" and r.makespan == 30 * 1000 + 30 * 999
+    assert [p.begin for p in r.primitives][:3] == [0, 1000, 1999]
+    assert validate(d, r, PlanOptions(max_steps=n + 4)) == []
 
 
 def test_the_links_are_the_causal_atoms_of_schedule_lp(monkeypatch):

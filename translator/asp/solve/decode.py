@@ -5,11 +5,11 @@ decomposition and linearization, which action, the question), each action's read
 and the social rules' penalty terms (show.lp); its cost vector is the objective. The plan's
 schedule is read from a second, small program: the chosen model's events, reads and writes as
 facts with the rules of encodings/schedule.lp, ground once on that one plan, whose atoms are the
-causal links (causal/3), each action's begin and end (the thresholds begge/2, endge/2, in the
-translator's time quantum), the streams (part/2) and the penalty terms of wastedTime and
-intricateLinks. Python only names things: it replays the task list to number the tree nodes
-canonically (plan.py) and turns the atoms into the plan's fields (docs/architecture.md,
-"Decoding"). The validator (translator/validate.py) recomputes every plan independently.
+causal links (causal/3), each action's begin and end (begins/2, ends/2, in the translator's
+time quantum) and the streams (part/2). Python only names things: it replays the task list to
+number the tree nodes canonically (plan.py) and turns the atoms into the plan's fields
+(docs/architecture.md, "Decoding"). The validator (translator/validate.py) recomputes every
+plan independently.
 """
 
 from __future__ import annotations
@@ -191,7 +191,7 @@ def decode(domain: Domain, facts: Facts, symbols, cost: dict, plan_facts: str) -
     result.cost = _num(sum((Fraction(p.cost) for p in primitives), Fraction(0)))
     sched = schedule_model(shown, plan_facts, max(tick_of.values(), default=0))
     read_schedule(domain, facts, result, tick_of, sched)
-    read_objective(facts, result, cost, shown.terms | sched.terms)
+    read_objective(facts, result, cost, shown.terms)
     return result
 
 
@@ -212,30 +212,33 @@ def _method_name(domain, name, alt):
 class ScheduleAtoms:
     """The atoms of the plan's schedule program (schedule.lp), by tick of the planner's model."""
     causal: dict[tuple[int, int], list] = field(default_factory=dict)   # (I, k) -> keys X
-    begin: dict[int, int] = field(default_factory=dict)    # k -> the largest T of begge(k,T)
-    end: dict[int, int] = field(default_factory=dict)      # k -> the largest T of endge(k,T)
+    begin: dict[int, int] = field(default_factory=dict)    # k -> B of begins(k,B), in quanta
+    end: dict[int, int] = field(default_factory=dict)      # k -> E of ends(k,E), in quanta
     lasts: dict[int, int] = field(default_factory=dict)    # k -> the duration in quanta
     part: dict[int, set] = field(default_factory=dict)     # k -> its participants
-    terms: set[tuple] = field(default_factory=set)         # penalty terms (N, W, Pri, T)
 
 
 def schedule_model(shown: Shown, plan_facts: str, last: int) -> ScheduleAtoms:
     """Ground schedule.lp once on the plan: the domain's facts it reads, the model's events,
-    reads and writes (EVENTS) as facts, `sched` and `needlinks` (links and stream penalties
-    alike), and the last tick at which each variable can be read, the plan's last tick + 1
-    (the translator's rdend/2 bounds every branch's; this is the one plan's). Ticks 1..last,
-    the horizon `last` (hz(last) on). No choice is left: the program has one model."""
+    reads and writes (EVENTS) as facts, `sched`, `needlinks` (the links of every plan),
+    `oneplan` (the times of part plan(k), not the search's thresholds), and the last tick at
+    which each variable can be read, the plan's last tick + 1 (the translator's rdend/2
+    bounds every branch's; this is the one plan's). Ticks 1..last, the horizon `last`. No
+    choice is left: the program has one model. The penalty terms it may derive are the
+    planner's model's already (a wastedTime or intricateLinks rule grounds schedule.lp there),
+    and are not read from here."""
     got = ScheduleAtoms()
     if last == 0:
         return got
     written = {str(s.arguments[2]) for s in shown.events if s.name == "written"}
-    text = "\n".join([plan_facts, "sched.", "needlinks."]
+    text = "\n".join([plan_facts, "sched.", "needlinks.", "oneplan."]
                      + [f"{s}." for s in shown.events]
                      + [f"rdend({v},{last + 1})." for v in sorted(written)])
     ctl = clingo.Control(["-W", "none"], logger=lambda code, msg: None)
     ctl.add("base", [], text + "\n" + program.schedule_text())
-    ctl.ground([("base", [])] + [("step", [clingo.Number(k)]) for k in range(1, last + 1)]
-               + [("horizon", [clingo.Number(last)])])
+    ticks = [clingo.Number(k) for k in range(1, last + 1)]
+    ctl.ground([("base", [])] + [("step", [k]) for k in ticks] + [("horizon", [clingo.Number(last)])]
+               + [(program.PLAN_PART, [k]) for k in ticks])
     ctl.assign_external(clingo.Function("hz", [clingo.Number(last)]), True)
     with ctl.solve(yield_=True) as handle:
         model = next(iter(handle))
@@ -244,18 +247,14 @@ def schedule_model(shown: Shown, plan_facts: str, last: int) -> ScheduleAtoms:
         n, a = s.name, s.arguments
         if n == "causal":
             got.causal.setdefault((a[0].number, a[1].number), []).append(a[2])
-        elif n == "begge":
-            k, t = a[0].number, a[1].number
-            got.begin[k] = max(got.begin.get(k, 0), t)
-        elif n == "endge":
-            k, t = a[0].number, a[1].number
-            got.end[k] = max(got.end.get(k, 0), t)
+        elif n == "begins":
+            got.begin[a[0].number] = a[1].number
+        elif n == "ends":
+            got.end[a[0].number] = a[1].number
         elif n == "lasts":
             got.lasts[a[0].number] = a[1].number
         elif n == "part":
             got.part.setdefault(a[0].number, set()).add(a[1].string)
-        elif n in ("penalty", "hpenalty"):
-            got.terms.add(_term(s))
     return got
 
 
@@ -273,8 +272,10 @@ def read_schedule(domain: Domain, facts: Facts, result: PlanResult, tick_of: dic
             break
     for p in result.primitives:
         k = tick_of[p.id]
-        p.begin = _num(sched.begin.get(k, 0) * quantum)
-        p.end = _num(sched.end.get(k, 0) * quantum)
+        if k not in sched.begin or k not in sched.end:
+            raise RuntimeError(f"the plan's schedule program gives no time to the action at tick {k}")
+        p.begin = _num(sched.begin[k] * quantum)
+        p.end = _num(sched.end[k] * quantum)
     order = {o.name: i for i, o in enumerate(domain.objects)}
     agent_idx = {a: i for i, a in enumerate(domain.agents)}
 

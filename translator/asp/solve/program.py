@@ -170,10 +170,15 @@ def live_statements(table: list, possible: set, step_rules: str) -> list:
     return prune.live(table, possible)
 
 
+# the part of schedule.lp that only the plan's schedule program grounds (decode.py)
+PLAN_PART = "plan"
+
+
 def later_parts(statements: list) -> dict:
     """(part, params) -> text of the live statements of the parts after `base` (step(k),
-    horizon(h)), added to the Control before the first ground() call of those parts."""
-    return prune.by_part([s for s in statements if s.part != "base"])
+    horizon(h)), added to the Control before the first ground() call of those parts; not
+    the plan's part (PLAN_PART), which the planner never grounds."""
+    return prune.by_part([s for s in statements if s.part not in ("base", PLAN_PART)])
 
 
 # --------------------------------------------------------------------------- the plan's schedule
