@@ -30,9 +30,10 @@ prec(I,k) :- rd(k,X), wr(I,X), I < k.
 prec(I,k) :- part(k,P), part(I,P), I < k.
 prec(I,k) :- wr(k,X), rd(I,X), I < k.
 prec(I,k) :- wr(k,X), wr(I,X), I < k.
-% times (S21) as thresholds, in the translator's time quantum (tdur/2): begge(k,T) "tick k's
-% action begins at T or later", endge(k,T) "ends at T or later" (T >= 1). Begin is the latest
-% end of a predecessor; end = begin + hi duration. (A #max aggregate here would be ground
+% times (S21) as thresholds for the search (the plan's program: part plan(k), below), in the
+% translator's time quantum (tdur/2): begge(k,T) "tick k's action begins at T or later",
+% endge(k,T) "ends at T or later" (T >= 1). Begin is the latest end of a predecessor;
+% end = begin + hi duration. (A #max aggregate here would be ground
 % once per possible value; thresholds are ground once per predecessor and value.)
 % lasts(k,D): the tick's action lasts D quanta. The ends are derived from it rather than from
 % occurs/2, whose actions at a tick are many and whose durations few (clean-table: two): from
@@ -77,8 +78,8 @@ hpenalty(N,W,Pri,(A,last,T),h) :- wasted(N,A,W,Pri), lastp(A,K,h), endge(K,T).
 % The plan's times (S21), in the schedule program of one plan only (fact oneplan): there every
 % time is known, so each begin is the latest end of a predecessor and each end the begin plus
 % the duration, as the thresholds above say of every plan. The thresholds are not ground there
-% (oneplan): once per quantum of each end and per predecessor, they were most of the work of
-% a long plan (40 actions of 999 and 1000 quanta: minutes; 0.02 s so).
+% (oneplan): once per quantum of each end and per predecessor, they would be most of the work
+% of a long plan (40 actions of 999 and 1000 quanta: minutes, against 0.02 s along the ticks).
 % latest(k,I,E): the latest end of a predecessor of k at a tick before I (0 if none)
 latest(k,1,0) :- lasts(k,D).
 latest(k,I+1,E) :- latest(k,I,E), I < k, not prec(I,k).
