@@ -161,24 +161,25 @@ def base_parts(table: list) -> dict:
     return prune.by_part(table, ("base",))
 
 
-def live_statements(table: list, possible: set, step_rules: str) -> list:
-    """The statements that can fire once `base` is ground with atoms of the predicates
-    `possible` (prune.py); the facts' step rules give their heads' predicates too."""
-    extra = prune.read_statements("#program step(k).\n" + step_rules)
-    possible = set(possible)
-    possible.update(g for s in extra for g in s.gives)
-    return prune.live(table, possible)
-
-
 # the part of schedule.lp that only the plan's schedule program grounds (decode.py)
 PLAN_PART = "plan"
 
 
+def live_statements(table: list, possible: set, step_rules: str) -> list:
+    """The planner's statements that can fire once `base` is ground with atoms of the
+    predicates `possible` (prune.py); the facts' step rules give their heads' predicates too.
+    Not those of the plan's part (PLAN_PART), which only the plan's schedule program grounds:
+    the per-tick rewriting (ticks.py) would mirror every step atom such a part reads."""
+    extra = prune.read_statements("#program step(k).\n" + step_rules)
+    possible = set(possible)
+    possible.update(g for s in extra for g in s.gives)
+    return prune.live([s for s in table if s.part != PLAN_PART], possible)
+
+
 def later_parts(statements: list) -> dict:
     """(part, params) -> text of the live statements of the parts after `base` (step(k),
-    horizon(h)), added to the Control before the first ground() call of those parts; not
-    the plan's part (PLAN_PART), which the planner never grounds."""
-    return prune.by_part([s for s in statements if s.part not in ("base", PLAN_PART)])
+    horizon(h)), added to the Control before the first ground() call of those parts."""
+    return prune.by_part([s for s in statements if s.part != "base"])
 
 
 # --------------------------------------------------------------------------- the plan's schedule
