@@ -218,6 +218,10 @@ class ScheduleAtoms:
     part: dict[int, set] = field(default_factory=dict)     # k -> its participants
 
 
+# what decode reads of the plan's schedule program (its facts are many: the domain's actions)
+SCHEDULE_SHOWN = "#show causal/3. #show begins/2. #show ends/2. #show lasts/2. #show part/2.\n"
+
+
 def schedule_model(shown: Shown, plan_facts: str, last: int) -> ScheduleAtoms:
     """Ground schedule.lp once on the plan: the domain's facts it reads, the model's events,
     reads and writes (EVENTS) as facts, `sched`, `needlinks` (the links of every plan),
@@ -235,14 +239,14 @@ def schedule_model(shown: Shown, plan_facts: str, last: int) -> ScheduleAtoms:
                      + [f"{s}." for s in shown.events]
                      + [f"rdend({v},{last + 1})." for v in sorted(written)])
     ctl = clingo.Control(["-W", "none"], logger=lambda code, msg: None)
-    ctl.add("base", [], text + "\n" + program.schedule_text())
+    ctl.add("base", [], text + "\n" + SCHEDULE_SHOWN + program.schedule_text())
     ticks = [clingo.Number(k) for k in range(1, last + 1)]
     ctl.ground([("base", [])] + [("step", [k]) for k in ticks] + [("horizon", [clingo.Number(last)])]
                + [(program.PLAN_PART, [k]) for k in ticks])
     ctl.assign_external(clingo.Function("hz", [clingo.Number(last)]), True)
     with ctl.solve(yield_=True) as handle:
         model = next(iter(handle))
-        symbols = model.symbols(atoms=True)
+        symbols = model.symbols(shown=True)
     for s in symbols:
         n, a = s.name, s.arguments
         if n == "causal":
