@@ -1,5 +1,5 @@
 % ============================================================================ manifest
-% The encodings of HATP-ASP, in the order the planner reads them. translator/asp/solve.py
+% The encodings of HATP-ASP, in the order the planner reads them. translator/asp/solve/program.py
 % takes its list of files from the #include lines of this file (and nothing else from it), so
 % a file not named here is not part of the planner. The facts of a scenario are the part of
 % `hatp translate`'s output before "% ---- encodings/"; clingo reads them with this file as
@@ -13,6 +13,7 @@
 #include "beliefs.lp".
 #include "questions.lp".
 #include "schedule.lp".
+#include "penalties.lp".
 #include "social.lp".
 #include "objective.lp".
 #include "heuristic.lp".

@@ -17,7 +17,7 @@ from typing import Optional
 MAX_STEPS = 10_000
 # --threads. clasp takes up to 64 threads, each with a configuration of its portfolio; the
 # 15th of them searches with lookahead, which the planner's domain heuristic
-# (--heuristic=Domain, asp/solve.py) refuses ("Heuristic requires lookback strategy!"), so
+# (--heuristic=Domain, asp/solve/program.py) refuses ("Heuristic requires lookback strategy!"), so
 # 14 is the most the planner can run.
 MAX_THREADS = 14
 

@@ -13,11 +13,12 @@ The encodings show, per tick k of a communication action or a question:
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Any, Iterable
 
 import clingo
 
-from ..model import KNOWN, UNKNOWN
+from ..model import KNOWN, UNKNOWN, AttrName, StrVal
 from ..plan import PlanResult, Reason
 from .translate import Facts
 
@@ -40,8 +41,33 @@ def read(symbols: Iterable[clingo.Symbol]) -> dict[str, dict]:
     return out
 
 
+def sym_value(s: clingo.Symbol, ns: int) -> Any:
+    """The model value of a value term of the facts (translate/values.py writes them)."""
+    if s.type == clingo.SymbolType.String:
+        return s.string
+    if s.type == clingo.SymbolType.Number:
+        return s.number
+    if s.name == "null":
+        return None
+    if s.name == "unknown":
+        return UNKNOWN
+    if s.name == "known":
+        return KNOWN
+    if s.name == "true":
+        return True
+    if s.name == "false":
+        return False
+    if s.name == "num":
+        v = Fraction(s.arguments[0].number, ns)
+        return int(v) if v.denominator == 1 else v
+    if s.name == "s":
+        return StrVal(s.arguments[0].string)
+    if s.name == "attr":
+        return AttrName(s.arguments[0].string)
+    return str(s)
+
+
 def _value(atoms: dict, k: int, who: str, ns: int) -> Any:
-    from .solve import sym_value
     x = atoms["val"].get((k, who))
     if x is None:
         return UNKNOWN
