@@ -73,7 +73,7 @@ def test_a_long_plan_of_coprime_durations_is_decoded_without_the_thresholds():
     # 60 actions of 999 and 1000 time units in a row: the search's thresholds would be
     # ground once per unit of each end and per predecessor; the plan's part has one begin
     # and one end per action
-    from tests.test_asp_encoding import dom
+    from test_asp_encoding import dom
     htn = """
       action Step(Agent A) { preconditions { }; effects { }; cost { 1 }; duration { 1000 }; }
       action Tick(Agent A) { preconditions { }; effects { }; cost { 1 }; duration { 999 }; }"""
@@ -161,7 +161,7 @@ def test_a_time_limited_session_rebuilt_by_an_answer_plans_with_the_answer():
     # an answer outside the values the translator foresaw builds the program again; with a
     # time limit the build happens on the next round's planning thread, from the answered
     # domain (tests/test_asp_encoding.py has the round without a limit)
-    from tests.test_asp_encoding import ACTIONS, BASE, COMM, dom
+    from test_asp_encoding import ACTIONS, BASE, COMM, dom
     from translator.asp.solve import AspSession
     d = dom(BASE + "T1(R).isIn = unknown; T1(H).isIn = known;", ACTIONS + COMM, "1: Look(H, T1);")
     s = AspSession(d, dataclasses.replace(PlanOptions(max_steps=12), time_limit=30))
