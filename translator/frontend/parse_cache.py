@@ -32,8 +32,8 @@ from ..model import Domain
 _HERE = Path(__file__).resolve().parent
 # what the pickled model depends on: the parser and its grammar, the model's classes (paths
 # relative to the translator package)
-_SOURCES = ("frontend/parser.py", "frontend/grammar.lark", "model.py", "errors.py",
-            "frontend/lark_import.py", "frontend/parse_cache.py", "cache/files.py")
+_SOURCES = ("frontend/parser.py", "frontend/hatp_builder.py", "frontend/grammar.lark", "model.py",
+            "errors.py", "frontend/lark_import.py", "frontend/parse_cache.py", "cache/files.py")
 
 
 def _enabled() -> bool:

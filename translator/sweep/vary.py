@@ -43,7 +43,7 @@ from ..errors import HatpError
 from ..frontend.lark_import import PatternStr, Token, Tree, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from ..model import KNOWN, UNKNOWN, Domain, InitialValue, Pos
 from ..frontend.parse_cache import lark_parser
-from ..frontend.parser import _Builder
+from ..frontend.hatp_builder import Builder
 
 _GRAMMAR = Path(__file__).with_name("vary.lark")
 _LARK = None
@@ -141,7 +141,7 @@ def parse_vary(text: str, filename: str, base: Domain) -> VarySpec:
     if base.myself is None:
         raise HatpError(Pos(filename, 1, 1), "the scenario declares no myself, so no agent has "
                                              "beliefs of its own to vary (expected 'X = myself;')")
-    b = _Builder(filename, text)
+    b = Builder(filename, text)
     b.load_names(base)
     stmts = [c for c in tree.children if c.data != "world"]
     worlds = [c for c in tree.children if c.data == "world"]
@@ -184,7 +184,7 @@ def parse_vary(text: str, filename: str, base: Domain) -> VarySpec:
     return spec
 
 
-def _entry(b: _Builder, text: str, tree: Tree, base: Domain, answers, scenario_world) -> Entry:
+def _entry(b: Builder, text: str, tree: Tree, base: Domain, answers, scenario_world) -> Entry:
     target, *rest = tree.children
     alts_tree = rest[-1]
     op = "=" if tree.data == "vary_assign" else "<<="
