@@ -3,7 +3,7 @@ belief of another agent that differs from myself's (what communication will be a
 
 from __future__ import annotations
 
-from ..frontend.checks import COMM_KINDS, initial_beliefs
+from ..frontend.beliefs import COMM_KINDS, initial_beliefs
 from ..model import (AGENT, Domain, EffortBalancing, IntricateLinks, UndesirableSequence,
                     UndesirableState)
 from ..frontend.printer import number, subtask, value
