@@ -23,7 +23,7 @@ from pathlib import Path
 import pytest
 
 from translator.frontend.load import MAX_INPUT_BYTES
-from translator.frontend.hddl import MAX_NESTING as HDDL_MAX_NESTING
+from translator.frontend.hddl_sexp import MAX_NESTING as HDDL_MAX_NESTING
 from translator.frontend.parser import MAX_NESTING
 from translator.plan import MAX_JSON_DEPTH
 

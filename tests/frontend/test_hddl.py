@@ -18,8 +18,9 @@ import pytest
 from translator.errors import HatpError
 from translator.presentation import output
 from translator.asp.solve import solve as asp_solve
-from translator.frontend.hddl import (HOLDS, WORLD, parse_hddl, read_sexps, read_sexps_lalr, tuple_attr,
-                             tuple_type)
+from translator.frontend.hddl import parse_hddl
+from translator.frontend.hddl_declarations import HOLDS, WORLD, tuple_attr, tuple_type
+from translator.frontend.hddl_sexp import read_sexps, read_sexps_lalr
 from translator.model import (And, Assign, Binding, Compare, ForallEff, IfEff, Lit, Member, Not,
                               ObjRef, Quant, SetAdd, SetRemove, Var)
 from translator.options import PlanOptions

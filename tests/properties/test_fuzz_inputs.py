@@ -27,7 +27,8 @@ from mutations import KINDS, apply_mutation
 from translator.frontend.checks import check_domain
 from translator.errors import HatpError
 from translator.frontend.load import load_scenario
-from translator.frontend.hddl import _lark as hddl_lark, parse_hddl
+from translator.frontend.hddl import parse_hddl
+from translator.frontend.hddl_sexp import _lark as hddl_lark
 from translator.options import PlanOptions
 from translator.plan import parse_plan_text, to_json
 from translator.procedural.search import solve as procedural
