@@ -1,4 +1,4 @@
-"""The HDDL front end (translator/frontend/hddl.py): the IPC 2020 files, the feature tests as unit tests
+"""The HDDL front end (translator/frontend/hddl.py and hddl_*.py): the IPC 2020 files, the feature tests as unit tests
 of the model they give, the predicate mapping, errors, and small plans checked by the validator.
 
 Fast by default (a few seconds): every domain file and the first two problems of each IPC domain

@@ -95,7 +95,7 @@ def _lark() -> Lark:
 
 
 # The deepest parentheses may nest (docs/hddl.md, "Limits"). The reader below is iterative, but
-# what reads its lists (this module, the checks, both planners, the validator) recurses;
+# what reads its lists (the HDDL reader, the checks, both planners, the validator) recurses;
 # refusing deeper text here, once, keeps every later walk within Python's recursion limit.
 # The IPC 2020 files nest at most 5 levels; the whole pipeline is tested at this depth
 # (tests/cli/test_no_traceback.py).

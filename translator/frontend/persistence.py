@@ -6,7 +6,7 @@ Why: HDDL methods often bind a parameter that only a later action constrains. In
 only `pick_up`, under `load`, needs `(at ?p ?l1)`. A planner that decomposes depth first
 finds that out after planning the whole drive to ?l1, for every ?l1. But the drive only
 moves vehicles, and ?p is a package: `(at ?p ?l1)` holds at `pick_up` exactly when it holds
-at the choice of the method. Checked there (as a binding filter, hddl.py), it fixes ?l1.
+at the choice of the method. Checked there (as a binding filter, hddl_formulas.py), it fixes ?l1.
 
 Soundness (docs/hddl.md): a method's subtasks are done contiguously in their order (S14, and
 without belief management nothing else runs in between, S3), so a condition that must hold
@@ -30,7 +30,7 @@ from ..model import (Action, And, Assign, AttrRef, Compare, Cond, ForallEff, IfE
 
 @dataclass
 class MethodInfo:
-    """What the analysis needs of one method (hddl.py's first pass)."""
+    """What the analysis needs of one method (hddl_formulas.py's first pass)."""
     task: str                          # the compound task's name
     subtasks: tuple[Subtask, ...]
     at_start: tuple[Cond, ...]         # checked at the choice, over the task's parameters only

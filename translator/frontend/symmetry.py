@@ -1,8 +1,8 @@
 """Interchangeable objects of an HDDL problem: classes of objects that any permutation maps
 to the same problem.
 
-Why: HDDL methods bind parameters the task does not give (hddl.py binds them like SELECT),
-and a planner tries every candidate. Where objects are alike, most candidates are the same
+Why: HDDL methods bind parameters the task does not give (hddl_formulas.py binds them like
+SELECT), and a planner tries every candidate. Where objects are alike, most candidates are the same
 branch under another name. Childsnack p05 has 17 sandwiches that no fact tells apart, 8
 gluten-free and 5 other breads, contents likewise, and 3 trays: `serve` has 3,264 candidate
 decompositions per child, and every plan has 17! renamings of its sandwiches alone.
