@@ -31,6 +31,7 @@ def tuple_type(pred: str) -> str:
 def tuple_attr(i: int) -> str:
     return f"__a{i}"
 
+
 # --------------------------------------------------------------------------- declarations
 
 @dataclass
@@ -97,7 +98,6 @@ class Scope:
 
 class DeclarationReader:
     """What the domain and problem files declare (the first pass of parse_hddl)."""
-
 
     def __init__(self) -> None:
         self.types: dict[str, str] = {}           # low -> name

@@ -514,4 +514,3 @@ class FormulaReader(DeclarationReader):
             return Or(())
         t = self.fresh("is")
         return Quant("exist", want, t, And((Compare("==", Var(t), term, pos),)), TRUE, pos)
-

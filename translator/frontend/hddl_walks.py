@@ -1,8 +1,8 @@
 """Small functions over the HDDL reader's s-expressions and the model's conditions: the
 conjuncts of a formula, the variables it mentions, the attributes and free variables of a
 condition, conjunctions flattened, numbers, the order in which a method's free variables are
-bound, and the acyclicity of a task network's ordering constraints. They read and return values
-and change nothing.
+bound, and the acyclicity of a task network's ordering constraints (a HatpError at a cycle).
+They change nothing they are given.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from typing import Optional, Union
 from .hddl_declarations import Scope, err
 from .hddl_sexp import Atom, SExp, SList
 from ..model import And, AttrRef, Compare, Cond, Member, Not, Or, Quant, Var
+
 
 def as_and(c: Cond) -> And:
     return c if isinstance(c, And) else And((c,))
@@ -166,4 +167,3 @@ def check_acyclic(afters: list[list[int]], node) -> None:
 
     for i in range(len(afters)):
         visit(i)
-

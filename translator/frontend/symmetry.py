@@ -170,4 +170,3 @@ def with_classes(domain: Domain, composites: dict[str, tuple[str, tuple[str, ...
     """The domain with its interchangeable classes recorded (Domain.interchangeable)."""
     classes = interchangeable_classes(domain, composites) if enabled else ()
     return dataclasses.replace(domain, interchangeable=classes) if classes else domain
-

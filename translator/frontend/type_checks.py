@@ -3,10 +3,11 @@
 `TypeChecker(domain)` knows the declared types, objects and attributes; its checks raise a
 HatpError at the model node concerned for the first thing that is wrong: an undeclared type,
 object, variable or attribute, values of different categories compared or assigned (a string,
-a bool, a number, an entity: values of different categories never compare equal), an entity
-of a type that is neither a subtype nor a supertype of the one needed, an effect on a static
-attribute or of the wrong kind for a set, a belief form without myself, a cost, duration or
-order expression that reads a dynamic attribute (S24) or a number outside the supported range.
+a bool, a number, an entity: values of different categories never compare equal), an object
+not of the type needed or a variable of a type that is neither a subtype nor a supertype of
+it, an effect on a static attribute or of the wrong kind for a set, a belief form without
+myself, a cost, duration or order expression that reads a belief or a dynamic attribute (S24)
+or holds a number outside the supported range.
 checks.py's domain walk (`check_domain`) is built on it.
 """
 
