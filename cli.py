@@ -109,7 +109,7 @@ def _planner(name: str):
             _RETAINED.append(session)
             return session.solve()
     else:
-        from translator.procedural.search import solve
+        from translator.procedural import solve
     return solve
 
 

@@ -216,7 +216,9 @@ def shared_prefix(domain: Domain, told: list[tuple[str, str, Value, str]], tree:
 def _executable(domain: Domain, told, question: PlanResult, steps) -> int:
     """How many of `steps` can be executed before the question (shared_prefix)."""
     from .driver import with_answer
-    from .procedural.search import Evaluation, Executor, World, initial_state, question_for
+    from .procedural.effects import Executor
+    from .procedural.evaluation import Evaluation, question_for
+    from .procedural.world import World, initial_state
     q = question.question
     d = domain
     for e, a, v, agent in told:

@@ -208,7 +208,7 @@ class _ProceduralSession:
         self.options = options
 
     def solve(self) -> PlanResult:
-        from .procedural.search import solve
+        from .procedural import solve
         return solve(self.domain, self.options)
 
     def answer(self, entity: str, attr: str, value: Value, agent: str) -> None:

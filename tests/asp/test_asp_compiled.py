@@ -26,7 +26,7 @@ from translator.asp.translate.effects import EffectWriter
 from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.frontend.parser import parse_hatp
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 
 # Do writes I.v twice and touches I.s three times: only the last write per variable and per
 # element counts, and Check can run only if that was resolved so. Fix is guarded (an IF), so

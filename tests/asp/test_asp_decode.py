@@ -21,7 +21,7 @@ from translator.asp.solve.decode import decode
 from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
 from translator.frontend.parser import parse_hatp
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 from translator.validator.validate import validate
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -18,7 +18,7 @@ from translator.asp.translate import domain_facts
 from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.frontend.parser import parse_hatp
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 
 TEXT = """
 factdatabase {

@@ -13,7 +13,7 @@ from translator.asp.solve import solve as asp_solve
 from translator.frontend.load import load_scenario
 from translator.model import ForallEff
 from translator.options import PlanOptions
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 
 H, A, J = "HERAKLES_HUMAN", "ATHENA_HUMAN", "JIDO_ROBOT"
 

@@ -15,7 +15,7 @@ from translator.asp.translate import reify
 from translator.asp.measure import clean_table
 from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 
 
 def run_with(left):

@@ -11,7 +11,7 @@ import pytest
 from translator.asp.translate import projection, translate
 from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural.search import solve as procedural_plan
+from translator.procedural import solve as procedural_plan
 
 from conftest import IPC, ipc_files
 

@@ -15,7 +15,7 @@ from translator.asp.translate import reify, translate
 from translator.asp.translate.effects import EffectWriter
 from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -163,7 +163,7 @@ SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp")))
 @pytest.mark.parametrize("path", SCENARIOS, ids=os.path.basename)
 def test_every_scenario_renders(path, tmp_path):
     from translator.frontend import load as frontend
-    from translator.procedural.search import solve
+    from translator.procedural import solve
     costs = path[:-5] + "_costs.py"
     domain, _ = frontend.load_scenario((path,), costs=costs if os.path.exists(costs) else None)
     result = solve(domain)
@@ -191,7 +191,7 @@ def test_cli_render_writes_both_formats(tmp_path):
 
 def _solved(path, planner="procedural"):
     from translator.frontend import load as frontend
-    from translator.procedural.search import solve
+    from translator.procedural import solve
     costs = path[:-5] + "_costs.py"
     domain, _ = frontend.load_scenario((path,), costs=costs if os.path.exists(costs) else None)
     if planner == "asp":
@@ -288,7 +288,7 @@ def contingent_6_2():
     the scenario answered with each value the attribute may take."""
     from translator.driver import answer_choices, with_answer
     from translator.plan import Branch, Contingent
-    from translator.procedural.search import solve
+    from translator.procedural import solve
     domain, q = _solved(os.path.join(ROOT, "scenarios", "clean_table_6_2.hatp"))
     assert q.report == "QUESTION"
     branches = []

@@ -91,7 +91,7 @@ _HOVERED = """([x, y]) => {
 
 
 def _solve(path):
-    from translator.procedural.search import solve
+    from translator.procedural import solve
     costs = path[:-5] + "_costs.py"
     domain, _ = frontend.load_scenario((path,), costs=costs if os.path.exists(costs) else None)
     return domain, solve(domain)

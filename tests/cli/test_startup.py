@@ -24,7 +24,7 @@ def test_solve_imports_only_what_it_needs():
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                          text=True, check=True)
     loaded = set(out.stderr.split())
-    for unneeded in ("translator.validator.validate", "translator.presentation.render", "translator.procedural.search",
+    for unneeded in ("translator.validator.validate", "translator.presentation.render", "translator.procedural",
                      "translator.frontend.hddl", "translator.frontend.printer", "translator.presentation.summary",
                      "translator.validator.compare", "translator.driver", "hypothesis"):
         assert unneeded not in loaded, unneeded

@@ -23,7 +23,7 @@ from translator.frontend.hddl import (HOLDS, WORLD, parse_hddl, read_sexps, read
 from translator.model import (And, Assign, Binding, Compare, ForallEff, IfEff, Lit, Member, Not,
                               ObjRef, Quant, SetAdd, SetRemove, Var)
 from translator.options import PlanOptions
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 from translator.validator.validate import validate
 
 import conftest

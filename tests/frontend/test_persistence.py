@@ -77,7 +77,7 @@ def test_literal_an_earlier_subtask_can_write_is_not_checked_early():
 
 def test_the_pruned_branches_held_no_plan():
     from translator.asp.solve import solve as asp
-    from translator.procedural.search import solve as procedural
+    from translator.procedural import solve as procedural
     for lift in (True, False):
         d = parse(DOMAIN, PROBLEM, lift=lift)
         for planner in (asp, procedural):

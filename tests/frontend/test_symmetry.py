@@ -71,7 +71,7 @@ def test_a_fact_that_tells_objects_apart_splits_their_class():
 
 def test_the_optimum_is_unchanged_and_fewer_branches_are_tried():
     from translator.asp.solve import solve as asp
-    from translator.procedural.search import solve as procedural
+    from translator.procedural import solve as procedural
     d = parse(DOMAIN, problem())
     lengths, nodes = {}, {}
     for planner in (asp, procedural):
@@ -90,7 +90,7 @@ def test_the_optimum_is_unchanged_and_fewer_branches_are_tried():
 
 def test_plans_name_the_objects_of_a_class_in_order():
     from translator.asp.solve import solve as asp
-    from translator.procedural.search import solve as procedural
+    from translator.procedural import solve as procedural
     d = parse(DOMAIN, problem())
     for planner in (asp, procedural):
         r = planner(d, PlanOptions(max_steps=12))

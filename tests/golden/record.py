@@ -58,7 +58,7 @@ def record_one(domain, planners) -> dict:
     from translator.asp.solve import AspSession
     from translator.options import PlanOptions
     from translator.plan import to_json
-    from translator.procedural import search as procedural
+    import translator.procedural as procedural
 
     options = PlanOptions(time_limit=60.0, progress=None)
     facts = sorted(set(line for line in domain_facts(domain, options).splitlines()

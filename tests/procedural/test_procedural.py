@@ -14,7 +14,7 @@ from translator.model import (KNOWN, UNKNOWN, AttrName, Call, Compare, EffortBal
                               Lit, ObjRef, PatternStep, UndesirableSequence, UndesirableState,
                               Var, WastedTime)
 from translator.options import PlanOptions
-from translator.procedural.search import solve
+from translator.procedural import solve
 from translator.validator.validate import validate
 
 from procedural_helpers import (ASK, BM, CONTRADICT, INFORM, Not_, Or_, T, action, add,

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from translator.frontend.load import load_scenario
 from translator.options import PlanOptions
-from translator.procedural.search import Planner
+from translator.procedural import Planner
 
 import strategies
 from conftest import ipc_files

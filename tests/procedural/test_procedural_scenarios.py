@@ -10,7 +10,7 @@ import pytest
 from translator.frontend import load as frontend
 from translator.model import AttrName
 from translator.options import PlanOptions
-from translator.procedural.search import solve
+from translator.procedural import solve
 from translator.validator.validate import validate
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"

@@ -16,7 +16,7 @@ import translator.validator.validate as validate_module
 from translator.frontend.checks import check_domain
 from translator.options import PlanOptions
 from translator.frontend.parser import parse_hatp
-from translator.procedural.search import Planner, solve
+from translator.procedural import Planner, solve
 from translator.procedural.commute import CommuteAnalysis
 
 

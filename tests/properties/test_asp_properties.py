@@ -7,7 +7,7 @@ from __future__ import annotations
 from hypothesis import given, settings
 
 from translator.asp.solve import solve as asp_solve
-from translator.procedural.search import solve as proc_solve
+from translator.procedural import solve as proc_solve
 import translator.validator.validate as validate_module
 
 import strategies

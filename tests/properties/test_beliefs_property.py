@@ -32,7 +32,7 @@ from translator.model import KNOWN, UNKNOWN, AttrName  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 import translator.asp.solve as asp_solve  # noqa: E402
 import translator.frontend.parser as parser  # noqa: E402
-import translator.procedural.search as procedural  # noqa: E402
+import translator.procedural as procedural  # noqa: E402
 import translator.validator.validate as validate_mod  # noqa: E402
 
 # ASP takes seconds per clean-table instance: a tenth of the profile's count (5 in CI, 200 long)

@@ -41,7 +41,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspa
 from strategies import domains, domains_with_rules, plan_options, to_hatp  # noqa: E402
 
 import translator.asp.solve as asp_solve  # noqa: E402
-import translator.procedural.search as procedural  # noqa: E402
+import translator.procedural as procedural  # noqa: E402
 import translator.validator.validate as validate_mod  # noqa: E402
 
 # 200 examples in CI, the long profile's 2000 with HYPOTHESIS_PROFILE=long.

@@ -30,7 +30,7 @@ from translator.frontend.load import load_scenario
 from translator.frontend.hddl import _lark as hddl_lark, parse_hddl
 from translator.options import PlanOptions
 from translator.plan import parse_plan_text, to_json
-from translator.procedural.search import solve as procedural
+from translator.procedural import solve as procedural
 from translator.validator.validate import result_from_json, validate
 
 ROOT = Path(__file__).resolve().parents[2]

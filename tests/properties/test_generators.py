@@ -37,7 +37,7 @@ def test_each_family_has_its_own_actions(tmp_path):
 
 def test_a_generated_fetch_deliver_plans_alike_on_both_planners(tmp_path):
     from translator.asp.solve import solve as asp_solve
-    from translator.procedural.search import solve as procedural_solve
+    from translator.procedural import solve as procedural_solve
     from translator.validator.validate import validate
     domain = _load(tmp_path, "fd.hatp", generate.fetch_deliver(2, 1, seed=1))
     options = PlanOptions(max_steps=12)

@@ -22,7 +22,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from translator.procedural import search as procedural  # noqa: E402
+import translator.procedural as procedural  # noqa: E402
 from translator.asp import solve as asp_solve  # noqa: E402
 from translator.asp.translate import costs as asp_costs, reify  # noqa: E402
 from translator.costs import MAX_NUMBER  # noqa: E402

@@ -10,7 +10,7 @@ import dataclasses
 from hypothesis import given, settings
 
 from translator.options import PlanOptions
-from translator.procedural.search import solve
+from translator.procedural import solve
 import translator.validator.validate as validate_module
 
 import strategies

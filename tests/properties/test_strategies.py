@@ -60,7 +60,7 @@ def measure(n: int, with_planner: bool = True) -> tuple[collections.Counter, int
     seen = [0]
     solve = None
     if with_planner:
-        from translator.procedural.search import solve
+        from translator.procedural import solve
 
     @settings(max_examples=n, database=None, deadline=None, derandomize=True,
               suppress_health_check=list(HealthCheck))

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from strategies import describe, domains_with_rules, plan_options
 from translator.errors import HatpError
 from translator.plan import PlanResult
-import translator.procedural.search as procedural
+import translator.procedural as procedural
 from translator.validator.validate import validate
 from plan_fixtures import duplicate, renumber_without
 

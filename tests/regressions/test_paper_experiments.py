@@ -34,7 +34,7 @@ def planner(name: str):
     if name == "asp":
         from translator.asp.solve import solve
     else:
-        from translator.procedural.search import solve
+        from translator.procedural import solve
     return solve
 
 

@@ -68,7 +68,7 @@ problem { tasks { 1: Forget(H1, ITEM0); 2: Do(R, ITEM0) > 1; }; }
 @pytest.mark.parametrize("planner", ["asp", "procedural"])
 def test_a_set_copied_from_an_unknown_belief_asks(planner):
     from translator.asp.solve import solve as asp
-    from translator.procedural.search import solve as procedural
+    from translator.procedural import solve as procedural
     domain = parse_hatp(SET_COPIED_FROM_A_BELIEF, "<regression>")
     result = (asp if planner == "asp" else procedural)(domain, PlanOptions(max_steps=4))
     assert result.report == "QUESTION"
@@ -85,7 +85,7 @@ import os
 
 from translator.frontend.load import load_scenario
 from translator.asp.solve import solve as asp_solve
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

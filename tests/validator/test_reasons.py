@@ -39,7 +39,7 @@ from translator.frontend import load as frontend  # noqa: E402
 from translator.model import KNOWN, UNKNOWN, AttrName  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 from translator.plan import to_json  # noqa: E402
-from translator.procedural.search import solve as procedural_solve  # noqa: E402
+from translator.procedural import solve as procedural_solve  # noqa: E402
 from translator.validator.validate import result_from_json, validate  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))

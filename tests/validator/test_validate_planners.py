@@ -14,7 +14,7 @@ from translator.frontend import load as frontend
 from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.plan import to_json
-from translator.procedural.search import solve as procedural_solve
+from translator.procedural import solve as procedural_solve
 from translator.validator.validate import result_from_json, validate
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -62,7 +62,7 @@ def test_planners_agree_on_report_and_objective(path):
 
 def _fake(monkeypatch, asp_result, proc_result):
     import translator.asp.solve as asp_mod
-    import translator.procedural.search as proc_mod
+    import translator.procedural as proc_mod
     monkeypatch.setattr(asp_mod, "solve", lambda d, o=None: asp_result)
     monkeypatch.setattr(proc_mod, "solve", lambda d, o=None: proc_result)
 

@@ -397,7 +397,7 @@ class CommuteAnalysis:
 
     def _action_once(self, action, args: tuple, d: _Direct) -> set:
         w = self.w
-        from .search import _implicit_comm_effect
+        from .effects import implicit_comm_effect
         env = {p.name: frozenset((v,)) for p, v in zip(action.params, args)}
         participants = w.participants(action, args)
         d.acts.add((action.name, args))
@@ -411,7 +411,7 @@ class CommuteAnalysis:
                     d.reads.update((p, e, a) for p in participants if p != w.myself)
         effects = tuple(action.effects)
         if action.is_comm:
-            effects = (_implicit_comm_effect(action),) + effects
+            effects = (implicit_comm_effect(action),) + effects
         others = tuple(dict.fromkeys(p for p in participants if p != w.myself))
         self._effects(effects, env, d, others)
         return pre
@@ -441,7 +441,7 @@ class CommuteAnalysis:
                 return False
             if init.get(w.self_key, e, a) is UNKNOWN:
                 return False
-        from .search import Evaluation
+        from .evaluation import Evaluation
         concrete = {k: next(iter(v)) for k, v in env.items()}
         try:
             return not Evaluation(w, init).cond(cond, concrete)
@@ -450,7 +450,7 @@ class CommuteAnalysis:
 
     def _initial(self):
         if self._init is None:
-            from .search import initial_state
+            from .world import initial_state
             self._init = initial_state(self.w)
         return self._init
 
@@ -658,7 +658,7 @@ class CommuteAnalysis:
         of this set), to a fixpoint. A network that cannot be analysed: every variable."""
         if self._maybe_unknown is not None:
             return self._maybe_unknown
-        from .search import initial_state
+        from .world import initial_state
         w = self.w
         state = initial_state(w)
         unknown = {v for v, x in state.maps[w.self_key].items() if x is UNKNOWN}
@@ -714,11 +714,11 @@ class CommuteAnalysis:
         return out
 
     def _copies_of(self, action, args, out: list) -> None:
-        from .search import _implicit_comm_effect
+        from .effects import implicit_comm_effect
         env = {p.name: frozenset((v,)) for p, v in zip(action.params, args)}
         effects = tuple(action.effects)
         if action.is_comm:
-            effects = (_implicit_comm_effect(action),) + effects
+            effects = (implicit_comm_effect(action),) + effects
 
         def walk(effs, env) -> None:
             for eff in effs:

@@ -287,7 +287,7 @@ class Planner:
                        told: list):
         if request.planner == "procedural":
             from ..driver import with_answer
-            from ..procedural.search import solve
+            from ..procedural import solve
             domain = program.domain
             for (e, a, v, agent) in told:
                 domain = with_answer(domain, e, a, v, agent)

@@ -1,7 +1,7 @@
 """Both planners on one scenario, side by side (`python cli.py compare`).
 
 `compare_planners(domain, options) -> (text, agree)` runs the ASP planner
-(translator.asp.solve.solve) and the procedural one (translator.procedural.search.solve), validates
+(translator.asp.solve.solve) and the procedural one (translator.procedural.solve), validates
 both results with translator.validator.validate, and prints for each: the sequential plan, the objective,
 the time and the validation result; then whether they agree.
 
@@ -34,7 +34,7 @@ def _run(name: str, domain: Domain, options: PlanOptions):
         if name == "asp":
             from ..asp.solve import solve
         else:
-            from ..procedural.search import solve
+            from ..procedural import solve
     except ImportError as exc:
         return None, 0.0, f"planner not available: {exc}"
     try:
