@@ -1,5 +1,5 @@
 """The procedural planner's partial-order reduction (docs/semantics.md, "Commuting subtasks";
-translator/procedural/commute.py, Planner.linearize): the reduced search gives the report and
+translator/procedural/commute.py, Linearizer.linearize): the reduced search gives the report and
 the optimal objective of the search over every order, its plans replay, it visits fewer nodes
 where tasks are independent, and the analysis says "no" where the order can show."""
 
@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import strategies
-import translator.procedural.commute as commute_module
+import translator.procedural.expansion as expansion_module
 import translator.validator.validate as validate_module
 from translator.frontend.checks import check_domain
 from translator.options import PlanOptions
@@ -369,7 +369,7 @@ def test_nothing_is_analysed_where_nothing_is_unordered(monkeypatch):
 
 
 def test_a_network_beyond_the_limit_commutes_with_nothing(monkeypatch):
-    monkeypatch.setattr(commute_module, "GROUND_LIMIT", 1)
+    monkeypatch.setattr(expansion_module, "GROUND_LIMIT", 1)
     a = _analysis(_domain(fetch_text([((0,), "none", False)] * 2)))
     assert not a.commute(_bring(0), _bring(1))
 

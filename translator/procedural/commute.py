@@ -1,4 +1,6 @@
-"""Which sibling subtasks commute: the procedural planner's independence analysis.
+"""Which sibling subtasks commute: the procedural planner's independence analysis. This module
+holds the pair test, the summaries of whole networks and the questions; the ground network
+is expanded by expansion.py, terms and effects evaluated abstractly by abstract.py.
 
 docs/semantics.md ("Commuting subtasks") defines it; this module is the procedural planner's
 own implementation of that definition, over the model alone (nothing is shared with the ASP
@@ -25,7 +27,7 @@ from the state may be any object of the attribute's type (so a chain `A.holding.
 binding over every candidate. So a "commute" answer holds for every state in which the two
 tasks can meet; a conservative "no" is always sound. Tasks whose network cannot be analysed
 (a subtask argument that is not a variable, object, `myself` or literal, an unknown task, a
-ground network larger than GROUND_LIMIT) commute with nothing.
+ground network larger than expansion.GROUND_LIMIT) commute with nothing.
 
 Two ground tasks a and b commute when (docs/semantics.md):
   W(a) ∩ (R(b) ∪ W(b)) = ∅ and W(b) ∩ R(a) = ∅, neither may ask a question, and no active
@@ -51,40 +53,13 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
-from typing import Any, Optional
+from typing import Optional
 
-from ..model import (AGENT, ENTITY, KNOWN, UNKNOWN, And, Assign, AttrName, AttrRef, BeliefLit,
-                    BinOp, Call, Compare, EffortBalancing, ForallEff, IfEff, IntricateLinks,
-                    Lit, Member, Myself, Not, ObjRef, Or, Quant, SetAdd, SetRemove, Size,
-                    UndesirableSequence, UndesirableState, Var, WastedTime)
-
-# The ground tasks the analysis expands at most; beyond, nothing commutes (a conservative no).
-GROUND_LIMIT = 20_000
-# The ground children one subtask may give at most (the product of its binding candidates).
-CHILDREN_LIMIT = 2_000
-
-
-class _Top:
-    """Any value (a number, a string, ...): the analysis does not follow it."""
-    __repr__ = lambda self: "TOP"
-
-
-TOP = _Top()
-
-
-class _Opaque(Exception):
-    """The network cannot be analysed: the task commutes with nothing."""
-
-
-@dataclass
-class _Direct:
-    """What one ground task does itself, without its descendants."""
-    reads: set
-    writes: set
-    acts: set                       # ground actions (name, args)
-    agents: set
-    children: set                   # ground tasks (name, args)
-    names_members: bool = False     # a binding may name an interchangeable object
+from ..model import (UNKNOWN, Assign, AttrName, AttrRef, BeliefLit, EffortBalancing, ForallEff,
+                    IfEff, IntricateLinks, ObjRef, SetAdd, SetRemove, UndesirableSequence,
+                    UndesirableState, Var, WastedTime)
+from .abstract import TOP, AbstractEvaluator, Direct, Opaque
+from .expansion import GroundNetwork
 
 
 @dataclass(frozen=True)
@@ -112,19 +87,14 @@ class CommuteAnalysis:
         self.rules = rules
         self.questions = questions
         self.members = members
-        self._direct: dict[tuple, Optional[_Direct]] = {}
+        self.abstract = AbstractEvaluator(w)
+        self.network = GroundNetwork(w, members, self.abstract)
         self._summary: dict[tuple, Optional[Summary]] = {}
         self._pair: dict[tuple, bool] = {}
         self._maybe_unknown: Optional[frozenset] = None
         self._state_reads: dict[int, frozenset] = {}
-        self._init = None
         self._asks: dict[tuple, bool] = {}
         self._question_reads: dict[tuple, frozenset] = {}
-        self._actions: dict[tuple, tuple] = {}
-        self._types: dict[tuple, Any] = {}
-        self._stable: Optional[bool] = None
-        self.expanded = 0
-        self.exhausted = False      # GROUND_LIMIT reached: nothing commutes from then on
         self.wasted_time = any(isinstance(r, WastedTime) for r in rules)
 
     # ----------------------------------------------------------------- the pair test
@@ -198,8 +168,8 @@ class CommuteAnalysis:
                     for other in w.others:
                         out.add((other, e, a))
                         if qa is not None and qa.is_comm and len(qa.params) >= 4:
-                            scratch = _Direct(set(), set(), set(), set(), set())
-                            self._action(qa, (w.myself, other, e, AttrName(a)), scratch)
+                            scratch = Direct(set(), set(), set(), set(), set())
+                            self.network.action(qa, (w.myself, other, e, AttrName(a)), scratch)
                             out |= scratch.reads
             hit = self._question_reads[task] = frozenset(out)
         return hit
@@ -209,11 +179,11 @@ class CommuteAnalysis:
         a condition that cannot be analysed reads every variable."""
         reads: set = set()
         try:
-            self._cond(cond, {}, reads)
-        except _Opaque:
+            self.abstract.cond(cond, {}, reads)
+        except Opaque:
             w = self.w
             reads = {(None if k == w.self_key else k, e, a)
-                     for k, m in self._initial().maps.items() for e, a in m}
+                     for k, m in self.network.initial().maps.items() for e, a in m}
         return frozenset(reads)
 
     def state_rule_reads(self, rule: UndesirableState) -> frozenset:
@@ -229,10 +199,10 @@ class CommuteAnalysis:
         if task in self._summary:
             return self._summary[task]
         result: Optional[Summary] = OPAQUE
-        if not self.exhausted:
+        if not self.network.exhausted:
             try:
                 result = self._summarise(task)
-            except _Opaque:
+            except Opaque:
                 result = OPAQUE
         self._summary[task] = result
         return result
@@ -247,9 +217,9 @@ class CommuteAnalysis:
         todo = [task]
         while todo:
             t = todo.pop()
-            d = self.direct(t)
+            d = self.network.direct(t)
             if d is None:
-                raise _Opaque()
+                raise Opaque()
             reads |= d.reads
             writes |= d.writes
             acts |= d.acts
@@ -273,381 +243,6 @@ class CommuteAnalysis:
                 v[0] is None and (v[1], v[2]) in self.maybe_unknown() for v in s.reads)
             self._asks[task] = hit
         return hit
-
-    def direct(self, task: tuple) -> Optional[_Direct]:
-        if task in self._direct:
-            return self._direct[task]
-        self.expanded += 1
-        if self.expanded > GROUND_LIMIT:
-            self.exhausted = True
-            raise _Opaque()
-        try:
-            d: Optional[_Direct] = self._expand(task)
-        except _Opaque:
-            d = None
-        self._direct[task] = d
-        return d
-
-    def _expand(self, task: tuple) -> _Direct:
-        name, args = task
-        w = self.w
-        if name in w.methods:
-            return self._compound(w.methods[name], args)
-        if name in w.actions:
-            return self._primitive(w.actions[name], args)
-        raise _Opaque()
-
-    def _compound(self, m, args: tuple) -> _Direct:
-        if len(args) != len(m.params):
-            raise _Opaque()
-        env = {p.name: frozenset((v,)) for p, v in zip(m.params, args)}
-        reads: set = set()
-        children: set = set()
-        names = False
-        if m.goal is not None:
-            self._cond(m.goal, env, reads)
-        for alt in m.alternatives:
-            if self._static_false(alt.preconditions, env):
-                continue
-            self._cond(alt.preconditions, env, reads)
-            env2 = dict(env)
-            for b in alt.bindings:
-                candidates = frozenset(o for o in self.w.objects_of(b.type)
-                                       if not self._static_false(b.filter, {**env2, b.var:
-                                                                            frozenset((o,))}))
-                if candidates & self.members:
-                    names = True
-                env2[b.var] = candidates
-                self._cond(b.filter, env2, reads)
-            for s in alt.subtasks:
-                choices = []
-                for t in s.args:
-                    vals = self._simple_term(t, env2)
-                    choices.append(sorted(vals, key=repr))
-                size = 1
-                for c in choices:
-                    size *= len(c)
-                if size > CHILDREN_LIMIT:
-                    raise _Opaque()
-                for combo in itertools.product(*choices):
-                    children.add((s.task, tuple(combo)))
-        return _Direct(reads, set(), set(), set(), children, names)
-
-    def _plain_values(self, t, env) -> Optional[frozenset]:
-        """The values of a variable, object, literal or `myself`; None for another term."""
-        tt = type(t)
-        if tt is Var:
-            if t.name not in env:
-                raise _Opaque()
-            return env[t.name]
-        if tt is ObjRef:
-            return frozenset((t.name,))
-        if tt is Lit or tt is BeliefLit:
-            return frozenset((t.value,))
-        if tt is Myself:
-            return frozenset((self.w.myself,))
-        return None
-
-    def _simple_term(self, t, env) -> frozenset:
-        """The values a subtask argument may take (Planner.linearize evaluates them)."""
-        values = self._plain_values(t, env)
-        if values is None:
-            raise _Opaque()         # a state-dependent argument: not followed
-        return values
-
-    def _primitive(self, action, args: tuple) -> _Direct:
-        w = self.w
-        if len(args) != len(action.params):
-            raise _Opaque()
-        d = _Direct(set(), set(), set(), set(), set())
-        pre_reads = self._action(action, args, d)
-        if w.myself is not None and not action.is_comm:
-            participants = [p for p in w.participants(action, args) if p != w.myself]
-            mine = [(e, a) for agent, e, a in pre_reads if agent is None]
-            for p in dict.fromkeys(participants):
-                for e, a in mine:
-                    # S15 reads p's belief of every attribute of e (is all of e unknown?)
-                    d.reads.update((p, e, x) for x in w.attrs[e])
-                    for kind, attr in (("information", a), ("information", None),
-                                       ("contradiction", a)):
-                        comm = w.domain.comm_action(kind)
-                        ca = w.actions.get(comm) if comm is not None else None
-                        if ca is None or not ca.is_comm or len(ca.params) < 4:
-                            continue
-                        cargs = (w.myself, p, e, None if attr is None else AttrName(attr))
-                        self._action(ca, cargs, d)
-        return d
-
-    def _action(self, action, args: tuple, d: _Direct) -> set:
-        """Add one ground action's reads, writes, agents (S16, S19) to d; its precondition
-        reads are returned (the variables S15 checks). Memoised per ground action (one
-        communication action is inserted for many)."""
-        key = (action.name, args)
-        hit = self._actions.get(key)
-        if hit is None:
-            one = _Direct(set(), set(), set(), set(), set())
-            pre = self._action_once(action, args, one)
-            hit = self._actions[key] = (one, pre)
-        one, pre = hit
-        d.reads |= one.reads
-        d.writes |= one.writes
-        d.acts |= one.acts
-        d.agents |= one.agents
-        return pre
-
-    def _action_once(self, action, args: tuple, d: _Direct) -> set:
-        w = self.w
-        from .effects import implicit_comm_effect
-        env = {p.name: frozenset((v,)) for p, v in zip(action.params, args)}
-        participants = w.participants(action, args)
-        d.acts.add((action.name, args))
-        d.agents.update(participants)
-        pre: set = set()
-        self._cond(action.preconditions, env, pre)
-        d.reads |= pre
-        if w.myself is not None and not action.is_comm:
-            for agent, e, a in list(pre):
-                if agent is None:
-                    d.reads.update((p, e, a) for p in participants if p != w.myself)
-        effects = tuple(action.effects)
-        if action.is_comm:
-            effects = (implicit_comm_effect(action),) + effects
-        others = tuple(dict.fromkeys(p for p in participants if p != w.myself))
-        self._effects(effects, env, d, others)
-        return pre
-
-    # ----------------------------------------------------------------- static conditions
-
-    def _static_false(self, cond, env) -> bool:
-        """Is the condition false on every branch? Only decided when every variable in scope
-        has one value, it reads only myself's values of static attributes, none of them is
-        unknown to myself, and myself's static values cannot change (`_statics_stable`): then
-        its truth is its truth in the initial state."""
-        if any(len(v) != 1 for v in env.values() if v is not TOP) or \
-                any(v is TOP for v in env.values()):
-            return False
-        reads: set = set()
-        try:
-            self._cond(cond, env, reads)
-        except _Opaque:
-            return False
-        w = self.w
-        if not reads or not self._statics_stable():
-            return False
-        init = self._initial()
-        for agent, e, a in reads:
-            attr = w.domain.attribute(w.obj_type[e], a)
-            if agent is not None or attr is None or not attr.static:
-                return False
-            if init.get(w.self_key, e, a) is UNKNOWN:
-                return False
-        from .evaluation import Evaluation
-        concrete = {k: next(iter(v)) for k, v in env.items()}
-        try:
-            return not Evaluation(w, init).cond(cond, concrete)
-        except Exception:
-            return False
-
-    def _initial(self):
-        if self._init is None:
-            from .world import initial_state
-            self._init = initial_state(self.w)
-        return self._init
-
-    def _statics_stable(self) -> bool:
-        """Can no action change myself's value of a static attribute? Effects cannot name a
-        static attribute (translator/frontend/checks.py); only an Attribute variable can reach one,
-        so: no communication action is used as a task (the planner inserts them with myself
-        as the first agent and another as the second), and every effect whose target's
-        attribute is a variable is `E(X).T = E(A).T` in a communication action whose first
-        parameter is A (a copy of myself's own value when it reaches myself)."""
-        if self._stable is None:
-            w = self.w
-            comm = {a.name for a in w.domain.actions if a.is_comm}
-            used = [s.task for m in w.domain.methods for alt in m.alternatives
-                    for s in alt.subtasks]
-            used += [s.task for s in (w.domain.problem.tasks if w.domain.problem else ())]
-            stable = not any(t in comm for t in used)
-
-            def ok(effs, action) -> bool:
-                for eff in effs:
-                    if isinstance(eff, (Assign, SetAdd, SetRemove)):
-                        if isinstance(eff.target.attr, Var):
-                            v = eff.value
-                            first = action.params[0].name if action.params else None
-                            if not (action.is_comm and isinstance(eff, Assign)
-                                    and type(v) is AttrRef and v.attr == eff.target.attr
-                                    and v.base == eff.target.base
-                                    and v.agent == Var(first)):
-                                return False
-                    elif isinstance(eff, IfEff):
-                        if not (ok(eff.then, action) and ok(eff.otherwise, action)):
-                            return False
-                    elif isinstance(eff, ForallEff):
-                        if not ok(eff.body, action):
-                            return False
-                return True
-            self._stable = stable and all(ok(a.effects, a) for a in w.domain.actions)
-        return self._stable
-
-    # ----------------------------------------------------------------- abstract evaluation
-
-    def _effects(self, effects, env, d: _Direct, others: tuple) -> None:
-        for eff in effects:
-            if isinstance(eff, (Assign, SetAdd, SetRemove)):
-                self._write(eff, env, d, others)
-            elif isinstance(eff, IfEff):
-                self._cond(eff.cond, env, d.reads)
-                self._effects(eff.then, env, d, others)
-                self._effects(eff.otherwise, env, d, others)
-            elif isinstance(eff, ForallEff):
-                env2 = {**env, eff.var: frozenset(self.w.objects_of(eff.type))}
-                self._cond(eff.filter, env2, d.reads)
-                self._effects(eff.body, env2, d, others)
-            else:
-                raise _Opaque()
-
-    def _write(self, eff, env, d: _Direct, others: tuple) -> None:
-        w = self.w
-        target: AttrRef = eff.target
-        bases = self._term(target.base, env, d.reads)
-        agents = self._agents(target, env, d.reads)
-        attrs = self._attrs(target.attr, env, d.reads)
-        self._term(eff.value, self._each_attribute(target, bases, env), d.reads)
-        for e in self._entities(bases):
-            names = w.attrs[e] if attrs is TOP or None in attrs else \
-                [a for a in attrs if isinstance(a, str)]
-            for a in names:
-                if (e, a) not in w.attr_index:
-                    continue
-                for x in agents:
-                    if x is None:                   # myself's state and the participants'
-                        d.writes.add((None, e, a))
-                        if w.myself is not None:
-                            d.writes.update((p, e, a) for p in others)
-                    else:
-                        d.writes.add((x, e, a))
-
-    def _each_attribute(self, target: AttrRef, bases, env) -> dict:
-        """The environment for a write's right-hand side: an Attribute variable in the target
-        may also name each attribute of the entity (bound to NULL, the effect applies once per
-        attribute with the variable bound to it, S16)."""
-        if not isinstance(target.attr, Var) or target.attr.name not in env:
-            return env
-        names = {AttrName(a) for e in self._entities(bases) for a in self.w.attrs[e]}
-        return {**env, target.attr.name: env[target.attr.name] | names}
-
-    def _entities(self, vals) -> tuple:
-        w = self.w
-        if vals is TOP:
-            return tuple(w.obj_type)
-        return tuple(v for v in vals if isinstance(v, str) and v in w.obj_type)
-
-    def _agents(self, ref: AttrRef, env, reads: set) -> tuple:
-        """The agent keys a reference may address: None for myself's state, else an agent."""
-        w = self.w
-        if ref.agent is None:
-            return (None,)
-        vals = self._term(ref.agent, env, reads)
-        if w.myself is None:
-            return (None,)                                   # S3: one shared state
-        cands = w.agents if vals is TOP else tuple(v for v in vals if v in w.agent_set)
-        return tuple(dict.fromkeys(None if x == w.myself else x for x in cands))
-
-    def _attrs(self, attr, env, reads: set):
-        """Attribute names a reference may address: a tuple (None: every attribute, for an
-        Attribute variable bound to NULL) or TOP."""
-        if isinstance(attr, str):
-            return (attr,)
-        vals = self._term(attr, env, reads)
-        if vals is TOP:
-            return TOP
-        out = []
-        for v in vals:
-            if isinstance(v, AttrName):
-                out.append(v.name)
-            elif v is None:
-                out.append(None)
-        return tuple(out)
-
-    def _term(self, t, env, reads: set):
-        """The values a term may take (a frozenset, or TOP), adding what it may read."""
-        tt = type(t)
-        if tt is AttrRef:
-            return self._ref(t, env, reads)
-        values = self._plain_values(t, env)
-        if values is not None:
-            return values
-        if tt is Size:
-            self._ref(t.ref, env, reads)
-            return TOP
-        if tt is BinOp:
-            self._term(t.left, env, reads)
-            self._term(t.right, env, reads)
-            return TOP
-        if tt is Call:
-            return TOP
-        raise _Opaque()
-
-    def _ref(self, ref: AttrRef, env, reads: set):
-        w = self.w
-        bases = self._term(ref.base, env, reads)
-        agents = self._agents(ref, env, reads)
-        attrs = self._attrs(ref.attr, env, reads)
-        values: set = set()
-        top = False
-        for e in self._entities(bases):
-            names = w.attrs[e] if attrs is TOP else [a for a in attrs if isinstance(a, str)]
-            for a in names:
-                if (e, a) not in w.attr_index:
-                    continue
-                for x in agents:
-                    reads.add((x, e, a))
-                vt = self._value_type(e, a)
-                if vt is TOP:
-                    top = True
-                else:
-                    values |= vt
-        return TOP if top else frozenset(values)
-
-    def _value_type(self, e: str, a: str):
-        """The values (e, a) may hold: objects of its type, NULL, unknown, known; TOP for a
-        primitive type."""
-        hit = self._types.get((e, a))
-        if hit is None:
-            w = self.w
-            attr = w.domain.attribute(w.obj_type[e], a)
-            if attr is None or attr.value_type in ("string", "bool", "int", "number"):
-                hit = TOP
-            else:
-                vt = attr.value_type
-                objs = w.objects_of(vt) if vt != ENTITY else tuple(w.obj_type)
-                hit = frozenset(objs) | {None, UNKNOWN, KNOWN}
-            self._types[(e, a)] = hit
-        return hit
-
-    def _cond(self, c, env, reads: set) -> None:
-        tc = type(c)
-        if tc is And:
-            for i in c.items:
-                self._cond(i, env, reads)
-        elif tc is Compare:
-            self._term(c.left, env, reads)
-            self._term(c.right, env, reads)
-        elif tc is Or:
-            for i in c.items:
-                self._cond(i, env, reads)
-        elif tc is Not:
-            self._cond(c.item, env, reads)
-        elif tc is Member:
-            self._term(c.elem, env, reads)
-            self._term(c.set_ref, env, reads)
-        elif tc is Quant:
-            env2 = {**env, c.var: frozenset(self.w.objects_of(c.type))}
-            self._cond(c.filter, env2, reads)
-            self._cond(c.body, env2, reads)
-        else:
-            raise _Opaque()
 
     # ----------------------------------------------------------------- questions
 
@@ -687,8 +282,8 @@ class CommuteAnalysis:
         roots = []
         for s in (problem.tasks if problem is not None else ()):
             try:
-                vals = [sorted(self._simple_term(t, {}), key=repr) for t in s.args]
-            except _Opaque:
+                vals = [sorted(self.abstract.simple_term(t, {}), key=repr) for t in s.args]
+            except Opaque:
                 return None
             roots.extend((s.task, tuple(c)) for c in itertools.product(*vals))
         seen = set(roots)
@@ -697,8 +292,8 @@ class CommuteAnalysis:
         while todo:
             t = todo.pop()
             try:
-                d = self.direct(t)
-            except _Opaque:
+                d = self.network.direct(t)
+            except Opaque:
                 return None
             if d is None:
                 return None
@@ -724,15 +319,15 @@ class CommuteAnalysis:
             for eff in effs:
                 if isinstance(eff, (Assign, SetAdd, SetRemove)):
                     scratch: set = set()
-                    agents = self._agents(eff.target, env, scratch)
+                    agents = self.abstract.agents(eff.target, env, scratch)
                     if None not in agents:
                         continue                # only another agent's belief is written
-                    bases = self._term(eff.target.base, env, scratch)
-                    attrs = self._attrs(eff.target.attr, env, scratch)
+                    bases = self.abstract.term(eff.target.base, env, scratch)
+                    attrs = self.abstract.attrs(eff.target.attr, env, scratch)
                     sources: set = set()
                     lit = False
                     if type(eff.value) is AttrRef:
-                        self._ref(eff.value, self._each_attribute(eff.target, bases, env),
+                        self.abstract.ref(eff.value, self.abstract.each_attribute(eff.target, bases, env),
                                   sources)
                         # only the last link is copied; its base's reads are in `sources`
                         # too, which only makes the test more cautious
@@ -740,7 +335,7 @@ class CommuteAnalysis:
                         lit = eff.value.value is UNKNOWN
                     elif type(eff.value) is Var:
                         lit = any(v is UNKNOWN for v in env.get(eff.value.name, ()))
-                    for e in self._entities(bases):
+                    for e in self.abstract.entities(bases):
                         names = self.w.attrs[e] if attrs is TOP or None in attrs else \
                             [a for a in attrs if isinstance(a, str)]
                         for a in names:
