@@ -63,7 +63,7 @@ class AbstractEvaluator:
         return None
 
     def simple_term(self, t, env) -> frozenset:
-        """The values a subtask argument may take (Planner.linearize evaluates them)."""
+        """The values a subtask argument may take (Linearizer.linearize evaluates them)."""
         values = self._plain_values(t, env)
         if values is None:
             raise Opaque()         # a state-dependent argument: not followed

@@ -1,6 +1,6 @@
 """What the procedural search knows before it starts (docs/architecture.md, "How the procedural
-planner prunes"): a lower bound on the actions and on the cost each compound task needs (least
-fixpoints from below, capped at max_steps + 1), whether an effect may copy a belief into
+planner prunes"): lower bounds on the actions (capped at max_steps + 1) and on the cost each
+compound task needs (least fixpoints from below), whether an effect may copy a belief into
 myself's state, and whether a branch can end with a question at all.
 
 The bounds that do not depend on the initial values are kept for the last few domains

@@ -37,7 +37,7 @@ Two ground tasks a and b commute when (docs/semantics.md):
   intricateLinks never see the order of commuting tasks. With interchangeable objects
   (Domain.interchangeable) a task whose bindings can name a class member commutes with
   nothing: which members are already named depends on the order (Planner.bind).
-The caller (Planner.linearize) also requires that no `>` ordering relates the two.
+The caller (Linearizer.linearize) also requires that no `>` ordering relates the two.
 
 One step beyond that definition (CommuteAnalysis.relation): when exactly one of the two may
 ask, and the sets above stay apart with what its question reads (whom S10 asks, the question

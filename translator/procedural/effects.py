@@ -7,8 +7,9 @@ Effects apply in the order written, each on the value left by the previous ones:
 FORALL accumulate; an undefined right-hand side is NULL (also as the element of `<<=`); a
 target whose base is undefined writes nothing. The reads are those of every IF branch and
 every FORALL object (S19). An IF inside the effects of a non-communication action asks only
-when it is on the branch taken; FORALL filters in effects never ask. A communication action
-has the implicit effect E(B).T = E(A).T first (`implicit_comm_effect`)."""
+when it is on the branch taken (the agent asked is chosen as for the action: participants
+first); FORALL filters in effects never ask. A communication action has the implicit effect
+E(B).T = E(A).T first (`implicit_comm_effect`)."""
 
 from __future__ import annotations
 

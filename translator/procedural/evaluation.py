@@ -5,7 +5,8 @@ that its reads are complete (S8, S19). `question_for` applies S10 to those reads
 ask, no agent knows (NO_KNOWER: no plan on the branch), or the question to ask and whom.
 Reading chosen where docs/semantics.md leaves room (S6): `v in s` / `v not in s` are false
 when the set is UNKNOWN or KNOWN (or not a set); an UNKNOWN element is just a value that is
-not in the set. A reference to an attribute the entity's type does not have is ⊥ (S4)."""
+not in the set. An attribute E's type lacks, reached through an Entity-typed value, is ⊥
+(S4)."""
 
 from __future__ import annotations
 

@@ -8,7 +8,8 @@ An alternative or candidate whose condition is false on every branch (`_static_f
 myself's values of static attributes, known and unchangeable) is left out. A network that
 cannot be analysed (a subtask argument that is not a variable, object, `myself` or literal,
 an unknown task, more ground children than CHILDREN_LIMIT for one subtask) gives None; past
-GROUND_LIMIT ground tasks `exhausted` is set and nothing more is expanded."""
+GROUND_LIMIT ground tasks `direct` raises Opaque and sets `exhausted` (then the analysis
+expands nothing more)."""
 
 from __future__ import annotations
 

@@ -5,10 +5,10 @@ the true optimum within the bounds (docs/semantics.md S10-S18). `solve(domain, o
 plans once.
 
 Readings chosen where docs/semantics.md leaves room (each is marked in the code):
-  * S10: the agent asked for an IF is chosen as for the action (participants first).
   * S15: the consistency check runs before the preconditions are tested (as Tree_develop).
   * S17: a compound task deeper than max_depth fails before its goal is evaluated; only
     compound tasks count for the depth. A question is not limited by max_steps.
+  * A reference to an attribute the entity's type does not have is an input error.
   * An inserted communication action is labelled with its Table 1 type; a commAction used as
     a task with the first type it is mapped to (None if unmapped).
 
@@ -243,7 +243,7 @@ class Planner:
     def dead_key(self, tasks: tuple[Pending, ...], state: State, prefix: Prefix) -> tuple:
         """What the search below a node depends on (search()). Once the reduction has
         found subtasks that commute, the state is projected onto the variables the tasks left (and the
-        problem's goal) may read or write (procedural_commute.Summary): the other variables
+        problem's goal) may read or write (commute.py, Summary): the other variables
         change nothing below the node, so tasks that commute are not searched again for each
         way the tasks before them were done."""
         names = tuple(t.key for t in tasks)

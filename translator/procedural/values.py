@@ -1,7 +1,6 @@
 """The values of the procedural planner's states (docs/semantics.md S4, S5, S23): the undefined
-value ⊥, structural equality, and exact numbers reported as int when integral. Everything the
-procedural planner compares goes through `same`, so that a bool is never a number and a string
-never an entity name."""
+value ⊥, structural equality, and exact numbers reported as int when integral. `same` is S5's
+structural equality: a bool is not a number, a string is not an entity name."""
 
 from __future__ import annotations
 
