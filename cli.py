@@ -315,7 +315,8 @@ def run(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no
 def validate(paths, task, costs, max_steps, max_depth, time_limit, threads, first, no_rule, no_symmetry, no_reduction, plan_file):
     """Replay a JSON plan against the scenario; exit 0 if it is valid, 1 if not."""
     from translator.plan import read_plan_file
-    from translator.validator.validate import result_from_json, validate as replay
+    from translator.validator.plan_json import result_from_json
+    from translator.validator.validate import validate as replay
     domain = _load(paths, costs, task)
     plan = read_plan_file(plan_file)
     problems = replay(domain, result_from_json(domain, plan.data, plan.pos),

@@ -262,7 +262,8 @@ def run_instance(domain: str, problem: str, data: str, planner: str, mode: str, 
 def validate_plan(dfile: str, pfile: str, obj: dict, h: int, depth: Optional[int]) -> list[str]:
     from translator.frontend.load import load_scenario
     from translator.options import PlanOptions
-    from translator.validator.validate import result_from_json, validate
+    from translator.validator.plan_json import result_from_json
+    from translator.validator.validate import validate
     d, _ = load_scenario((dfile, pfile))
     result = result_from_json(d, obj)
     return validate(d, result, PlanOptions(max_steps=h, max_depth=depth,

@@ -31,7 +31,8 @@ from translator.frontend.hddl import _lark as hddl_lark, parse_hddl
 from translator.options import PlanOptions
 from translator.plan import parse_plan_text, to_json
 from translator.procedural.search import solve as procedural
-from translator.validator.validate import result_from_json, validate
+from translator.validator.plan_json import result_from_json
+from translator.validator.validate import validate
 
 ROOT = Path(__file__).resolve().parents[2]
 CORPUS = Path(__file__).resolve().parents[1] / "corpus"

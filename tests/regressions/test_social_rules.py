@@ -191,7 +191,7 @@ def _plan(steps) -> PlanResult:
 def test_penalty_of_each_hand_worked_plan_per_the_validator_replay(name, steps, rule, value):
     """Not a planner test: the validator's replay (an independent implementation of S22)
     agrees with the penalties worked out by hand, for the plan the rule rejects too."""
-    from translator.validator.validate import objective_explanation
+    from translator.validator.objective import objective_explanation
     explain = objective_explanation(load(name), _plan(steps), ON)
     assert {n: v for n, _prio, v, _text in explain} == {rule: value}
 

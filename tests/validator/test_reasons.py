@@ -40,7 +40,8 @@ from translator.model import KNOWN, UNKNOWN, AttrName  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 from translator.plan import to_json  # noqa: E402
 from translator.procedural.search import solve as procedural_solve  # noqa: E402
-from translator.validator.validate import result_from_json, validate  # noqa: E402
+from translator.validator.plan_json import result_from_json  # noqa: E402
+from translator.validator.validate import validate  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp")))

@@ -12,7 +12,8 @@ from plan_fixtures import (clone, make_domain, ok_result, prim, question_domain,
 from translator.model import KNOWN, UNKNOWN, AttrName, InitialValue, ObjRef, Subtask, Var
 from translator.options import PlanOptions
 from translator.plan import Compound, Link, PlanResult, to_json
-from translator.validator.validate import result_from_json, validate
+from translator.validator.plan_json import result_from_json
+from translator.validator.validate import validate
 
 J, H, BT, GT, WT, PINK = "JIDO", "HERAKLES", "BLACK_TAPE", "GREY_TAPE", "WHITE_TAPE", "PINK_TRASHBIN"
 
@@ -424,7 +425,8 @@ def test_select_message_names_the_candidates():
 def test_set_effects_accumulate_in_the_order_written():
     """S16: each <<= / =>> works on the set the writes before it left."""
     from translator.model import Action, And, AttrRef, ForallEff, Lit, Param, SetAdd, SetRemove, Var
-    from translator.validator.validate import Model, execute
+    from translator.validator.actions import execute
+    from translator.validator.state import Model
     d = make_domain()
     share = Action("Share", (Param("A", "Agent"), Param("O", "GameArtifact")), And(()),
                    (ForallEff("Agent", "X", And(()), (SetAdd(AttrRef(Var("O"), "isReachableBy"), Var("X")),)),

@@ -15,7 +15,8 @@ from translator.asp.solve import solve as asp_solve
 from translator.options import PlanOptions
 from translator.plan import to_json
 from translator.procedural.search import solve as procedural_solve
-from translator.validator.validate import result_from_json, validate
+from translator.validator.plan_json import result_from_json
+from translator.validator.validate import validate
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENARIOS = sorted(glob.glob(os.path.join(ROOT, "scenarios", "*.hatp")))

@@ -166,9 +166,9 @@ def objective_lines(domain: Domain, result: PlanResult, options=None) -> list[st
                + (f" ({n_comm} communication action(s): {num(comm_cost)})" if n_comm else ""))
     if result.penalties:
         # The explanations replay the plan with the validator: only when there is a penalty
-        # to explain (translator/validator/validate.py is the largest module to import).
+        # to explain (the validator's replay modules are large to import).
         from ..options import PlanOptions
-        from ..validator.validate import objective_explanation
+        from ..validator.objective import objective_explanation
         explained = {name: text for name, _, _, text
                      in objective_explanation(domain, result, options or PlanOptions())}
         out.append("penalties:")
