@@ -8,7 +8,7 @@ facts with the rules of encodings/schedule.lp, ground once on that one plan, who
 causal links (causal/3), each action's begin and end (begins/2, ends/2, in the translator's
 time quantum) and the streams (part/2). Python only names things: it replays the task list to
 number the tree nodes canonically (plan.py) and turns the atoms into the plan's fields
-(docs/architecture.md, "Decoding"). The validator (translator/validator/validate.py) recomputes every
+(docs/architecture.md, "Decoding"). The validator (translator/validator/) recomputes every
 plan independently.
 """
 
