@@ -525,9 +525,12 @@ class _Gen:
                 if a.is_set:
                     vals = {self.random_value(a.value_type) for _ in range(self.int(1, 2))}
                     world += [InitialValue(o.name, a.name, None, "<<=", v) for v in sorted(vals, key=str)]
-                elif not any(w.entity == o.name and w.attr == a.name for w in world):
-                    # the same variable drawn twice: the world block gives it one value
-                    world.append(InitialValue(o.name, a.name, None, "=", self.random_value(a.value_type)))
+                else:
+                    v = self.random_value(a.value_type)
+                    # the same variable drawn twice: the world block gives it one value (the
+                    # value is drawn all the same, so that what follows draws as before)
+                    if not any(w.entity == o.name and w.attr == a.name for w in world):
+                        world.append(InitialValue(o.name, a.name, None, "=", v))
         return init, world
 
     def belief_template(self, init: list, world: list):
@@ -552,10 +555,11 @@ class _Gen:
         else:
             init.append(InitialValue(o.name, a.name, self.myself, "=", UNKNOWN))
             init.append(InitialValue(o.name, a.name, h, "=", KNOWN))
-            # the world block gives each variable one value (a second is an input error)
+            # the world block gives each variable one value (a second is an input error);
+            # the value is drawn all the same, so that what follows draws as before
+            v = c if c is not None else self.random_value(a.value_type)
             if not any(w.entity == o.name and w.attr == a.name for w in world):
-                world.append(InitialValue(o.name, a.name, None, "=", c if c is not None
-                                          else self.random_value(a.value_type)))
+                world.append(InitialValue(o.name, a.name, None, "=", v))
         term = Lit(c) if not isinstance(c, str) else ObjRef(c)
         params = (Param("A", AGENT), Param("X0", o.type))
         env = {"A": AGENT, "X0": o.type}
