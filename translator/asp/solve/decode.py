@@ -99,7 +99,7 @@ def _term(s: clingo.Symbol) -> tuple:
 
 # --------------------------------------------------------------------------- decoding
 
-def decode(domain: Domain, facts: Facts, symbols, cost: dict, plan_facts: str) -> PlanResult:
+def decode(domain: Domain, facts: Facts, symbols, cost: dict, plan_facts: "program.PlanFacts") -> PlanResult:
     """The plan of a model: its shown `symbols` and its cost vector `cost` (priority ->
     cost, clasp's). plan_facts: the domain's facts the schedule program reads
     (program.schedule_facts, kept by the session once it has a model)."""
@@ -226,7 +226,7 @@ class ScheduleAtoms:
 SCHEDULE_SHOWN = "#show causal/3. #show begins/2. #show ends/2. #show lasts/2. #show part/2.\n"
 
 
-def schedule_model(shown: Shown, plan_facts: str, last: int) -> ScheduleAtoms:
+def schedule_model(shown: Shown, plan_facts: "program.PlanFacts", last: int) -> ScheduleAtoms:
     """Ground schedule.lp once on the plan: the domain's facts it reads, the model's events,
     reads and writes (EVENTS) as facts, `sched`, `needlinks` (the links of every plan),
     `oneplan` (the times of part plan(k), not the search's thresholds), and the last tick at
@@ -239,7 +239,8 @@ def schedule_model(shown: Shown, plan_facts: str, last: int) -> ScheduleAtoms:
     if last == 0:
         return got
     written = {str(s.arguments[2]) for s in shown.events if s.name == "written"}
-    text = "\n".join([plan_facts, "sched.", "needlinks.", "oneplan."]
+    tasks = [s.arguments[1].number for s in shown.events if s.name == "occurs"]
+    text = "\n".join([plan_facts.text(tasks), "sched.", "needlinks.", "oneplan."]
                      + [f"{s}." for s in shown.events]
                      + [f"rdend({v},{last + 1})." for v in sorted(written)])
     ctl = clingo.Control(["-W", "none"], logger=lambda code, msg: None)

@@ -215,14 +215,39 @@ def schedule_inputs() -> tuple[tuple[str, int], ...]:
     return got
 
 
-def schedule_facts(symbolic_atoms) -> str:
-    """The facts of a ground `base` that the schedule program reads (schedule_inputs), as
-    program text: taken once the planner's base is ground, so that decoding a plan never
-    touches the planner's Control (a time-limited round decodes while its planning thread
-    may still be in a clingo call)."""
-    out = []
+def schedule_facts(symbolic_atoms) -> "PlanFacts":
+    """The facts of a ground `base` that the schedule program reads (schedule_inputs): taken
+    once the planner's base is ground, so that decoding a plan never touches the planner's
+    Control (a time-limited round decodes while its planning thread may still be in a clingo
+    call)."""
+    import clingo
+    facts = PlanFacts()
     for name, arity in schedule_inputs():
         for atom in symbolic_atoms.by_signature(name, arity):
             if atom.is_fact:
-                out.append(f"{atom.symbol}.")
-    return "\n".join(out)
+                first = atom.symbol.arguments[0] if atom.symbol.arguments else None
+                if first is not None and first.type == clingo.SymbolType.Number:
+                    facts.by_task.setdefault(first.number, []).append(f"{atom.symbol}.")
+                else:
+                    facts.other.append(f"{atom.symbol}.")
+    return facts
+
+
+class PlanFacts:
+    """The schedule program's domain facts, those about a ground task apart by its number.
+    A fact whose first argument is a number is about the ground task of that number (the
+    translator numbers tasks, and no other input of schedule.lp starts with a number): the
+    program of one plan needs those of the plan's tasks only, and reading (parsing) the
+    others was most of its time (246 of 252 lines on clean_table_6_1, for a plan of 5
+    actions)."""
+
+    def __init__(self) -> None:
+        self.by_task: dict[int, list[str]] = {}
+        self.other: list[str] = []
+
+    def text(self, tasks) -> str:
+        """The facts the plan of these ground tasks (numbers) needs, as program text."""
+        lines = list(self.other)
+        for g in sorted(set(tasks)):
+            lines += self.by_task.get(g, ())
+        return "\n".join(lines)

@@ -87,7 +87,7 @@ class AspSession:
             self.ctl.add(part, list(params), text)
         self.ctl.ground([("base", [])])
         self.base_atoms = len(self.ctl.symbolic_atoms)
-        self.plan_facts: Optional[str] = None      # take_plan_facts()
+        self.plan_facts: Optional[program.PlanFacts] = None      # take_plan_facts()
         # the other parts only with the statements that can fire for these facts (prune.py)
         sa = self.ctl.symbolic_atoms
         possible = {(n, a) for n, a, _ in sa.signatures if next(iter(sa.by_signature(n, a)), None)}
