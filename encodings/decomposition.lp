@@ -14,7 +14,7 @@
 % one linearization of the problem's tasks consistent with their orderings:
 % rlin(J,I): root task J is at position I, within the positions its orderings leave it
 % (rrange/3, the translator's); interchangeable tasks (rsym: the same task under the same
-% orderings, facts.py) keep their order (symmetry)
+% orderings, the translator's) keep their order (symmetry)
 1 { rlin(J,I) : I = Lo..Hi } 1 :- rtask(J,G), rrange(J,Lo,Hi).
 1 { rlin(J,I) : rtask(J,G), rrange(J,Lo,Hi), Lo <= I, I <= Hi } 1 :- rootlen(M), I = 1..M.
 :- rlin(J,I), rlin(J2,I2), rafter(J,J2), I < I2.
@@ -161,7 +161,7 @@ occurs(k,G) :- execok(k,G), not ifasks(k).
 % qctx already: deriving them from occurs/2 as well made an executed action support the
 % evaluation of its own preconditions, a positive loop (docs/architecture.md, "Positive
 % loops"). With belief management the inserted actions' trees are nodes of their own
-% (facts.py), so without that rule the program is tight there as well.
+% (the translator's), so without that rule the program is tight there as well.
 occurs(k,G) :- frontp(k,G), comm(G,T).
 ctx(R,k) :- occurs(k,G), comm(G,T), pre(G,R).
 :- occurs(k,G), comm(G,T), pre(G,R), not ctrue(R,k).

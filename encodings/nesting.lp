@@ -15,7 +15,7 @@
 % entry is done when the count reaches 0. Counts, unlike heights, stay small: only entries
 % at most nestwin below the front are followed, which keeps this to a few atoms per tick
 % (the cut is then not made for a repeat deeper in the list: fewer cuts, never a wrong one).
-% nestwin is the translator's constant (facts.py, NEST_WINDOW).
+% nestwin is the translator's constant (asp/translate/nesting.py, NEST_WINDOW).
 
 #program step(k).
 % lrec(k,R,G,D): G was expanded D ticks before tick k, with no action since; R entries are

@@ -9,7 +9,7 @@
 :~ qaction(k,G), cost(G,C), top(T). [C@T, question]
 :~ occurs(k,G), cost(G,C), not prepaid(k). [C@1, k]
 
-% costs paid in advance (prepay, facts.py: no cost negative, not --first):
+% costs paid in advance (prepay, asp/translate/costs.py: no cost negative, not --first):
 % each entry of the task list is charged its least cost (leastcost/2) when it is made: the
 % roots' at the start (rootcost/1), a decomposition's subtasks when it is chosen, less the
 % least cost of the task they replace (dextra/2, never negative). An action taken from the

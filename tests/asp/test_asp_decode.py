@@ -160,7 +160,7 @@ def test_the_objective_is_the_cost_vector_and_a_penalty_its_terms(decoded):
 def test_a_time_limited_session_rebuilt_by_an_answer_plans_with_the_answer():
     # an answer outside the values the translator foresaw builds the program again; with a
     # time limit the build happens on the next round's planning thread, from the answered
-    # domain (tests/test_asp_encoding.py has the round without a limit)
+    # domain (tests/asp/test_asp_encoding.py has the round without a limit)
     from test_asp_encoding import ACTIONS, BASE, COMM, dom
     from translator.asp.solve import AspSession
     d = dom(BASE + "T1(R).isIn = unknown; T1(H).isIn = known;", ACTIONS + COMM, "1: Look(H, T1);")

@@ -273,7 +273,7 @@ def read_schedule(domain: Domain, facts: Facts, result: PlanResult, tick_of: dic
     each action's begin and end, the makespan, the streams."""
     id_of = {k: i for i, k in tick_of.items()}
     # the time quantum: an action of D > 0 quanta lasts its longest duration hi = D quanta
-    # (facts.py: tdur/2); with no such action every time is 0
+    # (asp/translate/costs.py: tdur/2); with no such action every time is 0
     quantum = Fraction(0)
     for k, d in sched.lasts.items():
         if d > 0:

@@ -114,7 +114,7 @@ def split_encodings(facts: Facts, encodings: Optional[str] = None) -> SplitProgr
             lambda d: SplitProgram(d["step"], {(n, a): i for n, a, i in d["split"]},
                                    d["low"], d["high"]))
         _SPLIT_CACHE[text] = sp
-    # the facts define no tick predicate (tests/test_ticks.py checks it on every scenario)
+    # the facts define no tick predicate (tests/asp/test_ticks.py checks it on every scenario)
     return sp
 
 
@@ -134,7 +134,7 @@ def program_text(domain: Domain, options: PlanOptions) -> str:
     for k = 1, 2, ... up to the horizon h + 1 and `horizon(h)`, solving with the externals
     stop(h+1) (a finished branch) and trunc(h+1) (the optimality proof), deepening h."""
     facts = reify(domain, options)
-    return (MULTI_SHOT_NOTE + "% ---- facts (translator/asp/facts.py)\n#program base.\n" + facts.text
+    return (MULTI_SHOT_NOTE + "% ---- facts (translator/asp/translate/)\n#program base.\n" + facts.text
             + "#program step(k).\n" + facts.step_rules + "\n" + encodings_text()
             + f"\n% horizon bound of the translator: {facts.horizon} ticks\n")
 

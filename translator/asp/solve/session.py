@@ -123,7 +123,7 @@ class AspSession:
 
     # -- a belief sweep: one ground program, one variant at a time
     def select(self, i: int) -> None:
-        """Plan the i-th variant next: its initial values (externals of facts.py) on, every
+        """Plan the i-th variant next: its initial values (externals of the translator, asp/translate/state.py) on, every
         other variant's off. The ground program, and what later solves ground, is shared."""
         mine = set(self.facts.variant_externals[i])
         for a, sym in self._variant_syms.items():

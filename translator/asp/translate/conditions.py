@@ -48,7 +48,7 @@ class ConditionWriter:
     # rests on (reach -> qctx -> ctx -> need -> tval -> ctrue -> passed -> pass -> reach,
     # docs/architecture.md "Positive loops"), so clasp checked unfounded sets over those atoms
     # at every propagation. Nodes of one stage never support a context of the same or an earlier
-    # stage, so the program is tight (tests/test_bench_tightness.py).
+    # stage, so the program is tight (tests/asp/test_bench_tightness.py).
     def node(self, key, facts) -> int:
         skey = (self.stage, key)
         n = self.nodes.get(skey)

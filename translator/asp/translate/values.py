@@ -33,7 +33,7 @@ def decimals(x) -> int:
 
 def num_text(v) -> str:
     """An exact decimal for a range error's message; the printer is imported only then, so
-    that planning never loads it (tests/test_startup.py)."""
+    that planning never loads it (tests/cli/test_startup.py)."""
     from ...frontend.printer import number
     return number(v)
 
