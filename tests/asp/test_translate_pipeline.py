@@ -2,7 +2,6 @@
 translator's stages"): each stage returns its result and none changes an earlier stage's; each
 module stays small and keeps its private names to itself."""
 
-import ast
 import re
 import sys
 from pathlib import Path
@@ -15,6 +14,8 @@ from translator.asp.translate import reify, translate  # noqa: E402
 from translator.frontend.load import load_scenario  # noqa: E402
 from translator.options import PlanOptions  # noqa: E402
 from translator.frontend.parser import parse_hatp  # noqa: E402
+from package_structure import (attributes_first_set_outside_init, long_modules,  # noqa: E402
+                               modules_without_docstring, private_names_used_across_modules)
 
 PACKAGE = ROOT / "translator" / "asp" / "translate"
 
@@ -54,47 +55,17 @@ def test_the_reduction_leaves_the_decompositions_of_the_network_as_grounded():
     assert reify(domain, PlanOptions()).text == t.facts.text
 
 
-def _modules():
-    return sorted(PACKAGE.glob("*.py"))
-
-
 def test_no_module_of_the_translator_is_long():
-    for path in _modules():
-        assert len(path.read_text().splitlines()) <= 600, path.name
+    assert long_modules(PACKAGE) == []
 
 
-def test_no_module_calls_another_modules_private_names():
-    # a private name (`_x`) defined in one module of the package and used in another
-    defined = {}
-    for path in _modules():
-        tree = ast.parse(path.read_text())
-        for node in ast.walk(tree):
-            if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and node.name.startswith("_") \
-                    and not node.name.startswith("__"):
-                defined.setdefault(node.name, set()).add(path.name)
-    for path in _modules():
-        tree = ast.parse(path.read_text())
-        for node in ast.walk(tree):
-            name = node.attr if isinstance(node, ast.Attribute) else (
-                node.id if isinstance(node, ast.Name) else None)
-            if name in defined:
-                assert path.name in defined[name], (path.name, name)
-            if isinstance(node, ast.ImportFrom):
-                assert not any(a.name.startswith("_") for a in node.names), (path.name, node.module)
+def test_no_module_uses_another_modules_private_names():
+    assert private_names_used_across_modules(PACKAGE) == []
 
 
 def test_every_attribute_is_first_set_in_init():
-    for path in _modules():
-        tree = ast.parse(path.read_text())
-        for cls in (n for n in ast.walk(tree) if isinstance(n, ast.ClassDef)):
-            in_init, elsewhere = set(), {}
-            for fn in (n for n in cls.body if isinstance(n, ast.FunctionDef)):
-                for node in ast.walk(fn):
-                    targets = (node.targets if isinstance(node, ast.Assign) else
-                               [node.target] if isinstance(node, (ast.AnnAssign, ast.AugAssign)) else [])
-                    for t in targets:
-                        for x in ast.walk(t):
-                            if isinstance(x, ast.Attribute) and isinstance(x.value, ast.Name) and x.value.id == "self":
-                                (in_init.add(x.attr) if fn.name == "__init__" else elsewhere.setdefault(x.attr, fn.name))
-            late = {a: fn for a, fn in elsewhere.items() if a not in in_init}
-            assert not late, (path.name, cls.name, late)
+    assert attributes_first_set_outside_init(PACKAGE) == []
+
+
+def test_every_module_of_the_translator_says_what_it_does():
+    assert modules_without_docstring(PACKAGE) == []
