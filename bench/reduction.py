@@ -36,6 +36,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import generate  # noqa: E402
+from results import commit, machine  # noqa: E402
 
 HEADING = "## Partial-order reduction of commuting siblings (ASP planner)"
 CONFLICTS = re.compile(r"\((\d+) atoms, (\d+) conflicts\)")
@@ -95,27 +96,6 @@ def family_instances(args) -> list[tuple[str, list[tuple[int, str]]]]:
         out.append(("clean-table unordered, all rules",
                     [(n, generate.clean_table(n, seed=args.seed, roots="unordered")) for n in args.tapes]))
     return out
-
-
-def machine() -> str:
-    model = "?"
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return f"{os.cpu_count()} cores (nproc), {model}"
-
-
-def commit() -> str:
-    try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                              text=True).stdout.strip() or "?"
-    except OSError:
-        return "?"
 
 
 def parse_range(text: str) -> list[int]:
