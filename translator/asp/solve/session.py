@@ -442,7 +442,7 @@ class AspSession:
         return result
 
     def _solve(self, deadline: Optional[float]) -> PlanResult:
-        """One round of the horizon strategy (horizon.py) on this session's program."""
+        """One round of the horizon strategy (horizon.py) on the program of this planning session."""
         from .horizon import HorizonSearch
         return HorizonSearch(self, deadline).result()
 
